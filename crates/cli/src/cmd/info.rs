@@ -1,0 +1,142 @@
+//! `strokex info IN.svg`: what the scene holds and which pipeline stages it
+//! needs, from `strokex_encode::SceneStats` and `SceneStats::stages()`.
+//!
+//! Counts are of the encoding (what the pipeline will process), not of the
+//! SVG source: e.g. a closed fill subpath whose last point differs from its
+//! first gains a closing line, and each stroked subpath has a cap marker
+//! (counted apart from segments). `--json` prints the same as JSON.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+use anyhow::Result;
+use serde_json::json;
+use strokex_encode::{SceneStats, Stages};
+
+use crate::args::InfoArgs;
+use crate::context::Context;
+use crate::load::Scene;
+
+pub fn run(args: &InfoArgs, ctx: &Context) -> Result<()> {
+    let scene = crate::load::load_scene(&args.input, &args.size, ctx)?;
+    let stats = SceneStats::from_encoding(&scene.encoding);
+    let text = if args.json {
+        let mut s = serde_json::to_string_pretty(&to_json(&scene, &stats))?;
+        s.push('\n');
+        s
+    } else {
+        to_text(&scene, &stats)
+    };
+    crate::output::print(&text)
+}
+
+/// One stage: needed or skipped, and why.
+struct StageLine {
+    name: &'static str,
+    needed: bool,
+    why: String,
+}
+
+fn stage_lines(st: &SceneStats, stages: Stages) -> Vec<StageLine> {
+    let curves = st.quads + st.cubics;
+    let line = |name, needed, yes: String, no: &str| StageLine {
+        name,
+        needed,
+        why: if needed { yes } else { no.to_string() },
+    };
+    vec![
+        line("flatten", stages.flatten, format!("{} paths", st.paths), "no paths"),
+        line("fill", stages.fill, format!("{} fills", st.fill_paths), "no fills"),
+        line("stroke", stages.stroke, format!("{} strokes", st.stroke_paths), "no strokes"),
+        line("euler", stages.euler, format!("{curves} curves"), "no curves"),
+        line("dash", stages.dash, format!("{} dashed strokes", st.dashed), "no dashed strokes"),
+    ]
+}
+
+fn counts(m: &BTreeMap<&'static str, usize>) -> String {
+    if m.is_empty() {
+        return "none".into();
+    }
+    m.iter()
+        .map(|(k, v)| format!("{k} {v}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+pub fn to_text(scene: &Scene, st: &SceneStats) -> String {
+    let mut s = String::new();
+    let (sw, sh) = scene.svg_size;
+    let z = &scene.size;
+    // Writing to a String cannot fail.
+    let _ = writeln!(s, "file: {}", scene.path.display());
+    let _ = writeln!(s, "svg size: {sw} x {sh}");
+    let _ = writeln!(
+        s,
+        "output size: {} x {} px (scale {} x {})",
+        z.width, z.height, z.scale_x, z.scale_y
+    );
+    let _ = writeln!(
+        s,
+        "paths: {} (fill {}, stroke {})",
+        st.paths, st.fill_paths, st.stroke_paths
+    );
+    let _ = writeln!(s, "subpaths: {}", st.subpaths);
+    let _ = writeln!(
+        s,
+        "segments: {} (line {}, quad {}, cubic {})",
+        st.lines + st.quads + st.cubics,
+        st.lines,
+        st.quads,
+        st.cubics
+    );
+    let _ = writeln!(s, "stroke cap markers: {}", st.cap_markers);
+    let _ = writeln!(s, "joins: {}", counts(&st.joins));
+    let _ = writeln!(s, "caps: {}", counts(&st.caps));
+    let _ = writeln!(s, "dashed strokes: {}", st.dashed);
+    if scene.encoding.transforms.is_empty() {
+        let _ = writeln!(s, "largest transform scale: none (no transforms)");
+    } else {
+        let _ = writeln!(s, "largest transform scale: {}", st.max_transform_scale);
+    }
+    let unsupported = if st.unsupported.is_empty() {
+        "none".to_string()
+    } else {
+        st.unsupported.join(", ")
+    };
+    let _ = writeln!(s, "unsupported: {unsupported}");
+    let _ = writeln!(s, "stages:");
+    for l in stage_lines(st, st.stages()) {
+        let verdict = if l.needed { "needed" } else { "skipped" };
+        let _ = writeln!(s, "  {}: {verdict} ({})", l.name, l.why);
+    }
+    s
+}
+
+pub fn to_json(scene: &Scene, st: &SceneStats) -> serde_json::Value {
+    let stages: serde_json::Map<String, serde_json::Value> = stage_lines(st, st.stages())
+        .into_iter()
+        .map(|l| (l.name.to_string(), json!({ "needed": l.needed, "why": l.why })))
+        .collect();
+    json!({
+        "file": scene.path.display().to_string(),
+        "svg_size": [scene.svg_size.0, scene.svg_size.1],
+        "output_size": [scene.size.width, scene.size.height],
+        "scale": [scene.size.scale_x, scene.size.scale_y],
+        "paths": st.paths,
+        "fill_paths": st.fill_paths,
+        "stroke_paths": st.stroke_paths,
+        "subpaths": st.subpaths,
+        "segments": { "line": st.lines, "quad": st.quads, "cubic": st.cubics },
+        "cap_markers": st.cap_markers,
+        "joins": st.joins,
+        "caps": st.caps,
+        "dashed": st.dashed,
+        "max_transform_scale": if scene.encoding.transforms.is_empty() {
+            serde_json::Value::Null
+        } else {
+            json!(st.max_transform_scale)
+        },
+        "unsupported": st.unsupported,
+        "stages": stages,
+    })
+}

@@ -1,0 +1,63 @@
+//! strokex-encode: a `usvg` tree becomes the parallel streams of
+//! "GPU-friendly Stroke Expansion" (Levien & Uguray 2024, §8.2): 8-bit path
+//! tags (Table 1, see [`tag`]), path data, transforms, styles, and a draw
+//! list with paints (see [`streams`]).
+//!
+//! * [`encode`] (module `walk`) writes the streams; [`decode`] reads them
+//!   back through the tag monoid only, as the GPU does.
+//! * [`first_tangent`] / [`last_tangent`] are the tangent rules the encoder
+//!   and the stroke expander share bit for bit.
+//! * [`SceneStats`] counts what a scene holds.
+
+mod affine;
+pub mod decode;
+mod paint;
+pub mod stats;
+pub mod streams;
+mod style;
+mod subpath;
+pub mod tag;
+pub mod tangent;
+mod walk;
+
+pub use decode::{decode, CapMarker, DecodeError, DecodedPath, DecodedSubpath, Segment};
+pub use stats::{SceneStats, Stages};
+pub use streams::*;
+pub use style::normalize_dashes;
+pub use tag::{bits, exclusive_scan, PathTag, SegmentIndices, TagMonoid};
+pub use tangent::{first_tangent, last_tangent, DEGENERATE_TANGENT};
+pub use walk::encode;
+
+/// Why a scene could not be encoded. Messages name the SVG element.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum EncodeError {
+    /// A coordinate, transform, gradient or stroke parameter is infinite or
+    /// NaN, in the source or after composing transforms into output pixels.
+    #[error("element {element}: non-finite {what}")]
+    NonFinite { element: String, what: &'static str },
+}
+
+/// Where and how large the scene is drawn.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EncodeOptions {
+    /// Output size in pixels.
+    pub width: u32,
+    pub height: u32,
+    /// Maps usvg's user space (after its own view box handling) to output
+    /// pixels, e.g. a scale for `--zoom` / `--width`.
+    pub root_transform: Transform,
+}
+
+impl EncodeOptions {
+    /// The tree's own size (rounded up to whole pixels, at least 1), identity
+    /// root transform.
+    pub fn for_tree(tree: &usvg::Tree) -> EncodeOptions {
+        let size = tree.size();
+        let px = |v: f32| (v.ceil() as u32).max(1);
+        EncodeOptions {
+            width: px(size.width()),
+            height: px(size.height()),
+            root_transform: Transform::IDENTITY,
+        }
+    }
+}

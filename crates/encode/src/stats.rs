@@ -1,0 +1,150 @@
+//! What a scene holds and which pipeline stages it needs (`strokex info`).
+//!
+//! Later stages read [`Stages`] to skip work the scene does not need.
+
+use std::collections::BTreeMap;
+
+use crate::{Cap, Encoding, Join, Style};
+
+/// Counts over an encoding (the main drawing; clip encodings are not
+/// included). Segment counts are of encoded segments: inserted closing
+/// lines (and the zero-length line of `M x y Z`) count as lines, stroke cap
+/// markers are counted apart.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SceneStats {
+    pub paths: usize,
+    pub fill_paths: usize,
+    pub stroke_paths: usize,
+    pub subpaths: usize,
+    pub lines: usize,
+    pub quads: usize,
+    pub cubics: usize,
+    pub cap_markers: usize,
+    /// Stroked paths by join.
+    pub joins: BTreeMap<&'static str, usize>,
+    /// Stroked paths by cap (start and end cap each counted once per path,
+    /// once when equal).
+    pub caps: BTreeMap<&'static str, usize>,
+    pub dashed: usize,
+    /// Largest singular value over all transforms in the transform stream.
+    pub max_transform_scale: f32,
+    /// Unsupported features present, sorted and unique.
+    pub unsupported: Vec<&'static str>,
+}
+
+/// Which stages a scene needs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Stages {
+    /// Any path at all: the tag scan and flatten kernel run.
+    pub flatten: bool,
+    /// Any fill: flattening with no offset.
+    pub fill: bool,
+    /// Any stroke: offset curves, joins and caps.
+    pub stroke: bool,
+    /// Any quadratic or cubic: the cubic to Euler spiral conversion. A
+    /// lines-only scene skips it.
+    pub euler: bool,
+    /// Any dashed stroke: the CPU dash pass.
+    pub dash: bool,
+}
+
+pub fn join_name(j: Join) -> &'static str {
+    match j {
+        Join::Bevel => "bevel",
+        Join::Miter => "miter",
+        Join::MiterClip => "miter-clip",
+        Join::Round => "round",
+    }
+}
+
+pub fn cap_name(c: Cap) -> &'static str {
+    match c {
+        Cap::Butt => "butt",
+        Cap::Square => "square",
+        Cap::Round => "round",
+    }
+}
+
+impl SceneStats {
+    pub fn from_encoding(enc: &Encoding) -> SceneStats {
+        let mut st = SceneStats {
+            paths: enc.n_paths(),
+            max_transform_scale: enc
+                .transforms
+                .iter()
+                .map(|t| t.max_scale())
+                .fold(0.0, f32::max),
+            unsupported: enc.unsupported.clone(),
+            ..SceneStats::default()
+        };
+        for style in &enc.styles_per_path() {
+            match style {
+                Style::Fill(_) => st.fill_paths += 1,
+                Style::Stroke(s) => {
+                    st.stroke_paths += 1;
+                    *st.joins.entry(join_name(s.join)).or_default() += 1;
+                    *st.caps.entry(cap_name(s.start_cap)).or_default() += 1;
+                    if s.end_cap != s.start_cap {
+                        *st.caps.entry(cap_name(s.end_cap)).or_default() += 1;
+                    }
+                    if !s.dash_array.is_empty() {
+                        st.dashed += 1;
+                    }
+                }
+            }
+        }
+        let scan = crate::exclusive_scan(&enc.path_tags);
+        for (&tag, &m) in enc.path_tags.iter().zip(&scan) {
+            let ix = crate::SegmentIndices::resolve(tag, m);
+            // A malformed stream (style index out of range) counts as fill
+            // rather than panicking; `decode` reports such streams.
+            let stroked = enc
+                .styles
+                .get(ix.style as usize)
+                .is_some_and(Style::is_stroke);
+            if tag.is_subpath_end() {
+                st.subpaths += 1;
+            }
+            if stroked && tag.is_subpath_end() {
+                st.cap_markers += 1;
+                continue;
+            }
+            match tag.count() {
+                1 => st.lines += 1,
+                2 => st.quads += 1,
+                3 => st.cubics += 1,
+                _ => {}
+            }
+        }
+        st
+    }
+
+    pub fn stages(&self) -> Stages {
+        Stages {
+            flatten: self.paths > 0,
+            fill: self.fill_paths > 0,
+            stroke: self.stroke_paths > 0,
+            euler: self.quads + self.cubics > 0,
+            dash: self.dashed > 0,
+        }
+    }
+}
+
+impl Encoding {
+    /// The style of every path, in draw order, resolved through the
+    /// one-to-many style mapping.
+    pub fn styles_per_path(&self) -> Vec<&Style> {
+        let scan = crate::exclusive_scan(&self.path_tags);
+        let mut out = Vec::with_capacity(self.n_paths());
+        for (&tag, &m) in self.path_tags.iter().zip(&scan) {
+            if tag.is_path_end() {
+                let ix = crate::SegmentIndices::resolve(tag, m);
+                // Out-of-range indices only occur in malformed streams.
+                if let Some(s) = self.styles.get(ix.style as usize) {
+                    out.push(s);
+                }
+            }
+        }
+        out
+    }
+}

@@ -1,0 +1,296 @@
+//! The encoded scene: parallel streams (paper §8.2).
+//!
+//! Path data layout. Points are `[f32; 2]` pairs, in the path's local
+//! coordinates (the transform stream maps them to output pixels). Each
+//! subpath writes its start point, then each segment appends its
+//! `count` points; a segment reads `count + 1` points starting at its
+//! monoid `pathseg_offset`, so consecutive segments share their endpoint.
+//! The subpath boundary sits at the subpath's end (the subpath-end bit),
+//! not at the moveto.
+//!
+//! * Fill subpaths are always closed: when the last point differs from
+//!   the first, a closing line is inserted. The last segment carries the
+//!   subpath-end bit. There is no cap marker. Zero-length fill subpaths
+//!   (every point equal to the start) are dropped.
+//! * Stroke subpaths: a closed subpath (`Z`) whose last point differs from
+//!   its first gets the closing line too. Then every stroked subpath ends with
+//!   the *stroke cap marker*: a tag with count 2, subpath end, and the
+//!   closed bit if the subpath was closed. It reads 3 points: the subpath's
+//!   last point, its start point, and the start tangent *vector* (not a
+//!   point: [`crate::first_tangent`] of the first segment, exact f32
+//!   differences of the encoded points), which the start cap or the closing
+//!   join needs. The marker writes 2 points (start, tangent); the
+//!   subpath-end increment of the monoid skips to the next subpath's start.
+//! * Zero-length stroke subpaths are kept (round and square caps draw a dot
+//!   or square, direction +x): `M x y Z` is written as one zero-length line,
+//!   and a closed zero-length subpath is written *open* (no closed bit), as
+//!   SVG 2 and tiny-skia draw caps on it. See `subpath.rs`.
+//! * Empty paths and moveto-only subpaths encode nothing; a path whose
+//!   subpaths all vanish gets no draw entry.
+//! * The first tag of each path has the transform and style bits set when
+//!   its transform or style differs from the previous path's (always on the
+//!   first path): one transform or style entry serves many paths.
+//! * Every tag has the F32 bit set.
+
+/// A 2D affine transform `[a, b, c, d, e, f]`: x' = a x + c y + e,
+/// y' = b x + d y + f (the SVG matrix order). Shared with WGSL as
+/// `array<f32, 6>` (24 bytes).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
+pub struct Transform(pub [f32; 6]);
+
+impl Transform {
+    pub const IDENTITY: Transform = Transform([1.0, 0.0, 0.0, 1.0, 0.0, 0.0]);
+
+    pub fn apply(&self, p: [f32; 2]) -> [f32; 2] {
+        let m = &self.0;
+        [
+            m[0] * p[0] + m[2] * p[1] + m[4],
+            m[1] * p[0] + m[3] * p[1] + m[5],
+        ]
+    }
+
+    /// Largest singular value of the linear part: the most any local length
+    /// is stretched in device space.
+    pub fn max_scale(&self) -> f32 {
+        let [a, b, c, d, _, _] = self.0.map(f64::from);
+        // Singular values of [[a c][b d]]: sqrt of eigenvalues of M^T M.
+        let s1 = a * a + b * b + c * c + d * d;
+        let det = a * d - b * c;
+        let disc = (s1 * s1 - 4.0 * det * det).max(0.0).sqrt();
+        ((s1 + disc) * 0.5).sqrt() as f32
+    }
+}
+
+/// Line join, as SVG 2 names them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(u8)]
+pub enum Join {
+    Bevel = 0,
+    Miter = 1,
+    MiterClip = 2,
+    Round = 3,
+}
+
+/// Line cap.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(u8)]
+pub enum Cap {
+    Butt = 0,
+    Square = 1,
+    Round = 2,
+}
+
+/// Fill rule.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(u8)]
+pub enum FillRule {
+    NonZero = 0,
+    EvenOdd = 1,
+}
+
+/// Stroke parameters in local (pre-transform) units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stroke {
+    pub width: f32,
+    pub join: Join,
+    pub start_cap: Cap,
+    pub end_cap: Cap,
+    pub miter_limit: f32,
+    /// Dash lengths, already validated (non-negative, positive sum) and
+    /// repeated to even length; empty means solid.
+    pub dash_array: Vec<f32>,
+    pub dash_offset: f32,
+}
+
+/// One entry of the style stream.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Style {
+    Fill(FillRule),
+    Stroke(Stroke),
+}
+
+impl Style {
+    pub fn is_stroke(&self) -> bool {
+        matches!(self, Style::Stroke(_))
+    }
+}
+
+/// GPU layout of a style entry, shared with `Style` in `shaders/flatten.wgsl`:
+/// 4 × 32-bit words, 16 bytes.
+///
+/// | word | content |
+/// |------|---------|
+/// | 0 | flags: bit 0 stroke (else fill); bit 1 even-odd; bits 2-3 join; bits 4-5 start cap; bits 6-7 end cap |
+/// | 1 | f32 line width (local units; 0 for fills) |
+/// | 2 | f32 miter limit |
+/// | 3 | reserved, 0 |
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+#[repr(C)]
+pub struct GpuStyle {
+    pub flags: u32,
+    pub line_width: f32,
+    pub miter_limit: f32,
+    pub reserved: u32,
+}
+
+impl GpuStyle {
+    pub const FLAG_STROKE: u32 = 1;
+    pub const FLAG_EVEN_ODD: u32 = 2;
+
+    pub fn from_style(style: &Style) -> GpuStyle {
+        match style {
+            Style::Fill(rule) => GpuStyle {
+                flags: if *rule == FillRule::EvenOdd {
+                    Self::FLAG_EVEN_ODD
+                } else {
+                    0
+                },
+                line_width: 0.0,
+                miter_limit: 0.0,
+                reserved: 0,
+            },
+            Style::Stroke(s) => GpuStyle {
+                flags: Self::FLAG_STROKE
+                    | (s.join as u32) << 2
+                    | (s.start_cap as u32) << 4
+                    | (s.end_cap as u32) << 6,
+                line_width: s.width,
+                miter_limit: s.miter_limit,
+                reserved: 0,
+            },
+        }
+    }
+}
+
+/// A colour, straight (not premultiplied) RGBA in 0..=1.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Color {
+    pub r: f32,
+    pub g: f32,
+    pub b: f32,
+    pub a: f32,
+}
+
+/// Gradient spread method.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Spread {
+    Pad,
+    Reflect,
+    Repeat,
+}
+
+/// A gradient stop: offset in 0..=1 and straight colour (stop opacity folded
+/// into alpha).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stop {
+    pub offset: f32,
+    pub color: Color,
+}
+
+/// Gradient geometry, in user space of the path (usvg has already resolved
+/// bounding-box units into `transform`).
+#[derive(Clone, Debug, PartialEq)]
+pub enum GradientKind {
+    Linear {
+        x1: f32,
+        y1: f32,
+        x2: f32,
+        y2: f32,
+    },
+    Radial {
+        cx: f32,
+        cy: f32,
+        r: f32,
+        fx: f32,
+        fy: f32,
+        fr: f32,
+    },
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gradient {
+    pub kind: GradientKind,
+    /// gradientTransform combined with the path's absolute transform: maps
+    /// gradient space to output pixels.
+    pub transform: Transform,
+    pub spread: Spread,
+    pub stops: Vec<Stop>,
+}
+
+/// What a drawn path is painted with. `opacity` is the fill or stroke opacity
+/// (not group opacity, which lives in the group structure).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Paint {
+    Solid(Color),
+    /// Typed now; the rasterizer issue draws it.
+    Gradient(Gradient),
+    /// Paint kinds not drawn yet (patterns): named so the renderer can warn.
+    Unsupported(&'static str),
+}
+
+/// One entry of the draw stream, one per encoded path, in draw order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Draw {
+    pub paint: Paint,
+    /// Fill or stroke opacity, 0..=1.
+    pub opacity: f32,
+    /// Index into `Encoding::groups` of the innermost group that holds this
+    /// path (0 is the root).
+    pub group: u32,
+    /// The SVG element id, or empty.
+    pub id: String,
+}
+
+/// A group node of the scene, kept as a flat tree (parent before child).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Group {
+    /// Parent group index; the root is its own parent (0).
+    pub parent: u32,
+    pub opacity: f32,
+    /// Index into `Encoding::clips` of this group's clip path, if any.
+    pub clip: Option<u32>,
+    /// Features of this group, or of images/text directly in it, that the
+    /// renderer does not draw yet: "mask", "filter", "blend-mode", "image",
+    /// "text". Clip encodings record none (clips ignore them).
+    pub unsupported: Vec<&'static str>,
+}
+
+/// A clip path, encoded as its own fill-only encoding in output pixels
+/// (draw paints opaque black, group opacities 1: only coverage matters).
+/// Indices in `Group::clip` and `Clip::clip` refer to the `clips` list of
+/// the encoding that holds the group or clip.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Clip {
+    pub encoding: Encoding,
+    /// A clip of this clip path (clip-path on a clipPath), if any.
+    pub clip: Option<u32>,
+}
+
+/// The encoded scene.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Encoding {
+    pub path_tags: Vec<crate::PathTag>,
+    /// Points, see the module docs for the layout.
+    pub path_data: Vec<[f32; 2]>,
+    pub transforms: Vec<Transform>,
+    pub styles: Vec<Style>,
+    /// One per encoded path, in draw order.
+    pub draws: Vec<Draw>,
+    /// groups[0] is the root group.
+    pub groups: Vec<Group>,
+    pub clips: Vec<Clip>,
+    /// Unsupported features present in the scene (masks, patterns, filters,
+    /// raster images, blend modes, ...), sorted and unique.
+    pub unsupported: Vec<&'static str>,
+    /// Output size in pixels.
+    pub width: u32,
+    pub height: u32,
+}
+
+impl Encoding {
+    /// Number of encoded paths (path-end bits).
+    pub fn n_paths(&self) -> usize {
+        self.draws.len()
+    }
+}

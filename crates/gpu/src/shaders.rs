@@ -1,0 +1,67 @@
+//! The shader registry: every `shaders/*.wgsl`, embedded with `include_str!`.
+//!
+//! `build.rs` generates one constant per file (`shaders/smoke.wgsl` becomes
+//! [`SMOKE`], `shaders/pathtag-scan.wgsl` would become `PATHTAG_SCAN`) and the
+//! list [`ALL`]. Each source was parsed and validated by naga when this crate
+//! was built (see `src/validate_wgsl.rs` for the capabilities allowed), so a
+//! shader that reaches the device is at least valid WGSL.
+
+/// One embedded shader.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shader {
+    /// File stem, e.g. `"smoke"`.
+    pub name: &'static str,
+    /// WGSL source.
+    pub source: &'static str,
+}
+
+include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
+
+/// Look a shader up by file stem.
+pub fn get(name: &str) -> Option<&'static Shader> {
+    ALL.iter().find(|s| s.name == name)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn smoke_is_registered() {
+        let s = get("smoke").expect("smoke shader registered");
+        assert_eq!(s.source, SMOKE);
+        assert!(SMOKE.contains("@compute"));
+        assert!(get("no-such-shader").is_none());
+    }
+
+    /// The registry holds exactly the `.wgsl` files now in `shaders/`: a
+    /// shader added after the last build would be missing until cargo reruns
+    /// build.rs, which the rerun-if-changed on the directory guarantees.
+    #[test]
+    fn registry_matches_directory() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shaders");
+        let mut on_disk: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .map(|e| e.path())
+            .filter(|p| p.extension().is_some_and(|x| x == "wgsl"))
+            .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+            .collect();
+        on_disk.sort();
+        let registered: Vec<String> = ALL.iter().map(|s| s.name.to_string()).collect();
+        assert_eq!(registered, on_disk);
+    }
+
+    /// Every registered shader validates again here (the same check build.rs
+    /// ran), and the sources are the files' current contents.
+    #[test]
+    fn every_shader_validates() {
+        for s in ALL {
+            let path = format!("{}/../../shaders/{}.wgsl", env!("CARGO_MANIFEST_DIR"), s.name);
+            let text = std::fs::read_to_string(&path).unwrap();
+            assert_eq!(text, s.source, "{path} changed since the build");
+            crate::validate_wgsl::validate_wgsl(std::path::Path::new(&path), s.source)
+                .unwrap_or_else(|e| panic!("{e}"));
+        }
+    }
+}

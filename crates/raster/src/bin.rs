@@ -1,0 +1,387 @@
+//! Binning: one path's lines to per-tile pieces and tile backdrops.
+//!
+//! # Tiles
+//!
+//! Tiles are 16 × 16 pixels ([`TILE`]). 256 pixels per tile is one pixel per
+//! invocation of a 256-wide compute workgroup in the fine stage (the GPU
+//! port), and 16 px is small enough that a tile wholly inside a shape is
+//! common (solid tiles cost no per-line work) while the per-tile overhead
+//! (one entry per tile of the path's bounding box, one backdrop prefix sum
+//! per tile row) stays small next to the pixels: a 300 × 300 image has
+//! 19 × 19 tiles.
+//!
+//! # Stages (flat buffers, no recursion, deterministic order)
+//!
+//! 1. Viewport clip ([`clip_x`]): each line is cut at `x = 0` and
+//!    `x = width`. Parts left of the image are projected onto `x = 0`
+//!    (a vertical line there winds every pixel to its right exactly as the
+//!    original did: the leftward ray from any visible point crosses the
+//!    projection iff it crossed the original). Parts right of the image are
+//!    projected onto `x = width`: they wind no visible pixel, but they keep
+//!    the path's tile bounding box reaching every tile whose winding is
+//!    non-zero (a shape covering the right edge has no other piece there).
+//!    Parts above or below the image are dropped by the band loop: a tile
+//!    row with non-zero winding always holds a piece, since the leftward ray
+//!    from a wound point crosses the path at some `x ≥ 0` after projection.
+//! 2. Tile DDA ([`bin_line`]): the line is cut at every tile row boundary
+//!    `y = 16k` it crosses, then each band piece at every tile column
+//!    boundary `x = 16m`. Each cut point is computed once and shared by the
+//!    two pieces it separates, so the pieces of a closed loop still form a
+//!    closed chain. Pieces are stored tile-local (`0..=16`).
+//! 3. Sort: pieces are counting-sorted by tile (stable: line order, then
+//!    DDA order), giving each tile a `(start, count)` range in one flat
+//!    piece buffer.
+//! 4. Backdrops: see below; one delta per piece end point on a tile row's
+//!    top edge, then an inclusive prefix sum along each tile row.
+//!
+//! # Backdrop derivation (the paper leaves the rasterizer to its host)
+//!
+//! Winding `w(p)` counts the lines crossing the leftward horizontal ray from
+//! `p`, +1 for a line going down (y increasing), −1 going up. For tile `T`
+//! with left edge `x = X` in tile row (band) `Y0 ≤ y ≤ Y1`, split the band's
+//! pieces into `L` (tiles left of `T`), `P` (`T`'s own) and `R`. For a point
+//! of `T` at height `y`, `w = W_L(y) + (crossings of P left of the point)`,
+//! where `W_L(y)` is the crossing count of `L` at height `y`, which equals
+//! the multiplicity of `L` projected onto the segment `x = X`. A 1-chain on
+//! a segment is fixed by its boundary: going down, the multiplicity changes
+//! by `−∂` at each boundary point (`∂` = +1 at a piece's end, −1 at its
+//! start). `L`'s boundary lies on the band's top edge (`x ≤ X`), on its
+//! bottom edge, or on `x = X`, where (the whole band chain having boundary
+//! only on the band edges) `∂L = −∂P` except at the top corner, where
+//! `∂L = ∂band − ∂P`. Hence
+//!
+//! `W_L(y) = backdrop(T) + Σ_{q ∈ ∂P, q.x = X, q.y < y} ∂P(q)`, with
+//! `backdrop(T) = −Σ_{q on the top edge, q.x ≤ X} ∂band(q)`.
+//!
+//! So a piece starting on a tile row's top edge at `x` adds +1, a piece
+//! ending there −1, to the backdrop of every tile with `X ≥ x` (delta at
+//! column `ceil(x / 16)`, then the prefix sum), and the fine stage adds, for
+//! each of the tile's own piece ends on its left edge, `∂` to every pixel
+//! row below that point ([`crate::fine`]). Horizontal pieces carry no area
+//! but are kept: their ends carry this boundary information. Test
+//! `backdrop_rule_matches_ray_casting` recomputes the rule against direct
+//! ray casting.
+
+use crate::line::{AsLine, LineSeg};
+use crate::RasterError;
+
+/// Tile edge length in pixels.
+pub const TILE: u32 = 16;
+const TILE_F: f32 = TILE as f32;
+
+/// A piece of a line inside one tile, tile-local coordinates in `0..=16`.
+/// GPU layout: 4 × f32, 16 bytes.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+#[repr(C)]
+pub struct Piece {
+    pub p0: [f32; 2],
+    pub p1: [f32; 2],
+}
+
+/// One tile of a path's bounding box. GPU layout: 3 × 32-bit words.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[repr(C)]
+pub struct TileEntry {
+    /// First piece of this tile in [`PathTiles::pieces`].
+    pub start: u32,
+    /// Number of pieces.
+    pub count: u32,
+    /// Winding number at the tile's top-left corner, approached from inside
+    /// the tile (see the module docs).
+    pub backdrop: i32,
+}
+
+/// The tile grid of an image.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Grid {
+    pub width: u32,
+    pub height: u32,
+    pub tiles_x: u32,
+    pub tiles_y: u32,
+}
+
+impl Grid {
+    pub fn new(width: u32, height: u32) -> Grid {
+        Grid {
+            width,
+            height,
+            tiles_x: width.div_ceil(TILE),
+            tiles_y: height.div_ceil(TILE),
+        }
+    }
+}
+
+/// One path, binned.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct PathTiles {
+    /// Tile bounding box `[x0, y0, x1, y1)`, in tiles. Empty (all zero)
+    /// when the path has no piece inside the image.
+    pub bbox: [u32; 4],
+    /// Row-major over the bounding box.
+    pub tiles: Vec<TileEntry>,
+    pub pieces: Vec<Piece>,
+    /// Lines given to the binner (before clipping).
+    pub lines_in: usize,
+}
+
+/// Work counters of a binned path, for tests and reports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct BinStats {
+    pub lines_in: usize,
+    pub pieces: usize,
+    pub bbox_tiles: usize,
+    /// Tiles with at least one piece (per-line work in the fine stage).
+    pub tiles_with_pieces: usize,
+    /// Tiles with no pieces and a non-zero backdrop: filled solid.
+    pub solid_tiles: usize,
+}
+
+impl PathTiles {
+    pub fn is_empty(&self) -> bool {
+        self.tiles.is_empty()
+    }
+
+    /// The entry of tile `(tx, ty)` (image tile coordinates), if it lies in
+    /// the bounding box.
+    pub fn tile(&self, tx: u32, ty: u32) -> Option<&TileEntry> {
+        let [x0, y0, x1, y1] = self.bbox;
+        if tx < x0 || tx >= x1 || ty < y0 || ty >= y1 {
+            return None;
+        }
+        let ix = (ty - y0) * (x1 - x0) + (tx - x0);
+        self.tiles.get(ix as usize)
+    }
+
+    pub fn tile_pieces(&self, t: &TileEntry) -> &[Piece] {
+        &self.pieces[t.start as usize..(t.start + t.count) as usize]
+    }
+
+    pub fn stats(&self) -> BinStats {
+        let mut s = BinStats {
+            lines_in: self.lines_in,
+            pieces: self.pieces.len(),
+            bbox_tiles: self.tiles.len(),
+            ..BinStats::default()
+        };
+        for t in &self.tiles {
+            if t.count > 0 {
+                s.tiles_with_pieces += 1;
+            } else if t.backdrop != 0 {
+                s.solid_tiles += 1;
+            }
+        }
+        s
+    }
+}
+
+/// The point of segment `a`–`b` whose coordinate `axis` is `v`. The caller
+/// guarantees `v` lies strictly between the end points' coordinates. The
+/// other coordinate is computed in f64 (huge finite inputs must not
+/// overflow) and clamped to the segment's range.
+fn point_at(a: [f32; 2], b: [f32; 2], axis: usize, v: f32) -> [f32; 2] {
+    let o = 1 - axis;
+    let t = (f64::from(v) - f64::from(a[axis])) / (f64::from(b[axis]) - f64::from(a[axis]));
+    let other = f64::from(a[o]) + t * (f64::from(b[o]) - f64::from(a[o]));
+    let (lo, hi) = (a[o].min(b[o]), a[o].max(b[o]));
+    let mut p = [0.0; 2];
+    p[axis] = v;
+    p[o] = (other as f32).clamp(lo, hi);
+    p
+}
+
+/// Stage 1: cuts a line at `x = 0` and `x = w` and projects the parts
+/// outside onto those lines (module docs). Appends to `out`.
+pub fn clip_x(l: LineSeg, w: f32, out: &mut Vec<LineSeg>) {
+    let (a, b) = (l.p0, l.p1);
+    let mut pts = [a; 4];
+    let mut n = 1;
+    let cuts = if a[0] <= b[0] { [0.0, w] } else { [w, 0.0] };
+    let (lo, hi) = (a[0].min(b[0]), a[0].max(b[0]));
+    for c in cuts {
+        if lo < c && c < hi {
+            pts[n] = point_at(a, b, 0, c);
+            n += 1;
+        }
+    }
+    pts[n] = b;
+    n += 1;
+    for i in 0..n - 1 {
+        let (mut s, mut e) = (pts[i], pts[i + 1]);
+        let mid = 0.5 * (s[0] + e[0]);
+        if mid < 0.0 {
+            s[0] = 0.0;
+            e[0] = 0.0;
+        } else if mid > w {
+            s[0] = w;
+            e[0] = w;
+        } else {
+            s[0] = s[0].clamp(0.0, w);
+            e[0] = e[0].clamp(0.0, w);
+        }
+        out.push(LineSeg::new(s, e));
+    }
+}
+
+fn floor_i(v: f32) -> i64 {
+    (f64::from(v) / f64::from(TILE_F)).floor() as i64
+}
+
+fn ceil_i(v: f32) -> i64 {
+    (f64::from(v) / f64::from(TILE_F)).ceil() as i64
+}
+
+/// Index range of tiles (rows or columns) a coordinate range touches: the
+/// tiles whose open interior meets `(lo, hi)`, or for `lo == hi` the tile
+/// holding `lo` (half-open tiles). Clamped to `0..n`; `None` when empty.
+fn tile_range(lo: f32, hi: f32, n: u32) -> Option<(u32, u32)> {
+    let (k0, k1) = if lo == hi {
+        let k = floor_i(lo);
+        (k, k)
+    } else {
+        (floor_i(lo), ceil_i(hi).saturating_sub(1))
+    };
+    let last = i64::from(n) - 1;
+    let (k0, k1) = (k0.max(0), k1.min(last));
+    (k0 <= k1).then_some((k0 as u32, k1 as u32))
+}
+
+/// Stage 2: the tile DDA for one clipped line (x within `0..=width`).
+/// Calls `emit(tile_x, tile_y, piece)` for every tile piece, in order of
+/// tile row, then tile column.
+pub fn bin_line(l: LineSeg, grid: &Grid, emit: &mut impl FnMut(u32, u32, Piece)) {
+    if grid.tiles_x == 0 {
+        return;
+    }
+    let (a, b) = (l.p0, l.p1);
+    let Some((k0, k1)) = tile_range(a[1].min(b[1]), a[1].max(b[1]), grid.tiles_y) else {
+        return;
+    };
+    for k in k0..=k1 {
+        let y0 = (k * TILE) as f32;
+        let y1 = y0 + TILE_F;
+        let cut = |p: [f32; 2]| {
+            if p[1] < y0 {
+                point_at(a, b, 1, y0)
+            } else if p[1] > y1 {
+                point_at(a, b, 1, y1)
+            } else {
+                p
+            }
+        };
+        let (s, e) = (cut(a), cut(b));
+        // A vertical line exactly on x = width (a multiple of 16) belongs
+        // to the last column.
+        let (m0, m1) = match tile_range(s[0].min(e[0]), s[0].max(e[0]), grid.tiles_x + 1) {
+            Some((m0, m1)) => (
+                m0.min(grid.tiles_x.saturating_sub(1)),
+                m1.min(grid.tiles_x.saturating_sub(1)),
+            ),
+            None => continue,
+        };
+        for m in m0..=m1 {
+            let x0 = (m * TILE) as f32;
+            let x1 = x0 + TILE_F;
+            let cutx = |p: [f32; 2]| {
+                if p[0] < x0 {
+                    point_at(s, e, 0, x0)
+                } else if p[0] > x1 {
+                    point_at(s, e, 0, x1)
+                } else {
+                    p
+                }
+            };
+            let (ps, pe) = (cutx(s), cutx(e));
+            let local = |p: [f32; 2]| {
+                [
+                    (p[0] - x0).clamp(0.0, TILE_F),
+                    (p[1] - y0).clamp(0.0, TILE_F),
+                ]
+            };
+            emit(
+                m,
+                k,
+                Piece {
+                    p0: local(ps),
+                    p1: local(pe),
+                },
+            );
+        }
+    }
+}
+
+/// Bins one path (all stages, see the module docs). Fails on a non-finite
+/// coordinate, naming the line.
+pub fn bin_path<L: AsLine>(lines: &[L], grid: Grid) -> Result<PathTiles, RasterError> {
+    if let Some(i) = lines
+        .iter()
+        .position(|l| !LineSeg::new(l.p0(), l.p1()).is_finite())
+    {
+        return Err(RasterError::NonFinite { line: i });
+    }
+    let mut raw: Vec<(u32, u32, Piece)> = Vec::new();
+    let mut clipped = Vec::with_capacity(3);
+    let w = grid.width as f32;
+    for l in lines {
+        clipped.clear();
+        clip_x(LineSeg::new(l.p0(), l.p1()), w, &mut clipped);
+        for &c in &clipped {
+            bin_line(c, &grid, &mut |tx, ty, p| raw.push((tx, ty, p)));
+        }
+    }
+    let mut out = PathTiles {
+        lines_in: lines.len(),
+        ..PathTiles::default()
+    };
+    if raw.is_empty() {
+        return Ok(out);
+    }
+    let mut bbox = [u32::MAX, u32::MAX, 0, 0];
+    for &(tx, ty, _) in &raw {
+        bbox[0] = bbox[0].min(tx);
+        bbox[1] = bbox[1].min(ty);
+        bbox[2] = bbox[2].max(tx + 1);
+        bbox[3] = bbox[3].max(ty + 1);
+    }
+    let bw = (bbox[2] - bbox[0]) as usize;
+    let bh = (bbox[3] - bbox[1]) as usize;
+    let index = |tx: u32, ty: u32| (ty - bbox[1]) as usize * bw + (tx - bbox[0]) as usize;
+
+    // Stage 3: counting sort by tile.
+    let mut tiles = vec![TileEntry::default(); bw * bh];
+    for &(tx, ty, _) in &raw {
+        tiles[index(tx, ty)].count += 1;
+    }
+    let mut acc = 0u32;
+    for t in &mut tiles {
+        t.start = acc;
+        acc += t.count;
+    }
+    let mut fill: Vec<u32> = tiles.iter().map(|t| t.start).collect();
+    let mut pieces = vec![Piece::default(); raw.len()];
+    // Stage 4 deltas, one extra column so `ceil` past the box is harmless.
+    let mut delta = vec![0i32; (bw + 1) * bh];
+    for &(tx, ty, p) in &raw {
+        let ix = index(tx, ty);
+        pieces[fill[ix] as usize] = p;
+        fill[ix] += 1;
+        let row = (ty - bbox[1]) as usize;
+        let col = (tx - bbox[0]) as usize;
+        for (q, d) in [(p.p0, 1), (p.p1, -1)] {
+            if q[1] == 0.0 {
+                let c = if q[0] == 0.0 { col } else { col + 1 };
+                delta[row * (bw + 1) + c] += d;
+            }
+        }
+    }
+    for row in 0..bh {
+        let mut w = 0i32;
+        for col in 0..bw {
+            w += delta[row * (bw + 1) + col];
+            tiles[row * bw + col].backdrop = w;
+        }
+    }
+    out.bbox = bbox;
+    out.tiles = tiles;
+    out.pieces = pieces;
+    Ok(out)
+}

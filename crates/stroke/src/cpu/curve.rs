@@ -1,0 +1,69 @@
+//! The offset curves of one segment (paper §4, §7): the parallel curve at
+//! signed distance h, flattened, streamed into a [`Chain`] whose ends are the
+//! canonical offset points.
+//!
+//! A line's parallel curve is a line, so it needs no interior vertex. A
+//! quadratic or cubic is converted to Euler spiral segments
+//! ([`crate::euler::for_each_euler`], §7) and each spiral's parallel curve is
+//! flattened ([`crate::euler::flatten_offset`], §4). The local tolerance is
+//! split between the two stages with [`crate::euler::split_tolerance`]: the
+//! two errors add (triangle inequality on the Fréchet distance).
+//!
+//! Spirals after the first start with their own offset start vertex (which
+//! `flatten_offset` does not emit): where the source curve is smooth it
+//! equals the previous end vertex bit for bit and the zero-length line is
+//! dropped; at a corner or exact cusp inside the source segment it is a
+//! different point and the chain connects the two with a straight line (the
+//! weakly correct inner/bevel connection). The last vertex of the last
+//! spiral is replaced by the canonical end point.
+
+use super::emit::{Chain, Emitter};
+use super::vec::V2;
+use crate::euler::{flatten_offset, for_each_euler, split_tolerance, EulerError, Vec2};
+use crate::soup::Line;
+use crate::StrokeError;
+
+impl From<EulerError> for StrokeError {
+    fn from(e: EulerError) -> StrokeError {
+        StrokeError::Malformed(format!("euler spiral core: {e}"))
+    }
+}
+
+/// Stream the interior vertices of the offset (signed distance `h`, 0 for
+/// fills) of the segment with points `pts` (2, 3 or 4 points) into `chain`.
+/// The chain itself supplies the canonical end points.
+pub fn offset_interior<F: FnMut(Line)>(
+    em: &mut Emitter<'_, F>,
+    chain: &mut Chain,
+    pts: &[V2],
+    h: f32,
+    tol_local: f32,
+) -> Result<(), StrokeError> {
+    if pts.len() == 2 {
+        return Ok(());
+    }
+    let mut buf = [Vec2::ZERO; 4];
+    let n = pts.len().min(4);
+    for (b, p) in buf.iter_mut().zip(pts) {
+        *b = Vec2::from_array(*p);
+    }
+    let (es_tol, flat_tol) = split_tolerance(tol_local);
+    let mut first = true;
+    let mut err: Option<EulerError> = None;
+    for_each_euler(&buf[..n], es_tol, &mut |es| {
+        if err.is_some() {
+            return;
+        }
+        if !first {
+            chain.push(em, es.eval_offset(0.0, h).to_array());
+        }
+        first = false;
+        if let Err(e) = flatten_offset(es, h, flat_tol, &mut |v: Vec2| chain.push(em, v.to_array())) {
+            err = Some(e);
+        }
+    })?;
+    match err {
+        Some(e) => Err(e.into()),
+        None => Ok(()),
+    }
+}

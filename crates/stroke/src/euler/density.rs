@@ -1,0 +1,92 @@
+//! The subdivision-density integral of an Euler spiral's parallel curve
+//! (paper §4.2) and its piecewise invertible approximation (§4.3).
+//!
+//! F(x) = ∫_0^x √|1 - u²| du, odd. Closed form:
+//! * |x| ≤ 1: (x √(1 - x²) + asin x) / 2
+//! * x ≥ 1:   (x √(x² - 1) - acosh x) / 2 + π/4
+//!
+//! (The paper prints the second case as ½(x√|x²-1| - acosh x + π/4), which
+//! is discontinuous at 1; the π/4 = F(1) belongs outside the half, as the
+//! §4.3 approximation, which is π/4 at x = 1, confirms.)
+//!
+//! Approximation for x ≥ 0 (odd extension):
+//! * x < 0.8:         sin(c1 x) / c1
+//! * 0.8 ≤ x < 1.25:  (√8/3) sgn(x-1)|x-1|^1.5 + π/4
+//! * 1.25 ≤ x < 2.1:  0.6406 x² - 0.81 x + c2
+//! * x ≥ 2.1:         0.5 x² - 0.156 x + c3
+//!
+//! The extracted paper text shows the second piece's factor as "∛x/3"-like
+//! (`\sqrt[8]{x}/3`); that is a transcription artefact of √8/3 = 2√2/3: it
+//! is the leading term of F near 1 (F(1 ± ε) ≈ π/4 ± (2√2/3) ε^1.5), and
+//! only with it are the pieces continuous at 0.8 and 1.25 (the given c1, c2,
+//! c3 make them continuous; `tests/euler_density.rs` checks continuity, the
+//! worst relative error against the closed form, and the inverse).
+//!
+//! How F is used (the derivation the paper leaves out; `flatten.rs`): for the
+//! spiral κ(s) and offset h along the left normal, the parallel curve has
+//! ds_h = (1 - hκ) ds and κ_h = κ / (1 - hκ), so its density is
+//! √|κ_h| |ds_h| = √|κ (1 - hκ)| ds. With u = 2hκ - 1 (inflection κ = 0 at
+//! u = -1, the parallel curve's cusp hκ = 1 at u = +1), κ(1 - hκ) =
+//! (1 - u²)/(4h), and for κ' = k1 constant, ds = du / (2 h k1):
+//! ∫ √|κ_h| ds_h = (F(u1) - F(u0)) / (4 |h|^1.5 |k1|) in absolute value.
+
+use core::f32::consts::FRAC_PI_4;
+
+pub const C1: f32 = 1.097_699_2;
+pub const C2: f32 = 0.914_811_8;
+pub const C3: f32 = 0.161_457_79;
+/// 2√2/3.
+pub const SQRT8_3: f32 = 0.942_809_04;
+/// Piece boundaries in x and the approximation's values there.
+pub const X1: f32 = 0.8;
+pub const X2: f32 = 1.25;
+pub const X3: f32 = 2.1;
+
+/// Exact F(x) (closed form).
+pub fn espc_int_exact(x: f32) -> f32 {
+    let a = x.abs();
+    let y = if a <= 1.0 {
+        0.5 * (a * (1.0 - a * a).sqrt() + a.asin())
+    } else {
+        0.5 * (a * (a * a - 1.0).sqrt() - a.acosh()) + FRAC_PI_4
+    };
+    y.copysign(x)
+}
+
+/// The §4.3 approximation of F.
+pub fn espc_int_approx(x: f32) -> f32 {
+    let a = x.abs();
+    let y = if a < X1 {
+        (C1 * a).sin() * (1.0 / C1)
+    } else if a < X2 {
+        let t = a - 1.0;
+        SQRT8_3 * t * t.abs().sqrt() + FRAC_PI_4
+    } else if a < X3 {
+        (0.6406 * a - 0.81) * a + C2
+    } else {
+        (0.5 * a - 0.156) * a + C3
+    };
+    y.copysign(x)
+}
+
+/// Inverse of [`espc_int_approx`] (exact up to rounding; each piece is
+/// inverted in closed form).
+pub fn espc_int_inv_approx(y: f32) -> f32 {
+    let a = y.abs();
+    let y1 = espc_int_approx(X1);
+    let y2 = espc_int_approx(X2);
+    let y3 = espc_int_approx(X3);
+    let x = if a < y1 {
+        (C1 * a).min(1.0).asin() * (1.0 / C1)
+    } else if a < y2 {
+        let t = (a - FRAC_PI_4) * (1.0 / SQRT8_3);
+        1.0 + t.abs().powf(2.0 / 3.0).copysign(t)
+    } else if a < y3 {
+        let disc = (0.81 * 0.81 - 4.0 * 0.6406 * (C2 - a)).max(0.0);
+        (0.81 + disc.sqrt()) * (1.0 / (2.0 * 0.6406))
+    } else {
+        let disc = (0.156 * 0.156 - 2.0 * (C3 - a)).max(0.0);
+        0.156 + disc.sqrt()
+    };
+    x.copysign(y)
+}
