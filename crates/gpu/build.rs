@@ -34,7 +34,9 @@ fn run() -> Result<(), String> {
     files.sort();
 
     let mut out = String::new();
-    let mut all = String::from("/// Every shader in `shaders/`, sorted by file name.\npub const ALL: &[Shader] = &[\n");
+    let mut all = String::from(
+        "/// Every shader in `shaders/`, sorted by file name.\npub const ALL: &[Shader] = &[\n",
+    );
     let mut failures = Vec::new();
     let mut names = std::collections::BTreeSet::new();
     for path in &files {
@@ -55,20 +57,20 @@ fn run() -> Result<(), String> {
                 path.display()
             ));
         }
-        let source = std::fs::read_to_string(path)
-            .map_err(|e| format!("{}: {e}", path.display()))?;
+        let source =
+            std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
         if let Err(diag) = validate_wgsl::validate_wgsl(path, &source) {
             failures.push(diag);
             continue;
         }
         let abs = path.display().to_string();
-        writeln!(out, "/// `shaders/{stem}.wgsl`, validated by naga at build time.").unwrap();
-        writeln!(out, "pub const {name}: &str = include_str!({abs:?});").unwrap();
         writeln!(
-            all,
-            "    Shader {{ name: {stem:?}, source: {name} }},"
+            out,
+            "/// `shaders/{stem}.wgsl`, validated by naga at build time."
         )
         .unwrap();
+        writeln!(out, "pub const {name}: &str = include_str!({abs:?});").unwrap();
+        writeln!(all, "    Shader {{ name: {stem:?}, source: {name} }},").unwrap();
     }
     all.push_str("];\n");
     if !failures.is_empty() {

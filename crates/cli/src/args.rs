@@ -13,7 +13,11 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 #[derive(Debug, Parser)]
-#[command(name = "strokex", version, about = "Headless SVG-to-raster renderer built on GPU stroke expansion")]
+#[command(
+    name = "strokex",
+    version,
+    about = "Headless SVG-to-raster renderer built on GPU stroke expansion"
+)]
 pub struct Cli {
     #[command(flatten)]
     pub global: GlobalArgs,
@@ -51,7 +55,7 @@ pub struct SizeArgs {
     #[arg(short = 'H', long, value_name = "PX", value_parser = clap::value_parser!(u32).range(1..))]
     pub height: Option<u32>,
     /// Scale the SVG size by this factor.
-    #[arg(short = 'z', long, value_name = "FACTOR", value_parser = parse_zoom, conflicts_with_all = ["width", "height"])]
+    #[arg(short = 'z', long, value_name = "FACTOR", value_parser = parse_zoom, allow_negative_numbers = true, conflicts_with_all = ["width", "height"])]
     pub zoom: Option<f32>,
 }
 
@@ -90,7 +94,7 @@ pub struct RenderArgs {
     #[command(flatten)]
     pub size: SizeArgs,
     /// Flattening tolerance in device pixels (finite, > 0).
-    #[arg(long, value_name = "PX", default_value_t = DEFAULT_TOLERANCE, value_parser = parse_tolerance)]
+    #[arg(long, value_name = "PX", default_value_t = DEFAULT_TOLERANCE, value_parser = parse_tolerance, allow_negative_numbers = true)]
     pub tolerance: f32,
     #[arg(long, value_enum, default_value_t = Backend::Auto)]
     pub backend: Backend,

@@ -36,7 +36,14 @@ impl OutputSize {
         strokex_encode::EncodeOptions {
             width: self.width,
             height: self.height,
-            root_transform: strokex_encode::Transform([self.scale_x, 0.0, 0.0, self.scale_y, 0.0, 0.0]),
+            root_transform: strokex_encode::Transform([
+                self.scale_x,
+                0.0,
+                0.0,
+                self.scale_y,
+                0.0,
+                0.0,
+            ]),
         }
     }
 }

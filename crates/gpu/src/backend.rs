@@ -25,7 +25,9 @@ pub enum BackendRequest {
 pub enum Selection {
     Gpu(Box<Gpu>),
     /// The CPU twin, and why (for `-v`).
-    Cpu { reason: String },
+    Cpu {
+        reason: String,
+    },
 }
 
 /// The decision, separated from device creation so it can be tested: given
@@ -84,7 +86,10 @@ mod tests {
 
     #[test]
     fn auto_wants_hardware_and_falls_back_to_cpu() {
-        assert_eq!(preference_for(BackendRequest::Auto), Some(Preference::Hardware));
+        assert_eq!(
+            preference_for(BackendRequest::Auto),
+            Some(Preference::Hardware)
+        );
         let only_cpu = GpuError::NoHardwareAdapter {
             found: "llvmpipe".into(),
         };

@@ -28,7 +28,9 @@ pub enum Preference {
 pub fn is_hardware(t: wgpu::DeviceType) -> bool {
     matches!(
         t,
-        wgpu::DeviceType::DiscreteGpu | wgpu::DeviceType::IntegratedGpu | wgpu::DeviceType::VirtualGpu
+        wgpu::DeviceType::DiscreteGpu
+            | wgpu::DeviceType::IntegratedGpu
+            | wgpu::DeviceType::VirtualGpu
     )
 }
 
@@ -90,7 +92,9 @@ pub struct Gpu {
 
 impl std::fmt::Debug for Gpu {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Gpu").field("adapter", &self.summary).finish()
+        f.debug_struct("Gpu")
+            .field("adapter", &self.summary)
+            .finish()
     }
 }
 
@@ -241,7 +245,10 @@ mod tests {
         use wgpu::DeviceType::*;
         let mut kinds = vec![Other, Cpu, VirtualGpu, IntegratedGpu, DiscreteGpu];
         kinds.sort_by_key(|&t| rank(t));
-        assert_eq!(kinds, vec![DiscreteGpu, IntegratedGpu, VirtualGpu, Cpu, Other]);
+        assert_eq!(
+            kinds,
+            vec![DiscreteGpu, IntegratedGpu, VirtualGpu, Cpu, Other]
+        );
     }
 
     #[test]

@@ -11,11 +11,16 @@ use crate::{Gpu, GpuError};
 impl Gpu {
     /// Read `size` bytes from the start of `src` (which needs COPY_SRC
     /// usage). `size` must be a multiple of 4 (wgpu's copy alignment).
-    pub fn read_bytes(&self, src: &wgpu::Buffer, size: u64, what: &str) -> Result<Vec<u8>, GpuError> {
+    pub fn read_bytes(
+        &self,
+        src: &wgpu::Buffer,
+        size: u64,
+        what: &str,
+    ) -> Result<Vec<u8>, GpuError> {
         if size == 0 {
             return Ok(Vec::new());
         }
-        if size % wgpu::COPY_BUFFER_ALIGNMENT != 0 || size > src.size() {
+        if !size.is_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT) || size > src.size() {
             return Err(GpuError::Map {
                 what: what.to_string(),
                 message: format!(
@@ -64,7 +69,12 @@ impl Gpu {
     }
 
     /// Read `len` `u32`s from the start of `src`.
-    pub fn read_u32s(&self, src: &wgpu::Buffer, len: usize, what: &str) -> Result<Vec<u32>, GpuError> {
+    pub fn read_u32s(
+        &self,
+        src: &wgpu::Buffer,
+        len: usize,
+        what: &str,
+    ) -> Result<Vec<u32>, GpuError> {
         let bytes = self.read_bytes(src, (len as u64) * 4, what)?;
         Ok(bytemuck::pod_collect_to_vec(&bytes))
     }

@@ -57,7 +57,11 @@ mod tests {
     #[test]
     fn every_shader_validates() {
         for s in ALL {
-            let path = format!("{}/../../shaders/{}.wgsl", env!("CARGO_MANIFEST_DIR"), s.name);
+            let path = format!(
+                "{}/../../shaders/{}.wgsl",
+                env!("CARGO_MANIFEST_DIR"),
+                s.name
+            );
             let text = std::fs::read_to_string(&path).unwrap();
             assert_eq!(text, s.source, "{path} changed since the build");
             crate::validate_wgsl::validate_wgsl(std::path::Path::new(&path), s.source)

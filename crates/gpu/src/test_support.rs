@@ -66,8 +66,14 @@ mod tests {
     #[test]
     fn missing_adapter_skips_by_default() {
         let msg = skip_or_fail(&no_adapter(), false).unwrap();
-        assert!(msg.starts_with("skipped: no wgpu adapter (no wgpu adapter found"), "{msg}");
-        assert!(msg.ends_with("set STROKEX_REQUIRE_GPU=1 to make this a failure"), "{msg}");
+        assert!(
+            msg.starts_with("skipped: no wgpu adapter (no wgpu adapter found"),
+            "{msg}"
+        );
+        assert!(
+            msg.ends_with("set STROKEX_REQUIRE_GPU=1 to make this a failure"),
+            "{msg}"
+        );
     }
 
     #[test]

@@ -41,7 +41,13 @@ pub fn const_name(stem: &str) -> Option<String> {
     }
     let mut name: String = stem
         .chars()
-        .map(|c| if c == '-' { '_' } else { c.to_ascii_uppercase() })
+        .map(|c| {
+            if c == '-' {
+                '_'
+            } else {
+                c.to_ascii_uppercase()
+            }
+        })
         .collect();
     if name.starts_with(|c: char| c.is_ascii_digit()) {
         name.insert(0, '_');
@@ -76,7 +82,8 @@ mod tests {
 
     #[test]
     fn valid_compute_shader_passes() {
-        let src = "@compute @workgroup_size(64) fn main(@builtin(global_invocation_id) g: vec3<u32>) {}";
+        let src =
+            "@compute @workgroup_size(64) fn main(@builtin(global_invocation_id) g: vec3<u32>) {}";
         validate_wgsl(Path::new("ok.wgsl"), src).unwrap();
     }
 

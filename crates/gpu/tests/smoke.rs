@@ -14,11 +14,17 @@ fn smoke_kernel_doubles_plus_one() {
     let input: Vec<u32> = (0..1000u32)
         .map(|i| i.wrapping_mul(2_654_435_761) ^ (i << 7))
         .collect();
-    let got = run_smoke(&gpu, &input).unwrap_or_else(|e| panic!("smoke kernel on {}: {e}", gpu.summary()));
+    let got = run_smoke(&gpu, &input)
+        .unwrap_or_else(|e| panic!("smoke kernel on {}: {e}", gpu.summary()));
     assert_eq!(got.len(), input.len());
     let want = expected(&input);
     let bad: Vec<usize> = (0..input.len()).filter(|&i| got[i] != want[i]).collect();
-    assert!(bad.is_empty(), "{} wrong elements, first at {:?}", bad.len(), bad.first());
+    assert!(
+        bad.is_empty(),
+        "{} wrong elements, first at {:?}",
+        bad.len(),
+        bad.first()
+    );
 }
 
 #[test]

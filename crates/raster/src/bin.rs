@@ -385,3 +385,142 @@ pub fn bin_path<L: AsLine>(lines: &[L], grid: Grid) -> Result<PathTiles, RasterE
     out.pieces = pieces;
     Ok(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Deterministic pseudo-random numbers (64-bit LCG), to keep the test
+    /// free of dependencies and reproducible.
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// Winding at `(x, y)` by direct ray casting over the original lines.
+    fn ray_winding(lines: &[LineSeg], x: f64, y: f64) -> i32 {
+        let mut w = 0;
+        for l in lines {
+            let (y0, y1) = (f64::from(l.p0[1]), f64::from(l.p1[1]));
+            if (y0 < y) == (y1 < y) {
+                continue;
+            }
+            let t = (y - y0) / (y1 - y0);
+            let xc = f64::from(l.p0[0]) + t * (f64::from(l.p1[0]) - f64::from(l.p0[0]));
+            if xc < x {
+                w += if y1 > y0 { 1 } else { -1 };
+            }
+        }
+        w
+    }
+
+    /// The derivation in the module docs, recomputed: at generic points of
+    /// every tile, `backdrop + left-edge terms + own pieces left of the
+    /// point` equals the winding number found by ray casting. Polygons have
+    /// vertices on a 4 px grid (so edges run along tile rows and columns and
+    /// through tile corners) and reach outside the image on all sides.
+    #[test]
+    fn backdrop_rule_matches_ray_casting() {
+        let mut rng = Lcg(0x5eed);
+        let grid = Grid::new(70, 50);
+        for case in 0..200 {
+            let n = 3 + (case % 9);
+            let pts: Vec<[f32; 2]> = (0..n)
+                .map(|_| {
+                    let snap = |v: f64| {
+                        if case % 2 == 0 {
+                            (v / 4.0).round() * 4.0
+                        } else {
+                            v
+                        }
+                    };
+                    [
+                        snap(rng.next() * 110.0 - 20.0) as f32,
+                        snap(rng.next() * 90.0 - 20.0) as f32,
+                    ]
+                })
+                .collect();
+            let lines = crate::line::polygon(&pts);
+            let tiles = bin_path(&lines, grid).unwrap();
+            for ty in 0..grid.tiles_y {
+                for tx in 0..grid.tiles_x {
+                    for j in 0..5 {
+                        let yl = 0.5 + 3.0 * j as f32 + 0.0137;
+                        let xl = 0.31 + 3.7 * j as f32;
+                        let (px, py) = ((tx * TILE) as f32 + xl, (ty * TILE) as f32 + yl);
+                        if px >= grid.width as f32 || py >= grid.height as f32 {
+                            continue;
+                        }
+                        let want = ray_winding(&lines, f64::from(px), f64::from(py));
+                        let got = match tiles.tile(tx, ty) {
+                            None => 0,
+                            Some(t) => {
+                                let mut w = t.backdrop;
+                                for p in tiles.tile_pieces(t) {
+                                    for (q, d) in [(p.p0, -1), (p.p1, 1)] {
+                                        if q[0] == 0.0 && q[1] < yl {
+                                            w += d;
+                                        }
+                                    }
+                                    let (y0, y1) = (p.p0[1], p.p1[1]);
+                                    if (y0 < yl) != (y1 < yl) {
+                                        let t = (yl - y0) / (y1 - y0);
+                                        let xc = p.p0[0] + t * (p.p1[0] - p.p0[0]);
+                                        if xc < xl {
+                                            w += if y1 > y0 { 1 } else { -1 };
+                                        }
+                                    }
+                                }
+                                w
+                            }
+                        };
+                        assert_eq!(got, want, "case {case} tile ({tx},{ty}) point ({px},{py})");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn shared_cut_points_keep_chains_closed() {
+        // Every piece end is some piece's start or lies on a tile edge.
+        let grid = Grid::new(64, 64);
+        let lines = crate::line::polygon(&[[3.3, 1.1], [60.2, 17.9], [31.7, 62.4], [-9.0, 40.0]]);
+        let t = bin_path(&lines, grid).unwrap();
+        let mut ends = Vec::new();
+        let mut starts = Vec::new();
+        for ty in t.bbox[1]..t.bbox[3] {
+            for tx in t.bbox[0]..t.bbox[2] {
+                let e = t.tile(tx, ty).unwrap();
+                for p in t.tile_pieces(e) {
+                    let g = |q: [f32; 2]| [q[0] + (tx * TILE) as f32, q[1] + (ty * TILE) as f32];
+                    starts.push(g(p.p0));
+                    ends.push(g(p.p1));
+                }
+            }
+        }
+        starts.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        ends.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        assert_eq!(starts, ends);
+    }
+
+    #[test]
+    fn clip_x_projects_outside_parts() {
+        let mut out = Vec::new();
+        clip_x(LineSeg::new([-10.0, 0.0], [30.0, 40.0]), 20.0, &mut out);
+        assert_eq!(
+            out,
+            vec![
+                LineSeg::new([0.0, 0.0], [0.0, 10.0]),
+                LineSeg::new([0.0, 10.0], [20.0, 30.0]),
+                LineSeg::new([20.0, 30.0], [20.0, 40.0]),
+            ]
+        );
+    }
+}

@@ -64,9 +64,17 @@ impl GroupInfo {
 pub enum Cmd {
     /// `end`: index of the matching `Pop`; `bbox`: tiles of the group's
     /// paths, `[x0, y0, x1, y1)`.
-    Push { group: u32, end: u32, bbox: [u32; 4] },
-    Pop { group: u32 },
-    Draw { path: u32 },
+    Push {
+        group: u32,
+        end: u32,
+        bbox: [u32; 4],
+    },
+    Pop {
+        group: u32,
+    },
+    Draw {
+        path: u32,
+    },
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -259,7 +267,9 @@ pub fn run_tile(scene: &PreparedScene, tx: u32, ty: u32, base: &mut TileRgba) {
             }
             Cmd::Draw { path } => {
                 let p = &scene.paths[path as usize];
-                if !matches!(p.paint, PaintEval::Nothing) && tile_of(&p.tiles, tx, ty, p.rule, &mut cov) {
+                if !matches!(p.paint, PaintEval::Nothing)
+                    && tile_of(&p.tiles, tx, ty, p.rule, &mut cov)
+                {
                     let dst: &mut TileRgba = match layers.last_mut() {
                         Some(l) => l,
                         None => base,

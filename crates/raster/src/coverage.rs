@@ -24,8 +24,7 @@ pub struct PathCoverage {
 impl PathCoverage {
     /// Coverage of image pixel `(x, y)`; 0 outside the box.
     pub fn get(&self, x: u32, y: u32) -> f32 {
-        if x < self.x0 || y < self.y0 || x >= self.x0 + self.width || y >= self.y0 + self.height
-        {
+        if x < self.x0 || y < self.y0 || x >= self.x0 + self.width || y >= self.y0 + self.height {
             return 0.0;
         }
         self.data[((y - self.y0) * self.width + (x - self.x0)) as usize]

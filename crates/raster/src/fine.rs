@@ -154,3 +154,59 @@ pub fn tile_coverage(
         *v = fold(*v, rule);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fold_rules() {
+        for (a, nz, eo) in [
+            (0.0, 0.0, 0.0),
+            (0.25, 0.25, 0.25),
+            (-0.25, 0.25, 0.25),
+            (1.0, 1.0, 1.0),
+            (-1.0, 1.0, 1.0),
+            (1.5, 1.0, 0.5),
+            (2.0, 1.0, 0.0),
+            (-2.0, 1.0, 0.0),
+            (2.75, 1.0, 0.75),
+            (3.0, 1.0, 1.0),
+        ] {
+            assert_eq!(fold(a, FillRule::NonZero), nz, "nonzero {a}");
+            assert_eq!(fold(a, FillRule::EvenOdd), eo, "even-odd {a}");
+        }
+    }
+
+    /// `H(c+1) − H(c)` is the mean of `clamp(c + 1 − x, 0, 1)` over
+    /// `x ∈ [lo, hi]`: recomputed by numeric integration.
+    #[test]
+    fn ramp_mean_difference_is_the_pixel_overlap() {
+        for (lo, hi) in [(0.2f32, 0.9f32), (0.3, 3.7), (2.0, 2.0), (1.5, 9.25)] {
+            for c in 0..12 {
+                let got = ramp_mean((c + 1) as f32, lo, hi) - ramp_mean(c as f32, lo, hi);
+                let n = 20000;
+                let mut s = 0.0f64;
+                for i in 0..n {
+                    let x = f64::from(lo)
+                        + (f64::from(hi) - f64::from(lo)) * (i as f64 + 0.5) / n as f64;
+                    s += (f64::from(c + 1) - x).clamp(0.0, 1.0);
+                }
+                let want = s / n as f64;
+                assert!(
+                    (f64::from(got) - want).abs() < 1e-4,
+                    "lo {lo} hi {hi} c {c}: {got} vs {want}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn solid_tile_needs_no_pieces() {
+        let mut out = [0.0; TILE_PIXELS];
+        tile_coverage(&[], -1, FillRule::NonZero, &mut out);
+        assert!(out.iter().all(|&v| v == 1.0));
+        tile_coverage(&[], 2, FillRule::EvenOdd, &mut out);
+        assert!(out.iter().all(|&v| v == 0.0));
+    }
+}

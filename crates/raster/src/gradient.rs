@@ -101,7 +101,10 @@ enum Shape {
         a: f64,
     },
     /// Coincident equal circles (pad): first colour inside, last outside.
-    Ring { c: [f64; 2], r: f64 },
+    Ring {
+        c: [f64; 2],
+        r: f64,
+    },
     Solid([f32; 4]),
 }
 
@@ -294,4 +297,161 @@ impl GradientPaint {
 /// Premultiplied colour of a solid paint with opacity.
 pub fn solid(c: Color, opacity: f32) -> [f32; 4] {
     premultiply(straight(c), opacity)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use strokex_encode::Transform;
+
+    fn stops() -> Vec<Stop> {
+        vec![
+            Stop {
+                offset: 0.0,
+                color: Color {
+                    r: 0.0,
+                    g: 0.0,
+                    b: 0.0,
+                    a: 1.0,
+                },
+            },
+            Stop {
+                offset: 1.0,
+                color: Color {
+                    r: 1.0,
+                    g: 1.0,
+                    b: 1.0,
+                    a: 1.0,
+                },
+            },
+        ]
+    }
+
+    fn radial(cx: f32, cy: f32, r: f32, fx: f32, fy: f32, fr: f32) -> GradientPaint {
+        GradientPaint::new(
+            &Gradient {
+                kind: GradientKind::Radial {
+                    cx,
+                    cy,
+                    r,
+                    fx,
+                    fy,
+                    fr,
+                },
+                transform: Transform::IDENTITY,
+                spread: Spread::Pad,
+                stops: stops(),
+            },
+            1.0,
+        )
+        .unwrap()
+    }
+
+    /// The quadratic in the module docs, recomputed: the chosen `t` puts
+    /// the pixel on circle `C(t)` with radius `r(t) ≥ 0`, and no larger
+    /// root does.
+    #[test]
+    fn radial_root_lies_on_its_circle() {
+        let cases = [
+            (50.0, 50.0, 30.0, 40.0, 45.0, 0.0),
+            (50.0, 50.0, 30.0, 40.0, 45.0, 5.0),
+            (50.0, 50.0, 10.0, 80.0, 50.0, 4.0), // focal outside: a cone
+            (50.0, 50.0, 30.0, 50.0, 50.0, 10.0), // concentric
+            (50.0, 50.0, 20.0, 70.0, 50.0, 0.0), // focal on the circle: a = 0
+        ];
+        for (cx, cy, r, fx, fy, fr) in cases {
+            let g = radial(cx, cy, r, fx, fy, fr);
+            let mut painted = 0;
+            for y in (0..100).step_by(7) {
+                for x in (0..100).step_by(5) {
+                    let (px, py) = (x as f64 + 0.5, y as f64 + 0.5);
+                    let Some(t) = g.t_at(px as f32, py as f32) else {
+                        continue;
+                    };
+                    painted += 1;
+                    let t = f64::from(t);
+                    let ccx = f64::from(fx) + t * f64::from(cx - fx);
+                    let ccy = f64::from(fy) + t * f64::from(cy - fy);
+                    let rt = f64::from(fr) + t * f64::from(r - fr);
+                    assert!(rt >= -1e-6, "radius {rt}");
+                    let d = ((px - ccx).powi(2) + (py - ccy).powi(2)).sqrt();
+                    assert!(
+                        (d - rt).abs() < 1e-3 * (1.0 + rt),
+                        "case {cx},{fx},{fr}: d {d} r {rt}"
+                    );
+                }
+            }
+            assert!(painted > 0);
+        }
+        // The cone leaves points behind the focal circle unpainted.
+        let g = radial(50.0, 50.0, 10.0, 80.0, 50.0, 4.0);
+        assert!(g.t_at(99.5, 50.5).is_none());
+        assert!(g.t_at(50.5, 50.5).is_some());
+    }
+
+    #[test]
+    fn spread_modes() {
+        for (t, pad, rep, refl) in [
+            (0.25, 0.25, 0.25, 0.25),
+            (-0.25, 0.0, 0.75, 0.25),
+            (1.25, 1.0, 0.25, 0.75),
+            (2.5, 1.0, 0.5, 0.5),
+            (-1.75, 0.0, 0.25, 0.25),
+        ] {
+            assert!((spread(t, Spread::Pad) - pad).abs() < 1e-6);
+            assert!((spread(t, Spread::Repeat) - rep).abs() < 1e-6, "repeat {t}");
+            assert!(
+                (spread(t, Spread::Reflect) - refl).abs() < 1e-6,
+                "reflect {t}"
+            );
+        }
+    }
+
+    #[test]
+    fn stops_interpolate_straight_and_hard_stops_switch() {
+        let mut s = stops();
+        s[1].color.a = 0.0;
+        // Halfway: straight colour (0.5, 0.5, 0.5, 0.5).
+        assert_eq!(stop_color(&s, 0.5), [0.5, 0.5, 0.5, 0.5]);
+        let hard = vec![
+            Stop {
+                offset: 0.0,
+                color: Color {
+                    r: 1.0,
+                    g: 0.0,
+                    b: 0.0,
+                    a: 1.0,
+                },
+            },
+            Stop {
+                offset: 0.5,
+                color: Color {
+                    r: 1.0,
+                    g: 0.0,
+                    b: 0.0,
+                    a: 1.0,
+                },
+            },
+            Stop {
+                offset: 0.5,
+                color: Color {
+                    r: 0.0,
+                    g: 0.0,
+                    b: 1.0,
+                    a: 1.0,
+                },
+            },
+            Stop {
+                offset: 1.0,
+                color: Color {
+                    r: 0.0,
+                    g: 0.0,
+                    b: 1.0,
+                    a: 1.0,
+                },
+            },
+        ];
+        assert_eq!(stop_color(&hard, 0.49), [1.0, 0.0, 0.0, 1.0]);
+        assert_eq!(stop_color(&hard, 0.5), [0.0, 0.0, 1.0, 1.0]);
+    }
 }

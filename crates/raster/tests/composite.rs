@@ -21,8 +21,20 @@ fn q(p: [f32; 4]) -> [u8; 4] {
 #[test]
 fn solid_source_over_on_premultiplied_values() {
     let mut s = SceneBuilder::new(40, 40);
-    s.fill(&rect(0.0, 0.0, 30.0, 30.0), NZ, solid(1.0, 0.0, 0.0), 1.0, 0);
-    s.fill(&rect(10.0, 10.0, 40.0, 40.0), NZ, solid(0.0, 0.0, 1.0), 0.5, 0);
+    s.fill(
+        &rect(0.0, 0.0, 30.0, 30.0),
+        NZ,
+        solid(1.0, 0.0, 0.0),
+        1.0,
+        0,
+    );
+    s.fill(
+        &rect(10.0, 10.0, 40.0, 40.0),
+        NZ,
+        solid(0.0, 0.0, 1.0),
+        0.5,
+        0,
+    );
     // Half-covered column at x = 35.5 .. a rect edge at 35.5? use opacity.
     let img = draw(&s, None).image;
     assert_eq!(img.pixel(5, 5), [255, 0, 0, 255]);
@@ -38,7 +50,13 @@ fn solid_source_over_on_premultiplied_values() {
 fn background_and_partial_coverage() {
     let mut s = SceneBuilder::new(20, 20);
     // Right edge at x = 10.5: pixel column 10 is half covered.
-    s.fill(&rect(0.0, 0.0, 10.5, 20.0), NZ, solid(0.0, 1.0, 0.0), 0.25, 0);
+    s.fill(
+        &rect(0.0, 0.0, 10.5, 20.0),
+        NZ,
+        solid(0.0, 1.0, 0.0),
+        0.25,
+        0,
+    );
     let img = draw(&s, Some([255, 255, 255, 255])).image;
     // 0.25 green over white: (0.75, 1, 0.75, 1).
     assert_eq!(img.pixel(3, 3), q([0.75, 1.0, 0.75, 1.0]));
@@ -48,7 +66,13 @@ fn background_and_partial_coverage() {
     assert_eq!(img.pixel(15, 3), [255, 255, 255, 255]);
     // Without background: half-covered opaque red is (255, 0, 0, 128).
     let mut s = SceneBuilder::new(20, 20);
-    s.fill(&rect(0.0, 0.0, 10.5, 20.0), NZ, solid(1.0, 0.0, 0.0), 1.0, 0);
+    s.fill(
+        &rect(0.0, 0.0, 10.5, 20.0),
+        NZ,
+        solid(1.0, 0.0, 0.0),
+        1.0,
+        0,
+    );
     let img = draw(&s, None).image;
     assert_eq!(img.pixel(10, 3), [255, 0, 0, 128]);
 }
@@ -58,16 +82,40 @@ fn group_opacity_differs_from_per_shape_opacity() {
     // Two overlapping opaque shapes in a group at 50%...
     let mut g = SceneBuilder::new(40, 40);
     let grp = g.group(0, 0.5, None);
-    g.fill(&rect(0.0, 0.0, 30.0, 30.0), NZ, solid(1.0, 0.0, 0.0), 1.0, grp);
-    g.fill(&rect(10.0, 10.0, 40.0, 40.0), NZ, solid(0.0, 0.0, 1.0), 1.0, grp);
+    g.fill(
+        &rect(0.0, 0.0, 30.0, 30.0),
+        NZ,
+        solid(1.0, 0.0, 0.0),
+        1.0,
+        grp,
+    );
+    g.fill(
+        &rect(10.0, 10.0, 40.0, 40.0),
+        NZ,
+        solid(0.0, 0.0, 1.0),
+        1.0,
+        grp,
+    );
     let gi = draw(&g, None).image;
     // ...show only the top shape in the overlap, at half alpha.
     assert_eq!(gi.pixel(20, 20), [0, 0, 255, 128]);
     assert_eq!(gi.pixel(5, 5), [255, 0, 0, 128]);
     // Each shape at 50%: the red shows through the blue.
     let mut p = SceneBuilder::new(40, 40);
-    p.fill(&rect(0.0, 0.0, 30.0, 30.0), NZ, solid(1.0, 0.0, 0.0), 0.5, 0);
-    p.fill(&rect(10.0, 10.0, 40.0, 40.0), NZ, solid(0.0, 0.0, 1.0), 0.5, 0);
+    p.fill(
+        &rect(0.0, 0.0, 30.0, 30.0),
+        NZ,
+        solid(1.0, 0.0, 0.0),
+        0.5,
+        0,
+    );
+    p.fill(
+        &rect(10.0, 10.0, 40.0, 40.0),
+        NZ,
+        solid(0.0, 0.0, 1.0),
+        0.5,
+        0,
+    );
     let pi = draw(&p, None).image;
     assert_eq!(pi.pixel(20, 20), q([0.25, 0.0, 0.5, 0.75]));
     assert_ne!(pi.pixel(20, 20), gi.pixel(20, 20));
@@ -75,18 +123,45 @@ fn group_opacity_differs_from_per_shape_opacity() {
     let mut n = SceneBuilder::new(16, 16);
     let a = n.group(0, 0.5, None);
     let b = n.group(a, 0.5, None);
-    n.fill(&rect(0.0, 0.0, 16.0, 16.0), NZ, solid(1.0, 1.0, 1.0), 1.0, b);
-    assert_eq!(draw(&n, None).image.pixel(8, 8), q([0.25, 0.25, 0.25, 0.25]));
+    n.fill(
+        &rect(0.0, 0.0, 16.0, 16.0),
+        NZ,
+        solid(1.0, 1.0, 1.0),
+        1.0,
+        b,
+    );
+    assert_eq!(
+        draw(&n, None).image.pixel(8, 8),
+        q([0.25, 0.25, 0.25, 0.25])
+    );
 }
 
 #[test]
 fn sibling_groups_and_draw_order() {
     // root: red (root), group A (blue, 50%), then green in root again.
     let mut s = SceneBuilder::new(32, 32);
-    s.fill(&rect(0.0, 0.0, 32.0, 32.0), NZ, solid(1.0, 0.0, 0.0), 1.0, 0);
+    s.fill(
+        &rect(0.0, 0.0, 32.0, 32.0),
+        NZ,
+        solid(1.0, 0.0, 0.0),
+        1.0,
+        0,
+    );
     let a = s.group(0, 0.5, None);
-    s.fill(&rect(0.0, 0.0, 16.0, 32.0), NZ, solid(0.0, 0.0, 1.0), 1.0, a);
-    s.fill(&rect(8.0, 0.0, 24.0, 32.0), NZ, solid(0.0, 1.0, 0.0), 1.0, 0);
+    s.fill(
+        &rect(0.0, 0.0, 16.0, 32.0),
+        NZ,
+        solid(0.0, 0.0, 1.0),
+        1.0,
+        a,
+    );
+    s.fill(
+        &rect(8.0, 0.0, 24.0, 32.0),
+        NZ,
+        solid(0.0, 1.0, 0.0),
+        1.0,
+        0,
+    );
     let img = draw(&s, None).image;
     assert_eq!(img.pixel(4, 4), q([0.5, 0.0, 0.5, 1.0]));
     assert_eq!(img.pixel(12, 4), [0, 255, 0, 255]);
@@ -101,9 +176,19 @@ fn gray_at(img: &Image, x: u32) -> u8 {
 
 #[test]
 fn linear_gradient_spread_modes_at_known_points() {
-    for (spread, name) in [(Spread::Pad, "pad"), (Spread::Repeat, "repeat"), (Spread::Reflect, "reflect")] {
+    for (spread, name) in [
+        (Spread::Pad, "pad"),
+        (Spread::Repeat, "repeat"),
+        (Spread::Reflect, "reflect"),
+    ] {
         let mut s = SceneBuilder::new(48, 4);
-        s.fill(&rect(0.0, 0.0, 48.0, 4.0), NZ, linear(8.0, 18.0, spread), 1.0, 0);
+        s.fill(
+            &rect(0.0, 0.0, 48.0, 4.0),
+            NZ,
+            linear(8.0, 18.0, spread),
+            1.0,
+            0,
+        );
         let img = draw(&s, None).image;
         // Pixel centres x + 0.5; t = (x + 0.5 - 8) / 10.
         let lvl = |t: f32| (t * 255.0 + 0.5).floor() as u8;
@@ -191,18 +276,42 @@ fn gradient_transform_is_inverted() {
 fn clip_mask_restricts_drawing_and_clips_of_clips_intersect() {
     let mut s = SceneBuilder::new(40, 40);
     let mut c1 = SceneBuilder::new(40, 40);
-    c1.fill(&rect(0.0, 0.0, 20.5, 40.0), NZ, solid(0.0, 0.0, 0.0), 1.0, 0);
+    c1.fill(
+        &rect(0.0, 0.0, 20.5, 40.0),
+        NZ,
+        solid(0.0, 0.0, 0.0),
+        1.0,
+        0,
+    );
     let mut c2 = SceneBuilder::new(40, 40);
-    c2.fill(&rect(0.0, 0.0, 40.0, 20.0), NZ, solid(0.0, 0.0, 0.0), 1.0, 0);
+    c2.fill(
+        &rect(0.0, 0.0, 40.0, 20.0),
+        NZ,
+        solid(0.0, 0.0, 0.0),
+        1.0,
+        0,
+    );
     let inner = s.clip(c2, None);
     let outer = s.clip(c1, Some(inner));
     let only_c1 = {
         let mut c = SceneBuilder::new(40, 40);
-        c.fill(&rect(0.0, 0.0, 20.5, 40.0), NZ, solid(0.0, 0.0, 0.0), 1.0, 0);
+        c.fill(
+            &rect(0.0, 0.0, 20.5, 40.0),
+            NZ,
+            solid(0.0, 0.0, 0.0),
+            1.0,
+            0,
+        );
         s.clip(c, None)
     };
     let g = s.group(0, 1.0, Some(only_c1));
-    s.fill(&rect(0.0, 0.0, 40.0, 40.0), NZ, solid(1.0, 0.0, 0.0), 1.0, g);
+    s.fill(
+        &rect(0.0, 0.0, 40.0, 40.0),
+        NZ,
+        solid(1.0, 0.0, 0.0),
+        1.0,
+        g,
+    );
     let img = draw(&s, None).image;
     assert_eq!(img.pixel(10, 30), [255, 0, 0, 255]);
     assert_eq!(img.pixel(30, 30), [0, 0, 0, 0]);
@@ -212,7 +321,13 @@ fn clip_mask_restricts_drawing_and_clips_of_clips_intersect() {
     let mut s2 = SceneBuilder::new(40, 40);
     s2.enc.clips = s.enc.clips.clone();
     let g = s2.group(0, 1.0, Some(outer));
-    s2.fill(&rect(0.0, 0.0, 40.0, 40.0), NZ, solid(1.0, 0.0, 0.0), 1.0, g);
+    s2.fill(
+        &rect(0.0, 0.0, 40.0, 40.0),
+        NZ,
+        solid(1.0, 0.0, 0.0),
+        1.0,
+        g,
+    );
     let img = draw(&s2, None).image;
     assert_eq!(img.pixel(10, 10), [255, 0, 0, 255]);
     assert_eq!(img.pixel(10, 30), [0, 0, 0, 0]);
@@ -229,7 +344,13 @@ fn clip_children_union_and_clip_with_opacity() {
     c.fill(&rect(0.0, 0.0, 8.5, 32.0), NZ, solid(0.0, 0.0, 0.0), 1.0, 0);
     let ci = s.clip(c, None);
     let g = s.group(0, 0.5, Some(ci));
-    s.fill(&rect(0.0, 0.0, 32.0, 32.0), NZ, solid(1.0, 1.0, 1.0), 1.0, g);
+    s.fill(
+        &rect(0.0, 0.0, 32.0, 32.0),
+        NZ,
+        solid(1.0, 1.0, 1.0),
+        1.0,
+        g,
+    );
     let img = draw(&s, None).image;
     assert_eq!(img.pixel(2, 2), q([0.5, 0.5, 0.5, 0.5]));
     assert_eq!(img.pixel(8, 2), q([0.375, 0.375, 0.375, 0.375]));
@@ -239,15 +360,39 @@ fn clip_children_union_and_clip_with_opacity() {
 #[test]
 fn unsupported_features_warn_once_and_draw_nothing() {
     let mut s = SceneBuilder::new(32, 32);
-    s.fill(&rect(0.0, 0.0, 32.0, 32.0), NZ, Paint::Unsupported("pattern"), 1.0, 0);
-    s.fill(&rect(0.0, 0.0, 8.0, 8.0), NZ, Paint::Unsupported("pattern"), 1.0, 0);
+    s.fill(
+        &rect(0.0, 0.0, 32.0, 32.0),
+        NZ,
+        Paint::Unsupported("pattern"),
+        1.0,
+        0,
+    );
+    s.fill(
+        &rect(0.0, 0.0, 8.0, 8.0),
+        NZ,
+        Paint::Unsupported("pattern"),
+        1.0,
+        0,
+    );
     let m = s.group(0, 1.0, None);
     s.enc.groups[m as usize].unsupported.push("mask");
     s.enc.unsupported.push("mask");
-    s.fill(&rect(0.0, 0.0, 32.0, 32.0), NZ, solid(1.0, 0.0, 0.0), 1.0, m);
+    s.fill(
+        &rect(0.0, 0.0, 32.0, 32.0),
+        NZ,
+        solid(1.0, 0.0, 0.0),
+        1.0,
+        m,
+    );
     let b = s.group(0, 1.0, None);
     s.enc.groups[b as usize].unsupported.push("blend-mode");
-    s.fill(&rect(16.0, 16.0, 32.0, 32.0), NZ, solid(0.0, 1.0, 0.0), 1.0, b);
+    s.fill(
+        &rect(16.0, 16.0, 32.0, 32.0),
+        NZ,
+        solid(0.0, 1.0, 0.0),
+        1.0,
+        b,
+    );
     let r = draw(&s, None);
     assert_eq!(r.warnings, vec!["blend-mode", "mask", "pattern"]);
     // Pattern and masked group: nothing; blend-mode group: drawn normally.
@@ -305,8 +450,15 @@ fn malformed_encodings_are_errors() {
     let ci = s2.clip(c, None);
     let g = s2.group(0, 1.0, Some(ci));
     s2.fill(&rect(0.0, 0.0, 8.0, 8.0), NZ, solid(1.0, 0.0, 0.0), 1.0, g);
-    let e = render(&s2.enc, &s2.lines, |_: &strokex_encode::Encoding| -> Result<Vec<Vec<strokex_raster::LineSeg>>, String> { Err("nope".into()) }, None)
-        .unwrap_err();
+    let e = render(
+        &s2.enc,
+        &s2.lines,
+        |_: &strokex_encode::Encoding| -> Result<Vec<Vec<strokex_raster::LineSeg>>, String> {
+            Err("nope".into())
+        },
+        None,
+    )
+    .unwrap_err();
     assert_eq!(
         e,
         RasterError::ClipFlatten {

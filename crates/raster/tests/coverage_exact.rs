@@ -11,7 +11,11 @@ fn rect(x0: f32, y0: f32, x1: f32, y1: f32) -> Vec<LineSeg> {
 }
 
 fn reversed(lines: &[LineSeg]) -> Vec<LineSeg> {
-    lines.iter().rev().map(|l| LineSeg::new(l.p1, l.p0)).collect()
+    lines
+        .iter()
+        .rev()
+        .map(|l| LineSeg::new(l.p1, l.p0))
+        .collect()
 }
 
 fn shoelace(pts: &[[f32; 2]]) -> f64 {
@@ -59,7 +63,10 @@ fn circle(cx: f32, cy: f32, r: f32, n: usize) -> Vec<[f32; 2]> {
 #[test]
 fn fractional_rectangle_has_exact_pixel_areas() {
     let r = [3.25, 5.5, 37.75, 20.125];
-    for lines in [rect(r[0], r[1], r[2], r[3]), reversed(&rect(r[0], r[1], r[2], r[3]))] {
+    for lines in [
+        rect(r[0], r[1], r[2], r[3]),
+        reversed(&rect(r[0], r[1], r[2], r[3])),
+    ] {
         for rule in [NZ, EO] {
             let cov = coverage(&lines, rule, 64, 48).unwrap();
             assert_matches(&cov, 64, 48, |x, y| rect_pixel_overlap(x, y, r), 1e-5);
@@ -72,7 +79,11 @@ fn triangle_total_matches_analytic_area() {
     let pts = [[2.3, 1.7], [57.9, 13.2], [20.4, 44.8]];
     let cov = coverage(&polygon(&pts), NZ, 64, 64).unwrap();
     let area = shoelace(&pts).abs();
-    assert!((cov.total() - area).abs() < 1e-3, "{} vs {area}", cov.total());
+    assert!(
+        (cov.total() - area).abs() < 1e-3,
+        "{} vs {area}",
+        cov.total()
+    );
     assert!(cov.data.iter().all(|&v| (0.0..=1.0).contains(&v)));
 }
 
@@ -82,7 +93,10 @@ fn triangle_pixels_match_analytic_clipping() {
     // (Sutherland–Hodgman in f64), independent of the rasterizer.
     let pts = [[2.3f32, 1.7], [27.9, 9.2], [10.4, 30.8]];
     let cov = coverage(&polygon(&pts), NZ, 32, 32).unwrap();
-    let poly: Vec<[f64; 2]> = pts.iter().map(|p| [f64::from(p[0]), f64::from(p[1])]).collect();
+    let poly: Vec<[f64; 2]> = pts
+        .iter()
+        .map(|p| [f64::from(p[0]), f64::from(p[1])])
+        .collect();
     for y in 0..32u32 {
         for x in 0..32u32 {
             let exact = clip_area(&poly, f64::from(x), f64::from(y));
@@ -95,7 +109,12 @@ fn triangle_pixels_match_analytic_clipping() {
 fn clip_area(poly: &[[f64; 2]], x: f64, y: f64) -> f64 {
     let mut p = poly.to_vec();
     // Four half-planes of the pixel: (axis, bound, keep-greater)
-    for (axis, b, ge) in [(0, x, true), (0, x + 1.0, false), (1, y, true), (1, y + 1.0, false)] {
+    for (axis, b, ge) in [
+        (0, x, true),
+        (0, x + 1.0, false),
+        (1, y, true),
+        (1, y + 1.0, false),
+    ] {
         let inside = |q: &[f64; 2]| if ge { q[axis] >= b } else { q[axis] <= b };
         let mut out = Vec::new();
         for i in 0..p.len() {
@@ -130,7 +149,11 @@ fn circle_total_is_pi_r_squared() {
     // The inscribed polygon's area, exactly, and the circle's within the
     // polygon's deficit (≈ π r² · (2π²/3n²)).
     let poly = shoelace(&pts).abs();
-    assert!((cov.total() - poly).abs() < 1e-2, "{} vs {poly}", cov.total());
+    assert!(
+        (cov.total() - poly).abs() < 1e-2,
+        "{} vs {poly}",
+        cov.total()
+    );
     let disc = std::f64::consts::PI * f64::from(r) * f64::from(r);
     assert!((cov.total() - disc).abs() / disc < 1e-5);
 }
@@ -140,7 +163,10 @@ fn star() -> Vec<[f32; 2]> {
     (0..5)
         .map(|i| {
             let a = -std::f64::consts::FRAC_PI_2 + std::f64::consts::TAU * (2 * i) as f64 / 5.0;
-            [(32.0 + 28.0 * a.cos()) as f32, (32.0 + 28.0 * a.sin()) as f32]
+            [
+                (32.0 + 28.0 * a.cos()) as f32,
+                (32.0 + 28.0 * a.sin()) as f32,
+            ]
         })
         .collect()
 }
@@ -173,7 +199,10 @@ fn star_nonzero_fills_centre_even_odd_leaves_it_empty() {
     // meet (pixels holding an inner vertex), where folding the summed area
     // is the documented approximation: nonzero = union (decagon), even-odd =
     // union minus the inner pentagon.
-    let dec64: Vec<[f64; 2]> = dec.iter().map(|p| [f64::from(p[0]), f64::from(p[1])]).collect();
+    let dec64: Vec<[f64; 2]> = dec
+        .iter()
+        .map(|p| [f64::from(p[0]), f64::from(p[1])])
+        .collect();
     let pent64: Vec<[f64; 2]> = dec64.iter().skip(1).step_by(2).copied().collect();
     let vertex_pixels: Vec<(u32, u32)> = pent64
         .iter()
@@ -192,7 +221,10 @@ fn star_nonzero_fills_centre_even_odd_leaves_it_empty() {
             let u = clip_area(&dec64, f64::from(x), f64::from(y));
             let p = clip_area(&pent64, f64::from(x), f64::from(y));
             assert!((f64::from(nz.get(x, y)) - u).abs() < 1e-4, "nz ({x},{y})");
-            assert!((f64::from(eo.get(x, y)) - (u - p)).abs() < 1e-4, "eo ({x},{y})");
+            assert!(
+                (f64::from(eo.get(x, y)) - (u - p)).abs() < 1e-4,
+                "eo ({x},{y})"
+            );
         }
     }
     assert!(exempt <= 45);
@@ -281,7 +313,10 @@ fn shape_extending_past_the_left_and_top_edges() {
     let tri = [[-100.0, 10.0], [30.0, 2.0], [30.0, 30.0]];
     let c = coverage(&polygon(&tri), NZ, 40, 40).unwrap();
     let visible = {
-        let poly: Vec<[f64; 2]> = tri.iter().map(|p| [f64::from(p[0]), f64::from(p[1])]).collect();
+        let poly: Vec<[f64; 2]> = tri
+            .iter()
+            .map(|p| [f64::from(p[0]), f64::from(p[1])])
+            .collect();
         let mut s = 0.0;
         for y in 0..40 {
             for x in 0..40 {
@@ -290,7 +325,11 @@ fn shape_extending_past_the_left_and_top_edges() {
         }
         s
     };
-    assert!((c.total() - visible).abs() < 1e-3, "{} vs {visible}", c.total());
+    assert!(
+        (c.total() - visible).abs() < 1e-3,
+        "{} vs {visible}",
+        c.total()
+    );
 }
 
 #[test]
@@ -354,7 +393,10 @@ fn huge_finite_coordinates_stay_bounded() {
     let m = f32::MAX;
     let tri = [[-m, -m], [m, 0.0], [0.0, m]];
     let c = coverage(&polygon(&tri), NZ, 40, 40).unwrap();
-    assert!(c.data.iter().all(|v| v.is_finite() && (0.0..=1.0).contains(v)));
+    assert!(c
+        .data
+        .iter()
+        .all(|v| v.is_finite() && (0.0..=1.0).contains(v)));
     // Pieces are bounded by the image's tiles, not by the coordinates.
     assert!(c.stats.pieces <= 3 * (3 + 3 + 2) * 2);
 }

@@ -21,7 +21,14 @@ use oracle::geom::Seg;
 use oracle::peers::{kurbo_lines, tiny_skia_lines};
 
 const TOLERANCES: [f64; 4] = [1.0, 0.25, 0.05, 0.01];
-const NEHAB: [&str; 6] = ["blender", "lorenz", "roads", "spiral", "spirograph", "waves"];
+const NEHAB: [&str; 6] = [
+    "blender",
+    "lorenz",
+    "roads",
+    "spiral",
+    "spirograph",
+    "waves",
+];
 
 struct Set {
     name: &'static str,

@@ -102,7 +102,13 @@ impl EncodingBuilder {
     }
 
     /// Append one path. Returns false when it encoded nothing (no segment).
-    pub fn path(&mut self, transform: Transform, style: &Style, draw: Draw, subpaths: &[Subpath]) -> bool {
+    pub fn path(
+        &mut self,
+        transform: Transform,
+        style: &Style,
+        draw: Draw,
+        subpaths: &[Subpath],
+    ) -> bool {
         let stroke = style.is_stroke();
         let first_tag = self.enc.path_tags.len();
         for sp in subpaths {

@@ -11,7 +11,9 @@ use crate::StrokeError;
 pub fn validate(enc: &Encoding, monoids: &[TagMonoid]) -> Result<(), StrokeError> {
     for (i, p) in enc.path_data.iter().enumerate() {
         if !(p[0].is_finite() && p[1].is_finite()) {
-            return Err(StrokeError::NonFinite(format!("path data point {i}: {p:?}")));
+            return Err(StrokeError::NonFinite(format!(
+                "path data point {i}: {p:?}"
+            )));
         }
     }
     for (i, t) in enc.transforms.iter().enumerate() {
@@ -32,10 +34,14 @@ pub fn validate(enc: &Encoding, monoids: &[TagMonoid]) -> Result<(), StrokeError
     }
     for (i, t) in enc.path_tags.iter().enumerate() {
         if !t.is_f32() {
-            return Err(StrokeError::Malformed(format!("tag {i}: 16-bit coordinates")));
+            return Err(StrokeError::Malformed(format!(
+                "tag {i}: 16-bit coordinates"
+            )));
         }
         if t.count() == 0 {
-            return Err(StrokeError::Malformed(format!("tag {i}: coordinate count 0")));
+            return Err(StrokeError::Malformed(format!(
+                "tag {i}: coordinate count 0"
+            )));
         }
     }
     if let (Some(&last_m), Some(&last_t)) = (monoids.last(), enc.path_tags.last()) {
@@ -48,7 +54,9 @@ pub fn validate(enc: &Encoding, monoids: &[TagMonoid]) -> Result<(), StrokeError
             )));
         }
         if !last_t.is_path_end() {
-            return Err(StrokeError::Malformed("last tag has no path-end bit".into()));
+            return Err(StrokeError::Malformed(
+                "last tag has no path-end bit".into(),
+            ));
         }
     } else if !enc.draws.is_empty() {
         return Err(StrokeError::Malformed("draws without path tags".into()));

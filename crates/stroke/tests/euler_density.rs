@@ -33,11 +33,15 @@ fn closed_form_matches_quadrature() {
         let x = i as f64 * 0.1;
         let exact = espc_int_exact(x as f32) as f64;
         let num = f_numeric(x);
-        assert!((exact - num).abs() < 2e-6 * (1.0 + num.abs()), "x={x}: {exact} vs {num}");
+        assert!(
+            (exact - num).abs() < 2e-6 * (1.0 + num.abs()),
+            "x={x}: {exact} vs {num}"
+        );
     }
     // The paper's printed x ≥ 1 case, ½(x√(x²-1) - acosh x + π/4), is off by
     // π/8 at x = 1 (discontinuous); ours is continuous.
-    let printed = |x: f64| 0.5 * (x * (x * x - 1.0).sqrt() - x.acosh() + std::f64::consts::FRAC_PI_4);
+    let printed =
+        |x: f64| 0.5 * (x * (x * x - 1.0).sqrt() - x.acosh() + std::f64::consts::FRAC_PI_4);
     assert!((printed(1.0) - f_numeric(1.0)).abs() > 0.3);
     let below = espc_int_exact(1.0 - 1e-6);
     let above = espc_int_exact(1.0 + 1e-6);
@@ -156,7 +160,9 @@ fn offset_density_mapping_matches_direct_integration() {
             if l1 == 0.0 || l2 == 0.0 {
                 continue;
             }
-            let mut turn = (d1.0 * d2.1 - d1.1 * d2.0).atan2(d1.0 * d2.0 + d1.1 * d2.1).abs();
+            let mut turn = (d1.0 * d2.1 - d1.1 * d2.0)
+                .atan2(d1.0 * d2.0 + d1.1 * d2.1)
+                .abs();
             // At the parallel curve's cusp the polyline reverses: that is a
             // turn of π concentrated in a point, which the smooth density
             // does not count (it is a measure-zero point of the integral).

@@ -67,7 +67,10 @@ fn solve_k1(th0: f64, th1: f64) -> f64 {
             break;
         }
     }
-    assert!(chord_angle(th0, th1, k1).abs() < 1e-12, "Newton failed at {th0} {th1}");
+    assert!(
+        chord_angle(th0, th1, k1).abs() < 1e-12,
+        "Newton failed at {th0} {th1}"
+    );
     k1
 }
 
@@ -100,8 +103,9 @@ fn solve(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
         b.swap(col, piv);
         for r in col + 1..n {
             let f = a[r][col] / a[col][col];
-            for c in col..n {
-                a[r][c] -= f * a[col][c];
+            let (upper, lower) = a.split_at_mut(r);
+            for (x, &p) in lower[0][col..n].iter_mut().zip(&upper[col][col..n]) {
+                *x -= f * p;
             }
             b[r] -= f * b[col];
         }
@@ -228,5 +232,8 @@ fn chord_to_arc_bound() {
         worst = worst.max(1.0 / x.hypot(y));
     }
     println!("max arc/chord over the fit range: {worst}");
-    assert!(worst <= CHORD_TO_ARC_MAX as f64, "{worst} > {CHORD_TO_ARC_MAX}");
+    assert!(
+        worst <= CHORD_TO_ARC_MAX as f64,
+        "{worst} > {CHORD_TO_ARC_MAX}"
+    );
 }

@@ -13,7 +13,12 @@ use oracle::stats::summarize;
 /// Seeds shared with `oracle_strokex.rs` so all strokers see the same cases.
 const SEED_BASE: u64 = 0x5EED_0000;
 
-fn report(name: &str, tol: f64, n: usize, f: impl Fn(&oracle::cases::Case) -> Option<Vec<oracle::geom::Seg>>) {
+fn report(
+    name: &str,
+    tol: f64,
+    n: usize,
+    f: impl Fn(&oracle::cases::Case) -> Option<Vec<oracle::geom::Seg>>,
+) {
     let mut errs = Vec::new();
     let mut lines = Vec::new();
     let mut over = 0usize;
@@ -29,7 +34,11 @@ fn report(name: &str, tol: f64, n: usize, f: impl Fn(&oracle::cases::Case) -> Op
             none += 1;
             continue;
         };
-        assert!(m.upper.is_finite() && m.lower.is_finite(), "{}", case.describe());
+        assert!(
+            m.upper.is_finite() && m.lower.is_finite(),
+            "{}",
+            case.describe()
+        );
         if m.lower > tol {
             over += 1;
         }
@@ -53,18 +62,40 @@ fn report(name: &str, tol: f64, n: usize, f: impl Fn(&oracle::cases::Case) -> Op
 
 #[test]
 fn peers_error_at_0_25() {
-    report("tiny-skia", 0.25, 2000, |c| tiny_skia_cubic(&c.cubic, c.width(), c.cap, 0.25));
-    report("kurbo", 0.25, 2000, |c| Some(kurbo_cubic(&c.cubic, c.width(), c.cap, 0.25)));
+    report("tiny-skia", 0.25, 2000, |c| {
+        tiny_skia_cubic(&c.cubic, c.width(), c.cap, 0.25)
+    });
+    report("kurbo", 0.25, 2000, |c| {
+        Some(kurbo_cubic(&c.cubic, c.width(), c.cap, 0.25))
+    });
 }
 
 #[test]
 fn peers_error_at_0_05() {
-    report("tiny-skia", 0.05, 500, |c| tiny_skia_cubic(&c.cubic, c.width(), c.cap, 0.05));
-    report("kurbo", 0.05, 500, |c| Some(kurbo_cubic(&c.cubic, c.width(), c.cap, 0.05)));
+    report("tiny-skia", 0.05, 500, |c| {
+        tiny_skia_cubic(&c.cubic, c.width(), c.cap, 0.05)
+    });
+    report("kurbo", 0.05, 500, |c| {
+        Some(kurbo_cubic(&c.cubic, c.width(), c.cap, 0.05))
+    });
 }
 
 #[test]
 fn peers_error_at_1() {
-    report("tiny-skia", 1.0, 1000, |c| tiny_skia_cubic(&c.cubic, c.width(), c.cap, 1.0));
-    report("kurbo", 1.0, 1000, |c| Some(kurbo_cubic(&c.cubic, c.width(), c.cap, 1.0)));
+    report("tiny-skia", 1.0, 1000, |c| {
+        tiny_skia_cubic(&c.cubic, c.width(), c.cap, 1.0)
+    });
+    report("kurbo", 1.0, 1000, |c| {
+        Some(kurbo_cubic(&c.cubic, c.width(), c.cap, 1.0))
+    });
+}
+
+#[test]
+fn peers_error_at_0_01() {
+    report("tiny-skia", 0.01, 300, |c| {
+        tiny_skia_cubic(&c.cubic, c.width(), c.cap, 0.01)
+    });
+    report("kurbo", 0.01, 300, |c| {
+        Some(kurbo_cubic(&c.cubic, c.width(), c.cap, 0.01))
+    });
 }

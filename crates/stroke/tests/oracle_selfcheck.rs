@@ -210,8 +210,7 @@ fn small_angle_line_count_is_conservative_and_tight() {
 fn n_opt_of_quarter_circle_matches_closed_form() {
     let (r, h, tol) = (50.0f64, 8.0f64, 0.25f64);
     let c = quarter_circle(r);
-    let want = std::f64::consts::FRAC_PI_2 * ((r + h).sqrt() + (r - h).sqrt())
-        / (8.0 * tol).sqrt();
+    let want = std::f64::consts::FRAC_PI_2 * ((r + h).sqrt() + (r - h).sqrt()) / (8.0 * tol).sqrt();
     let got = n_opt(&c, h, tol);
     // The cubic's radius deviates from R by < 3e-4 relative.
     assert!((got - want).abs() < 1e-3 * want, "{got} vs {want}");
@@ -266,4 +265,95 @@ fn cases_respect_radius_of_curvature_and_reproduce() {
             assert!(1.0 - case.h * k.abs() > 0.0, "{}", case.describe());
         }
     }
+}
+
+/// The branch-and-bound bracket agrees with brute force: dense samples of
+/// both soups (spacing tol/50) against each other's segments, exhaustively.
+#[test]
+fn bracket_matches_brute_force_on_a_peer_soup() {
+    use oracle::peers::kurbo_cubic;
+    let tol = 0.25;
+    for case in cases(12_000, 4) {
+        let soup = kurbo_cubic(&case.cubic, case.width(), case.cap, tol);
+        let eps = tol / 100.0;
+        let exact = outline(&case.cubic, case.h, case.cap, eps);
+        let hd = hausdorff(&soup, &exact.segs, eps);
+        let step = tol / 50.0;
+        let brute_dir = |from: &[Seg], to: &[Seg]| {
+            let mut worst = 0.0f64;
+            for &(a, b) in from {
+                let n = ((b - a).len() / step).ceil().max(1.0) as usize;
+                for i in 0..=n {
+                    let p = a.lerp(b, i as f64 / n as f64);
+                    let d = to
+                        .iter()
+                        .map(|&s| dist_point_seg(p, s))
+                        .fold(f64::INFINITY, f64::min);
+                    worst = worst.max(d);
+                }
+            }
+            worst
+        };
+        let b1 = brute_dir(&soup, &exact.segs);
+        let b2 = brute_dir(&exact.segs, &soup);
+        // Brute force samples are real distances (≤ the true sup, so ≤ upper)
+        // and miss the sup by at most step/2 (Lipschitz), so ≥ lower − step/2.
+        for (b, br, name) in [
+            (hd.soup_to_exact, b1, "soup→exact"),
+            (hd.exact_to_soup, b2, "exact→soup"),
+        ] {
+            assert!(
+                br <= b.upper + 1e-12,
+                "{name}: brute {br} > {b:?}: {}",
+                case.describe()
+            );
+            assert!(
+                br >= b.lower - step / 2.0 - 1e-12,
+                "{name}: brute {br} < {b:?}: {}",
+                case.describe()
+            );
+        }
+    }
+}
+
+/// n_opt is the right yardstick: a greedy chord flattening of the exact
+/// parallel curves (longest chord whose sagitta over the dense samples is
+/// ≤ tol; greedy is optimal for chords on convex pieces) needs about n_opt
+/// lines — the small-angle count is conservative, and each side adds at most
+/// one partial line per convex piece.
+#[test]
+fn greedy_chord_flattening_needs_about_n_opt_lines() {
+    let tol = 0.25;
+    let mut ratios = Vec::new();
+    for case in cases(13_000, 200) {
+        let nopt = n_opt(&case.cubic, case.h, tol);
+        if nopt < 4.0 {
+            continue;
+        }
+        let mut count = 0usize;
+        for &h in &[case.h, -case.h] {
+            let pts = sample_offset(&case.cubic, h, tol / 200.0).pts;
+            let mut i = 0;
+            while i + 1 < pts.len() {
+                let mut j = i + 1;
+                while j + 1 < pts.len() {
+                    let chord = (pts[i], pts[j + 1]);
+                    if pts[i + 1..=j]
+                        .iter()
+                        .any(|&p| dist_point_seg(p, chord) > tol)
+                    {
+                        break;
+                    }
+                    j += 1;
+                }
+                count += 1;
+                i = j;
+            }
+        }
+        ratios.push(count as f64 / nopt);
+    }
+    let s = oracle::stats::summarize(&ratios).unwrap();
+    println!("greedy chord lines / n_opt (n_opt >= 4): {s}");
+    assert!(s.median >= 0.9 && s.median <= 1.15, "{s}");
+    assert!(s.min >= 0.75, "{s}");
 }

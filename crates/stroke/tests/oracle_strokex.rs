@@ -86,7 +86,10 @@ fn check_tolerance(tol: f64, n: usize) {
     if let Some(s) = summarize(&ratios) {
         println!("STROKEX tol={tol}: certified error/tol over {n} cases: {s}");
     }
-    println!("STROKEX tol={tol}: {} of {n} cases beyond tolerance", failures.len());
+    println!(
+        "STROKEX tol={tol}: {} of {n} cases beyond tolerance",
+        failures.len()
+    );
     for f in failures.iter().take(20) {
         println!("  FAIL {f}");
     }
@@ -131,7 +134,10 @@ fn side_lines(case: &Case, tol: f64) -> Result<usize, String> {
         }
     }
     if caps != 2 {
-        return Err(format!("found {caps} butt cap lines, expected 2: {}", case.describe()));
+        return Err(format!(
+            "found {caps} butt cap lines, expected 2: {}",
+            case.describe()
+        ));
     }
     Ok(lines.len() - 2)
 }
@@ -158,7 +164,12 @@ fn line_count_near_optimal_at_0_25() {
             Err(e) => errors.push(e),
         }
     }
-    assert!(errors.is_empty(), "{} errors; first: {}", errors.len(), errors[0]);
+    assert!(
+        errors.is_empty(),
+        "{} errors; first: {}",
+        errors.len(),
+        errors[0]
+    );
     let s = summarize(&ratios).expect("no case with n_opt >= 4");
     println!("STROKEX tol={tol}: side lines / n_opt, n_opt >= {MIN_N_OPT}: {s}");
     if let Some(a) = summarize(&all) {
@@ -168,4 +179,40 @@ fn line_count_near_optimal_at_0_25() {
     // Fewer lines than the asymptotic optimum by a wide margin would mean the
     // tolerance cannot hold; the tolerance tests check that directly.
     assert!(s.min > 0.0);
+}
+
+#[test]
+fn within_tolerance_0_01() {
+    check_tolerance(0.01, 300);
+}
+
+/// Reproduce one case: `ORACLE_SEED=<seed> ORACLE_TOL=<tol> cargo test -p
+/// strokex-stroke --test oracle_strokex repro -- --ignored --nocapture`
+/// prints the case, strokex's lines and the bracket.
+#[test]
+#[ignore = "diagnostic: needs ORACLE_SEED"]
+fn repro() {
+    let Some(seed) = std::env::var("ORACLE_SEED")
+        .ok()
+        .and_then(|s| s.parse::<u64>().ok())
+    else {
+        println!("set ORACLE_SEED to a seed printed by a failure");
+        return;
+    };
+    let tol = std::env::var("ORACLE_TOL")
+        .ok()
+        .and_then(|s| s.parse::<f64>().ok())
+        .unwrap_or(0.25);
+    let case = rounded(&oracle::cases::case_from_seed(seed));
+    println!("{} tol={tol}", case.describe());
+    let lines = run(&case, case.cap, tol).expect("stroke_single_cubic");
+    for l in &lines {
+        println!("  line {:?} -> {:?}", l.p0, l.p1);
+    }
+    let m = measure(&case, &segs(&lines), tol).expect("empty output");
+    println!(
+        "{} lines, hausdorff in [{}, {}]: {:?}",
+        m.lines, m.lower, m.upper, m.hd
+    );
+    assert!(m.upper.is_finite());
 }

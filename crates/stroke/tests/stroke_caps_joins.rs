@@ -4,15 +4,26 @@ mod stroke_util;
 
 use std::f64::consts::PI;
 
+use stroke_util::*;
 use strokex_encode::{Cap, Join, Transform};
 use strokex_stroke::builder::Subpath;
 use strokex_stroke::expand_cpu;
-use stroke_util::*;
 
 const TOL: f32 = 0.1;
 
-fn stroke_polyline(pts: &[[f32; 2]], closed: bool, width: f32, join: Join, cap: Cap, limit: f32) -> Vec<strokex_stroke::Line> {
-    let enc = one_path(Transform::IDENTITY, &stroke_ml(width, join, cap, limit), &[Subpath::polyline(pts, closed)]);
+fn stroke_polyline(
+    pts: &[[f32; 2]],
+    closed: bool,
+    width: f32,
+    join: Join,
+    cap: Cap,
+    limit: f32,
+) -> Vec<strokex_stroke::Line> {
+    let enc = one_path(
+        Transform::IDENTITY,
+        &stroke_ml(width, join, cap, limit),
+        &[Subpath::polyline(pts, closed)],
+    );
     assert_watertight_enc(&enc, TOL, "polyline");
     expand_cpu(&enc, TOL).unwrap().lines
 }
@@ -42,13 +53,22 @@ fn round_cap_stays_within_tolerance_of_the_circle() {
             let d = dist_to_segment([p[0] as f64, p[1] as f64], a, b);
             assert!((d - h).abs() < 1e-4, "vertex {p:?} at {d}");
         }
-        let m = [(l.p0[0] + l.p1[0]) as f64 / 2.0, (l.p0[1] + l.p1[1]) as f64 / 2.0];
+        let m = [
+            (l.p0[0] + l.p1[0]) as f64 / 2.0,
+            (l.p0[1] + l.p1[1]) as f64 / 2.0,
+        ];
         let d = dist_to_segment(m, a, b);
-        assert!(d <= h + 1e-4 && d >= h - TOL as f64 - 1e-4, "chord midpoint {m:?} at {d}");
+        assert!(
+            d <= h + 1e-4 && d >= h - TOL as f64 - 1e-4,
+            "chord midpoint {m:?} at {d}"
+        );
     }
     let exact = 40.0 * 2.0 * h + PI * h * h;
     let area = signed_area(&lines).abs();
-    assert!(area <= exact && area > exact - 2.0 * PI * h * TOL as f64, "{area} vs {exact}");
+    assert!(
+        area <= exact && area > exact - 2.0 * PI * h * TOL as f64,
+        "{area} vs {exact}"
+    );
     assert!((5..200).contains(&lines.len()), "{}", lines.len());
 }
 
@@ -56,10 +76,19 @@ fn round_cap_stays_within_tolerance_of_the_circle() {
 fn miter_tip_is_at_the_exact_position() {
     // Left turn in a y-up frame: (1,0) then (0,1); outer side is the right.
     let h = 2.0;
-    let lines = stroke_polyline(&[[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]], false, 2.0 * h, Join::Miter, Cap::Butt, 4.0);
+    let lines = stroke_polyline(
+        &[[0.0, 0.0], [10.0, 0.0], [10.0, 10.0]],
+        false,
+        2.0 * h,
+        Join::Miter,
+        Cap::Butt,
+        4.0,
+    );
     let tip = [10.0 + h as f64, -h as f64];
     assert!(
-        vertices(&lines).iter().any(|p| (p[0] - tip[0]).abs() < 1e-5 && (p[1] - tip[1]).abs() < 1e-5),
+        vertices(&lines)
+            .iter()
+            .any(|p| (p[0] - tip[0]).abs() < 1e-5 && (p[1] - tip[1]).abs() < 1e-5),
         "no vertex at {tip:?}"
     );
     // The covered region is the L-shaped polygon (0,-2) (12,-2) (12,10)
@@ -99,9 +128,15 @@ fn miter_limit_switches_to_bevel_exactly_at_the_svg_threshold() {
             let r = reach(&near, [0.0, 0.0]);
             let miter_len = h / (phi / 2.0).sin();
             if expect_miter {
-                assert!((r - miter_len).abs() < 1e-3 * miter_len, "limit {limit} φ {phi}: reach {r} vs {miter_len}");
+                assert!(
+                    (r - miter_len).abs() < 1e-3 * miter_len,
+                    "limit {limit} φ {phi}: reach {r} vs {miter_len}"
+                );
             } else {
-                assert!(r < h + 1e-4, "limit {limit} φ {phi}: reach {r}, expected bevel");
+                assert!(
+                    r < h + 1e-4,
+                    "limit {limit} φ {phi}: reach {r}, expected bevel"
+                );
             }
         }
     }
@@ -111,9 +146,20 @@ fn miter_limit_switches_to_bevel_exactly_at_the_svg_threshold() {
 fn miter_clip_is_cut_at_half_limit_times_width() {
     let limit = 2.0f32;
     let phi = 0.3f64; // ratio 1/sin(0.15) ≈ 6.7 > 2
-    let pts = [[100.0f32, 0.0], [0.0, 0.0], [(100.0 * phi.cos()) as f32, (100.0 * phi.sin()) as f32]];
+    let pts = [
+        [100.0f32, 0.0],
+        [0.0, 0.0],
+        [(100.0 * phi.cos()) as f32, (100.0 * phi.sin()) as f32],
+    ];
     let h = 1.5f64;
-    let lines = stroke_polyline(&pts, false, 2.0 * h as f32, Join::MiterClip, Cap::Butt, limit);
+    let lines = stroke_polyline(
+        &pts,
+        false,
+        2.0 * h as f32,
+        Join::MiterClip,
+        Cap::Butt,
+        limit,
+    );
     // Bisector direction (pointing away from the segments) at angle π + φ/2.
     let m = [-(phi / 2.0).cos(), -(phi / 2.0).sin()];
     let far = vertices(&lines)
@@ -126,7 +172,14 @@ fn miter_clip_is_cut_at_half_limit_times_width() {
 #[test]
 fn round_join_vertices_lie_on_the_circle() {
     let h = 5.0f64;
-    let lines = stroke_polyline(&[[0.0, 0.0], [30.0, 0.0], [30.0, 30.0]], false, 10.0, Join::Round, Cap::Butt, 4.0);
+    let lines = stroke_polyline(
+        &[[0.0, 0.0], [30.0, 0.0], [30.0, 30.0]],
+        false,
+        10.0,
+        Join::Round,
+        Cap::Butt,
+        4.0,
+    );
     let pivot = [30.0, 0.0];
     let mut on_arc = 0;
     for p in vertices(&lines) {
@@ -141,7 +194,10 @@ fn round_join_vertices_lie_on_the_circle() {
     // Two 30×10 bars overlapping in a 5×5 square, plus the quarter disc.
     let exact = 300.0 + 300.0 - 25.0 + PI * h * h / 4.0;
     let area = nonzero_area(&lines, 4000);
-    assert!((area - exact).abs() < 2.0 * h * TOL as f64 + 0.05, "{area} vs {exact}");
+    assert!(
+        (area - exact).abs() < 2.0 * h * TOL as f64 + 0.05,
+        "{area} vs {exact}"
+    );
 }
 
 #[test]
@@ -150,7 +206,10 @@ fn zero_length_subpath_draws_dot_square_or_nothing() {
     let pts = [[5.0f32, 5.0], [5.0, 5.0]];
     let round = stroke_polyline(&pts, false, 6.0, Join::Miter, Cap::Round, 4.0);
     let a = signed_area(&round).abs();
-    assert!(a <= PI * h * h && a > PI * h * h - 2.0 * PI * h * TOL as f64, "dot area {a}");
+    assert!(
+        a <= PI * h * h && a > PI * h * h - 2.0 * PI * h * TOL as f64,
+        "dot area {a}"
+    );
     let sq = stroke_polyline(&pts, false, 6.0, Join::Miter, Cap::Square, 4.0);
     assert!((signed_area(&sq).abs() - 36.0).abs() < 1e-4);
     // Oriented along +x: the square is axis-aligned.
@@ -163,7 +222,14 @@ fn zero_length_subpath_draws_dot_square_or_nothing() {
 #[test]
 fn zero_width_draws_no_lines() {
     for cap in CAPS {
-        let lines = stroke_polyline(&[[0.0, 0.0], [10.0, 3.0], [4.0, 9.0]], true, 0.0, Join::Round, cap, 4.0);
+        let lines = stroke_polyline(
+            &[[0.0, 0.0], [10.0, 3.0], [4.0, 9.0]],
+            true,
+            0.0,
+            Join::Round,
+            cap,
+            4.0,
+        );
         assert!(lines.is_empty());
     }
 }
@@ -176,7 +242,11 @@ fn u_turn_joins_stay_finite() {
         let lines = stroke_polyline(&pts, false, 2.0 * h as f32, join, Cap::Butt, 4.0);
         assert!(all_finite(&lines));
         // Lines near the turn (the caps are at x = 0).
-        let near: Vec<_> = lines.iter().copied().filter(|l| l.p0[0] > 5.0 && l.p1[0] > 5.0).collect();
+        let near: Vec<_> = lines
+            .iter()
+            .copied()
+            .filter(|l| l.p0[0] > 5.0 && l.p1[0] > 5.0)
+            .collect();
         let r = reach(&near, [10.0, 0.0]);
         match join {
             // Half disc around the turn.
@@ -190,7 +260,10 @@ fn u_turn_joins_stay_finite() {
             let exact = 2.0 * h * 10.0 + PI * h * h / 2.0;
             let area = nonzero_area(&lines, 4000);
             // Chords lose at most arc length × tol of the half disc.
-            assert!(area <= exact + 0.01 && exact - area < PI * h * TOL as f64, "{area} vs {exact}");
+            assert!(
+                area <= exact + 0.01 && exact - area < PI * h * TOL as f64,
+                "{area} vs {exact}"
+            );
         }
     }
 }
@@ -215,7 +288,11 @@ fn non_uniform_transform_maps_the_pen_to_an_ellipse() {
     // an ellipse with semi-axes 4h, h; every vertex on it, chords within tol.
     let h = 2.0f64;
     let t = Transform([4.0, 0.0, 0.0, 1.0, 50.0, 50.0]);
-    let enc = one_path(t, &stroke(2.0 * h as f32, Join::Round, Cap::Round), &[Subpath::polyline(&[[0.0, 0.0], [0.0, 0.0]], false)]);
+    let enc = one_path(
+        t,
+        &stroke(2.0 * h as f32, Join::Round, Cap::Round),
+        &[Subpath::polyline(&[[0.0, 0.0], [0.0, 0.0]], false)],
+    );
     assert_watertight_enc(&enc, TOL, "ellipse");
     let lines = expand_cpu(&enc, TOL).unwrap().lines;
     for p in vertices(&lines) {
@@ -224,13 +301,19 @@ fn non_uniform_transform_maps_the_pen_to_an_ellipse() {
     }
     let exact = PI * 4.0 * h * h;
     let area = signed_area(&lines).abs();
-    assert!(area <= exact && exact - area < 2.0 * PI * 4.0 * h * TOL as f64, "{area} vs {exact}");
+    assert!(
+        area <= exact && exact - area < 2.0 * PI * 4.0 * h * TOL as f64,
+        "{area} vs {exact}"
+    );
     // The tolerance holds in device space: chord sagitta against the
     // ellipse, sampled densely, is below tol.
     for l in &lines {
         for k in 1..8 {
             let s = k as f64 / 8.0;
-            let q = [l.p0[0] as f64 + s * (l.p1[0] - l.p0[0]) as f64, l.p0[1] as f64 + s * (l.p1[1] - l.p0[1]) as f64];
+            let q = [
+                l.p0[0] as f64 + s * (l.p1[0] - l.p0[0]) as f64,
+                l.p0[1] as f64 + s * (l.p1[1] - l.p0[1]) as f64,
+            ];
             // Radial distance to the ellipse along the ray from the centre.
             let (dx, dy) = (q[0] - 50.0, q[1] - 50.0);
             let scale = 1.0 / ((dx / (4.0 * h)).powi(2) + (dy / h).powi(2)).sqrt();
@@ -242,7 +325,14 @@ fn non_uniform_transform_maps_the_pen_to_an_ellipse() {
 
 #[test]
 fn fill_emits_the_source_polygon() {
-    let enc = one_path(Transform::IDENTITY, &fill(), &[Subpath::polyline(&[[0.0, 0.0], [10.0, 0.0], [10.0, 5.0]], false)]);
+    let enc = one_path(
+        Transform::IDENTITY,
+        &fill(),
+        &[Subpath::polyline(
+            &[[0.0, 0.0], [10.0, 0.0], [10.0, 5.0]],
+            false,
+        )],
+    );
     let lines = expand_cpu(&enc, TOL).unwrap().lines;
     assert_eq!(lines.len(), 3);
     assert!((signed_area(&lines) - 25.0).abs() < 1e-6);

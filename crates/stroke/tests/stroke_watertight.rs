@@ -5,18 +5,33 @@
 
 mod stroke_util;
 
+use stroke_util::*;
 use strokex_encode::{Cap, Join, Transform};
 use strokex_stroke::builder::{black_draw, EncodingBuilder, Seg, Subpath};
 use strokex_stroke::expand_cpu;
-use stroke_util::*;
 
 fn scenes() -> Vec<(&'static str, Vec<Subpath>)> {
     vec![
-        ("open polyline", vec![Subpath::polyline(&[[10.0, 10.0], [40.0, 12.0], [35.0, 40.0], [60.0, 45.0]], false)]),
-        ("closed polyline", vec![Subpath::polyline(&[[10.0, 10.0], [40.0, 12.0], [35.0, 40.0]], true)]),
+        (
+            "open polyline",
+            vec![Subpath::polyline(
+                &[[10.0, 10.0], [40.0, 12.0], [35.0, 40.0], [60.0, 45.0]],
+                false,
+            )],
+        ),
+        (
+            "closed polyline",
+            vec![Subpath::polyline(
+                &[[10.0, 10.0], [40.0, 12.0], [35.0, 40.0]],
+                true,
+            )],
+        ),
         (
             "closed, already at start",
-            vec![Subpath::polyline(&[[10.0, 10.0], [40.0, 12.0], [35.0, 40.0], [10.0, 10.0]], true)],
+            vec![Subpath::polyline(
+                &[[10.0, 10.0], [40.0, 12.0], [35.0, 40.0], [10.0, 10.0]],
+                true,
+            )],
         ),
         (
             "cubics",
@@ -102,8 +117,15 @@ fn every_join_cap_scene_and_transform_is_watertight() {
 fn closed_outline_is_two_loops_of_opposite_winding() {
     // A closed convex curve stroked: nonzero winding is 0 at the centre and
     // non-zero on the curve, for either orientation of the transform.
-    let sp = scenes().into_iter().find(|s| s.0 == "closed curve ending in a cubic").unwrap().1;
-    for t in [Transform::IDENTITY, Transform([-1.0, 0.0, 0.0, 1.0, 100.0, 0.0])] {
+    let sp = scenes()
+        .into_iter()
+        .find(|s| s.0 == "closed curve ending in a cubic")
+        .unwrap()
+        .1;
+    for t in [
+        Transform::IDENTITY,
+        Transform([-1.0, 0.0, 0.0, 1.0, 100.0, 0.0]),
+    ] {
         let enc = one_path(t, &stroke(4.0, Join::Round, Cap::Butt), &sp);
         let lines = expand_cpu(&enc, 0.1).unwrap().lines;
         let c = t.apply([50.0, 45.0]);
@@ -116,9 +138,30 @@ fn closed_outline_is_two_loops_of_opposite_winding() {
 #[test]
 fn paths_keep_draw_order_and_counts() {
     let mut b = EncodingBuilder::new(100, 100);
-    b.path(Transform::IDENTITY, &fill(), black_draw("a"), &[Subpath::polyline(&[[0.0, 0.0], [5.0, 0.0], [0.0, 5.0]], false)]);
-    b.path(Transform::IDENTITY, &stroke(2.0, Join::Miter, Cap::Butt), black_draw("b"), &[Subpath::polyline(&[[0.0, 0.0], [5.0, 0.0]], false)]);
-    b.path(Transform([2.0, 0.0, 0.0, 2.0, 0.0, 0.0]), &fill(), black_draw("c"), &[Subpath::polyline(&[[0.0, 0.0], [5.0, 0.0], [0.0, 5.0]], false)]);
+    b.path(
+        Transform::IDENTITY,
+        &fill(),
+        black_draw("a"),
+        &[Subpath::polyline(
+            &[[0.0, 0.0], [5.0, 0.0], [0.0, 5.0]],
+            false,
+        )],
+    );
+    b.path(
+        Transform::IDENTITY,
+        &stroke(2.0, Join::Miter, Cap::Butt),
+        black_draw("b"),
+        &[Subpath::polyline(&[[0.0, 0.0], [5.0, 0.0]], false)],
+    );
+    b.path(
+        Transform([2.0, 0.0, 0.0, 2.0, 0.0, 0.0]),
+        &fill(),
+        black_draw("c"),
+        &[Subpath::polyline(
+            &[[0.0, 0.0], [5.0, 0.0], [0.0, 5.0]],
+            false,
+        )],
+    );
     let enc = b.finish();
     let soup = expand_cpu(&enc, 0.25).unwrap();
     assert_eq!(soup.path_counts, vec![3, 4, 3]);
@@ -141,7 +184,9 @@ fn testdata_svgs_are_watertight() {
     let mut files = Vec::new();
     let mut stack = vec![std::path::PathBuf::from(root)];
     while let Some(d) = stack.pop() {
-        let Ok(rd) = std::fs::read_dir(&d) else { continue };
+        let Ok(rd) = std::fs::read_dir(&d) else {
+            continue;
+        };
         for e in rd.flatten() {
             let p = e.path();
             if p.is_dir() {
@@ -181,5 +226,8 @@ fn testdata_svgs_are_watertight() {
         assert_eq!(soup.path_counts.len(), enc.draws.len());
         expanded += 1;
     }
-    eprintln!("{expanded} of {} testdata SVGs expanded and watertight", files.len());
+    eprintln!(
+        "{expanded} of {} testdata SVGs expanded and watertight",
+        files.len()
+    );
 }

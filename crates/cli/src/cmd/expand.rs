@@ -24,7 +24,7 @@ pub struct ExpandArgs {
     #[command(flatten)]
     pub size: SizeArgs,
     /// Flattening tolerance in device pixels (finite, > 0).
-    #[arg(long, value_name = "PX", default_value_t = DEFAULT_TOLERANCE, value_parser = parse_tolerance)]
+    #[arg(long, value_name = "PX", default_value_t = DEFAULT_TOLERANCE, value_parser = parse_tolerance, allow_negative_numbers = true)]
     pub tolerance: f32,
     #[arg(long, value_enum, default_value_t = Backend::Auto)]
     pub backend: Backend,
@@ -39,13 +39,15 @@ pub enum ExpandFormat {
 
 impl ExpandFormat {
     pub fn from_path(p: &Path) -> Result<ExpandFormat> {
-        match p.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        match p
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .as_deref()
+        {
             Some("json") => Ok(ExpandFormat::Json),
             Some("svg") => Ok(ExpandFormat::Svg),
-            _ => Err(anyhow!(
-                "{}: output must end in .json or .svg",
-                p.display()
-            )),
+            _ => Err(anyhow!("{}: output must end in .json or .svg", p.display())),
         }
     }
 }
@@ -73,8 +75,14 @@ mod tests {
 
     #[test]
     fn format_from_extension() {
-        assert_eq!(ExpandFormat::from_path(Path::new("a.json")).unwrap(), ExpandFormat::Json);
-        assert_eq!(ExpandFormat::from_path(Path::new("a.SVG")).unwrap(), ExpandFormat::Svg);
+        assert_eq!(
+            ExpandFormat::from_path(Path::new("a.json")).unwrap(),
+            ExpandFormat::Json
+        );
+        assert_eq!(
+            ExpandFormat::from_path(Path::new("a.SVG")).unwrap(),
+            ExpandFormat::Svg
+        );
         assert!(ExpandFormat::from_path(Path::new("a.png")).is_err());
         assert!(ExpandFormat::from_path(Path::new("noext")).is_err());
     }

@@ -45,11 +45,36 @@ fn stage_lines(st: &SceneStats, stages: Stages) -> Vec<StageLine> {
         why: if needed { yes } else { no.to_string() },
     };
     vec![
-        line("flatten", stages.flatten, format!("{} paths", st.paths), "no paths"),
-        line("fill", stages.fill, format!("{} fills", st.fill_paths), "no fills"),
-        line("stroke", stages.stroke, format!("{} strokes", st.stroke_paths), "no strokes"),
-        line("euler", stages.euler, format!("{curves} curves"), "no curves"),
-        line("dash", stages.dash, format!("{} dashed strokes", st.dashed), "no dashed strokes"),
+        line(
+            "flatten",
+            stages.flatten,
+            format!("paths: {}", st.paths),
+            "no paths",
+        ),
+        line(
+            "fill",
+            stages.fill,
+            format!("fills: {}", st.fill_paths),
+            "no fills",
+        ),
+        line(
+            "stroke",
+            stages.stroke,
+            format!("strokes: {}", st.stroke_paths),
+            "no strokes",
+        ),
+        line(
+            "euler",
+            stages.euler,
+            format!("curves: {curves}"),
+            "no curves",
+        ),
+        line(
+            "dash",
+            stages.dash,
+            format!("dashed strokes: {}", st.dashed),
+            "no dashed strokes",
+        ),
     ]
 }
 
@@ -115,7 +140,12 @@ pub fn to_text(scene: &Scene, st: &SceneStats) -> String {
 pub fn to_json(scene: &Scene, st: &SceneStats) -> serde_json::Value {
     let stages: serde_json::Map<String, serde_json::Value> = stage_lines(st, st.stages())
         .into_iter()
-        .map(|l| (l.name.to_string(), json!({ "needed": l.needed, "why": l.why })))
+        .map(|l| {
+            (
+                l.name.to_string(),
+                json!({ "needed": l.needed, "why": l.why }),
+            )
+        })
         .collect();
     json!({
         "file": scene.path.display().to_string(),

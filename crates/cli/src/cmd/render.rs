@@ -16,11 +16,16 @@ pub fn run(args: &RenderArgs, ctx: &Context) -> Result<()> {
     crate::output::check_output_path(&args.output)?;
     let scene = crate::load::load_scene(&args.input, &args.size, ctx)?;
     super::warn_unsupported(&scene, ctx);
-    let selection = strokex_gpu::select_backend(args.backend.into())
-        .map_err(|e| anyhow!("--backend {:?}: {e}", args.backend).context("choosing the backend"))?;
+    let selection = strokex_gpu::select_backend(args.backend.into()).map_err(|e| {
+        anyhow!("--backend {:?}: {e}", args.backend).context("choosing the backend")
+    })?;
     match &selection {
-        strokex_gpu::Selection::Gpu(gpu) => ctx.note(format_args!("backend: GPU, {}", gpu.summary())),
-        strokex_gpu::Selection::Cpu { reason } => ctx.note(format_args!("backend: CPU twin ({reason})")),
+        strokex_gpu::Selection::Gpu(gpu) => {
+            ctx.note(format_args!("backend: GPU, {}", gpu.summary()))
+        }
+        strokex_gpu::Selection::Cpu { reason } => {
+            ctx.note(format_args!("backend: CPU twin ({reason})"))
+        }
     }
     ctx.note(format_args!("tolerance {} px", args.tolerance));
     Err(anyhow!(

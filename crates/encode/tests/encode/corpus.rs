@@ -22,7 +22,7 @@ fn corpus_roundtrips() {
         return;
     }
     let files = svg_files(root);
-    let (mut ok, mut unparsed, mut draws, mut tags) = (0, 0, 0, 0);
+    let (mut ok, mut unparsed, mut draws, mut tags, mut clips) = (0, 0, 0, 0, 0);
     let mut failures = Vec::new();
     for f in &files {
         let Ok(data) = std::fs::read(f) else { continue };
@@ -40,6 +40,7 @@ fn corpus_roundtrips() {
                     ok += 1;
                     draws += enc.draws.len();
                     tags += enc.path_tags.len();
+                    clips += enc.clips.len();
                 }
                 Err(e) => failures.push(format!("{}: {e}", f.display())),
             },
@@ -47,7 +48,7 @@ fn corpus_roundtrips() {
         }
     }
     eprintln!(
-        "corpus: {} files, {ok} roundtrip ({draws} encoded paths, {tags} tags), {unparsed} not parsed by usvg",
+        "corpus: {} files, {ok} roundtrip ({draws} encoded paths, {tags} tags, {clips} clips), {unparsed} not parsed by usvg",
         files.len()
     );
     assert!(ok > 0);

@@ -289,10 +289,18 @@ fn to_ts(m: [f64; 6]) -> usvg::Transform {
 /// with the expected fill rules, in pixels `group.abs * clip.transform *
 /// path.abs`; a clip-path on the clipPath links to a clip encoded with
 /// `group.abs * inner.transform`. Recurses into groups inside clips.
-pub fn check_clips(root: &usvg::Group, enc: &Encoding, base: usvg::Transform) -> Result<(), String> {
+pub fn check_clips(
+    root: &usvg::Group,
+    enc: &Encoding,
+    base: usvg::Transform,
+) -> Result<(), String> {
     let groups = groups_preorder(root);
     if groups.len() != enc.groups.len() {
-        return Err(format!("{} groups, {} expected", enc.groups.len(), groups.len()));
+        return Err(format!(
+            "{} groups, {} expected",
+            enc.groups.len(),
+            groups.len()
+        ));
     }
     for (k, (g, eg)) in groups.iter().zip(&enc.groups).enumerate() {
         let mut clip = g.clip_path();
@@ -300,7 +308,10 @@ pub fn check_clips(root: &usvg::Group, enc: &Encoding, base: usvg::Transform) ->
         let group_base = to_ts(mul(base, g.abs_transform()));
         while let Some(c) = clip {
             let i = idx.ok_or(format!("group {k}: clip missing"))? as usize;
-            let ce = enc.clips.get(i).ok_or(format!("group {k}: clip {i} out of range"))?;
+            let ce = enc
+                .clips
+                .get(i)
+                .ok_or(format!("group {k}: clip {i} out of range"))?;
             let cbase = to_ts(mul(group_base, c.transform()));
             check_clip_paths(c.root(), &ce.encoding, cbase)
                 .map_err(|e| format!("group {k} clip {:?}: {e}", c.id()))?;
@@ -315,7 +326,11 @@ pub fn check_clips(root: &usvg::Group, enc: &Encoding, base: usvg::Transform) ->
     Ok(())
 }
 
-fn check_clip_paths(root: &usvg::Group, enc: &Encoding, base: usvg::Transform) -> Result<(), String> {
+fn check_clip_paths(
+    root: &usvg::Group,
+    enc: &Encoding,
+    base: usvg::Transform,
+) -> Result<(), String> {
     fn collect(g: &usvg::Group, base: usvg::Transform, out: &mut Vec<(usvg::Transform, Vec<Sub>)>) {
         for n in g.children() {
             match n {
@@ -345,7 +360,10 @@ fn check_clip_paths(root: &usvg::Group, enc: &Encoding, base: usvg::Transform) -
             .zip(ts_array(*t))
             .all(|(a, b)| (a - b).abs() <= 1e-5 * (1.0 + b.abs()));
         if !close {
-            return Err(format!("clip path {j}: transform {:?} vs {t:?}", d.transform));
+            return Err(format!(
+                "clip path {j}: transform {:?} vs {t:?}",
+                d.transform
+            ));
         }
         if d.style.is_stroke() {
             return Err(format!("clip path {j}: stroke"));

@@ -77,7 +77,14 @@ impl SceneBuilder {
         self.enc.groups.len() as u32 - 1
     }
 
-    pub fn fill(&mut self, pts: &[[f32; 2]], rule: FillRule, paint: Paint, opacity: f32, group: u32) {
+    pub fn fill(
+        &mut self,
+        pts: &[[f32; 2]],
+        rule: FillRule,
+        paint: Paint,
+        opacity: f32,
+        group: u32,
+    ) {
         let enc = &mut self.enc;
         let first_tag = enc.path_tags.len();
         enc.path_data.push(pts[0]);

@@ -12,7 +12,10 @@ use strokex_stroke::builder::{black_draw, EncodingBuilder, Seg, Subpath};
 
 /// The corpus folder, `../shared/corpus` from the workspace root.
 pub fn corpus_dir() -> PathBuf {
-    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/corpus"))
+    PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/corpus"
+    ))
 }
 
 #[derive(Clone, Debug)]
@@ -70,7 +73,8 @@ fn collect(g: &usvg::Group, out: &mut Vec<StrokedPath>) {
                     dash.extend(dash.clone());
                 }
                 // Invalid patterns draw solid (SVG 2 §13.5.2).
-                if dash.iter().any(|d| !(*d >= 0.0)) || !(dash.iter().sum::<f32>() > 0.0) {
+                let sum: f32 = dash.iter().sum();
+                if dash.iter().any(|d| d.is_nan() || *d < 0.0) || sum.is_nan() || sum <= 0.0 {
                     dash.clear();
                 }
                 out.push(StrokedPath {
@@ -148,7 +152,7 @@ fn subpaths(path: &tiny_skia::Path) -> Vec<Subpath> {
     out
 }
 
-fn push(out: &mut Vec<Subpath>, s: Seg) {
+fn push(out: &mut [Subpath], s: Seg) {
     if let Some(last) = out.last_mut() {
         last.segs.push(s);
     }

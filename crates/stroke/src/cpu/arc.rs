@@ -78,7 +78,10 @@ mod tests {
         for &x in &[1e-9f32, 1e-6, 1e-3, 0.1, 0.5, 1.0, 1.9, 2.0] {
             let exact = 2.0 * (1.0 - x as f64).acos();
             let ours = 4.0 * ((x * 0.5).sqrt().asin()) as f64;
-            assert!((exact - ours).abs() <= 1e-6 * exact.max(1e-3), "{x}: {exact} vs {ours}");
+            assert!(
+                (exact - ours).abs() <= 1e-6 * exact.max(1e-3),
+                "{x}: {exact} vs {ours}"
+            );
         }
     }
 
@@ -88,7 +91,10 @@ mod tests {
             let n = arc_steps(std::f32::consts::PI, r, tol);
             let phi = std::f64::consts::PI / n as f64;
             let sagitta = r as f64 * (1.0 - (phi / 2.0).cos());
-            assert!(sagitta <= tol as f64 * 1.001, "r {r} n {n} sagitta {sagitta}");
+            assert!(
+                sagitta <= tol as f64 * 1.001,
+                "r {r} n {n} sagitta {sagitta}"
+            );
             // And not wastefully many: one chord fewer would break the bound.
             if n > 1 {
                 let phi = std::f64::consts::PI / (n - 1) as f64;

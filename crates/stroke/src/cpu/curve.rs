@@ -58,7 +58,8 @@ pub fn offset_interior<F: FnMut(Line)>(
             chain.push(em, es.eval_offset(0.0, h).to_array());
         }
         first = false;
-        if let Err(e) = flatten_offset(es, h, flat_tol, &mut |v: Vec2| chain.push(em, v.to_array())) {
+        if let Err(e) = flatten_offset(es, h, flat_tol, &mut |v: Vec2| chain.push(em, v.to_array()))
+        {
             err = Some(e);
         }
     })?;

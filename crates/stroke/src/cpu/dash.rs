@@ -88,7 +88,14 @@ pub fn dash_encoding(enc: &Encoding, tol: f32) -> Result<Option<Encoding>, Strok
                 }
                 let mut out = Vec::new();
                 for sp in &p.subpaths {
-                    dash_subpath(sp, &pattern, s.dash_offset as f64, tol_local, dot_caps, &mut out)?;
+                    dash_subpath(
+                        sp,
+                        &pattern,
+                        s.dash_offset as f64,
+                        tol_local,
+                        dot_caps,
+                        &mut out,
+                    )?;
                 }
                 subpaths = out;
             }
@@ -102,8 +109,17 @@ pub fn dash_encoding(enc: &Encoding, tol: f32) -> Result<Option<Encoding>, Strok
             if let Style::Stroke(s) = &mut empty {
                 s.width = 0.0;
             }
-            let pt = p.subpaths.first().and_then(|sp| sp.segments.first()).map_or([0.0; 2], |s| s.points()[0]);
-            b.path(p.transform, &empty, enc.draws[path_ix].clone(), &[Subpath::polyline(&[pt, pt], false)]);
+            let pt = p
+                .subpaths
+                .first()
+                .and_then(|sp| sp.segments.first())
+                .map_or([0.0; 2], |s| s.points()[0]);
+            b.path(
+                p.transform,
+                &empty,
+                enc.draws[path_ix].clone(),
+                &[Subpath::polyline(&[pt, pt], false)],
+            );
         }
     }
     let mut out = b.finish();

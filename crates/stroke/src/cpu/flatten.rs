@@ -69,7 +69,11 @@ fn read_points(enc: &Encoding, ix: usize, tag: PathTag, point: u32) -> Result<&[
         .ok_or_else(|| malformed(ix, "path data too short"))
 }
 
-fn read_tag(enc: &Encoding, monoids: &[TagMonoid], ix: usize) -> Result<(PathTag, SegmentIndices), StrokeError> {
+fn read_tag(
+    enc: &Encoding,
+    monoids: &[TagMonoid],
+    ix: usize,
+) -> Result<(PathTag, SegmentIndices), StrokeError> {
     let tag = *enc
         .path_tags
         .get(ix)
@@ -162,7 +166,14 @@ pub fn flatten_segment(
             let (next, next_idx) = read_tag(enc, monoids, ix + 1)?;
             let next_pts = read_points(enc, ix + 1, next, next_idx.point)?;
             if !next.is_subpath_end() {
-                emit_join(&mut em, p3, t_last, next_pts[0], first_tangent(next_pts), &join_style);
+                emit_join(
+                    &mut em,
+                    p3,
+                    t_last,
+                    next_pts[0],
+                    first_tangent(next_pts),
+                    &join_style,
+                );
             } else if next.is_closed() {
                 emit_join(&mut em, p3, t_last, next_pts[1], next_pts[2], &join_style);
             } else {

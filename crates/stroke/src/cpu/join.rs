@@ -57,7 +57,14 @@ pub fn miter_within_limit(cos_theta: f32, limit: f32) -> bool {
 /// Emit the join at the end of a segment ending at `p0` with end tangent
 /// `t0`, continuing with a segment starting at `p1` (normally `p0`) with
 /// start tangent `t1`.
-pub fn emit_join<F: FnMut(Line)>(em: &mut Emitter<'_, F>, p0: V2, t0: V2, p1: V2, t1: V2, st: &JoinStyle) {
+pub fn emit_join<F: FnMut(Line)>(
+    em: &mut Emitter<'_, F>,
+    p0: V2,
+    t0: V2,
+    p1: V2,
+    t1: V2,
+    st: &JoinStyle,
+) {
     let h = st.h;
     let a = offset_point(p0, t0, h);
     let b = offset_point(p1, t1, h);
@@ -76,7 +83,11 @@ pub fn emit_join<F: FnMut(Line)>(em: &mut Emitter<'_, F>, p0: V2, t0: V2, p1: V2
     }
     let left_outer = cr <= 0.0;
     // Outer side points o0 -> o1 and outward normals.
-    let (o0, o1, sgn) = if left_outer { (a, b, 1.0) } else { (c, d, -1.0) };
+    let (o0, o1, sgn) = if left_outer {
+        (a, b, 1.0)
+    } else {
+        (c, d, -1.0)
+    };
     let v0 = scale(unit_normal(t0), sgn);
     let v1 = scale(unit_normal(t1), sgn);
     // Inner side: one line.

@@ -18,8 +18,9 @@ pub const WG_SIZE: usize = 256;
 pub fn reduce(tags: &[PathTag]) -> Vec<TagMonoid> {
     tags.chunks(WG_SIZE)
         .map(|c| {
-            c.iter()
-                .fold(TagMonoid::IDENTITY, |acc, &t| acc.combine(TagMonoid::new(t)))
+            c.iter().fold(TagMonoid::IDENTITY, |acc, &t| {
+                acc.combine(TagMonoid::new(t))
+            })
         })
         .collect()
 }

@@ -8,11 +8,17 @@
 //! chord-relative end angles th0, th1 (σ = th0 + th1, δ = th1 - th0) and arm
 //! ratios d0 = |q1 - q0|/|c|, d1 = |q3 - q2|/|c|, the estimated Fréchet
 //! distance to the Hermite spiral is |c| times
+//!
+//! ```text
 //!   4.6255e-6 |σ|⁵ + 7.5e-3 σ² |δ|                 (spiral vs its cubic fit)
 //! + 1.55 |A(d0, d1) - A(d̄0, d̄1)|                   (area difference)
 //! + (0.005 |σ| + 0.07 |δ|) √((d̄0 - d0)² + (d̄1 - d1)²)   (imbalance)
 //! with d̄ = 2 / (3 (1 + cos th)) the spiral's cubic-fit arms and
-//! A = 3/20 (2 d0 sin th0 + 2 d1 sin th1 - d0 d1 sin(th0 + th1)).
+//! A = 3/20 (2 d0 sin th0 + 2 d1 sin th1 - d0 d1 sin(th0 + th1)),
+//! ```
+//!
+//! multiplied by [`ESTIMATE_SAFETY`] because we use it beyond the range the
+//! paper validated.
 //!
 //! The estimate is only used where it is meaningful: both |th| ≤
 //! [`ANGLE_FIT_MAX`] (where the Hermite polynomial is accurate) and a chord
@@ -48,7 +54,7 @@
 //! curve end (the one-sided limit of higher-order contact), then (1, 0).
 
 use super::error::{check_tol, EulerError};
-use super::hermite::{self, ANGLE_FIT_MAX};
+use super::hermite::ANGLE_FIT_MAX;
 use super::seg::EulerSeg;
 use super::vec2::Vec2;
 
@@ -61,6 +67,11 @@ pub const DERIV_EPS: f32 = 1e-3;
 /// A chord shorter than this fraction of the control polygon is treated as
 /// closed (angles meaningless); only the hull bound applies.
 pub const MIN_CHORD_FRAC: f32 = 1e-5;
+/// Safety factor on the §7.1 estimate. The paper validates it as
+/// conservative for |th| ≤ 0.5 and arm ratios ≤ 0.6; we use it up to
+/// |th| ≤ 1.5, where `tests/euler_cubic.rs` measured the true distance of
+/// accepted spirals up to 1.14 × the estimate (dense f64 sampling).
+pub const ESTIMATE_SAFETY: f32 = 1.25;
 /// Upper bound of arc length / chord for Hermite spirals with |th| ≤
 /// ANGLE_FIT_MAX (checked in `tests/euler_hermite_derivation.rs`).
 pub const CHORD_TO_ARC_MAX: f32 = 1.55;
@@ -205,7 +216,8 @@ fn cubic_to_euler(c: &[Vec2; 4], tol: f32, f: &mut impl FnMut(&EulerSeg)) -> u32
             cl > MIN_CHORD_FRAC * hull && th0.abs() <= ANGLE_FIT_MAX && th1.abs() <= ANGLE_FIT_MAX;
         let bound = hull + cl * CHORD_TO_ARC_MAX;
         let err = if trusted {
-            (es_fit_error_normalized(th0, th1, arm0 / cl, arm1 / cl) * cl).min(bound)
+            (ESTIMATE_SAFETY * es_fit_error_normalized(th0, th1, arm0 / cl, arm1 / cl) * cl)
+                .min(bound)
         } else {
             hull
         };
@@ -259,6 +271,5 @@ mod tests {
         });
         assert_eq!(last, 1.0);
         assert!(n > 1);
-        let _ = hermite::from_angles(0.0, 0.0);
     }
 }

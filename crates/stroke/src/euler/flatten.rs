@@ -109,11 +109,7 @@ impl Plan {
         match *self {
             Plan::Uniform { total } => total,
             Plan::Spiral {
-                g0,
-                g1,
-                k1,
-                factor,
-                ..
+                g0, g1, k1, factor, ..
             } => (2.0 / 3.0) * ((g1 - g0) / k1).abs() * factor,
             Plan::Offset { f0, f1, k1, h, .. } => {
                 (f1 - f0).abs() / (4.0 * h.abs() * h.abs().sqrt() * k1.abs())

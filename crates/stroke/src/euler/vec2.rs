@@ -56,18 +56,12 @@ impl Vec2 {
 
     /// Complex multiplication (rotation and scale when `o` is a rotor).
     pub fn cmul(self, o: Vec2) -> Vec2 {
-        Vec2::new(
-            self.x * o.x - self.y * o.y,
-            self.x * o.y + self.y * o.x,
-        )
+        Vec2::new(self.x * o.x - self.y * o.y, self.x * o.y + self.y * o.x)
     }
 
     /// Complex multiplication by the conjugate of `o`.
     pub fn cmul_conj(self, o: Vec2) -> Vec2 {
-        Vec2::new(
-            self.x * o.x + self.y * o.y,
-            self.y * o.x - self.x * o.y,
-        )
+        Vec2::new(self.x * o.x + self.y * o.y, self.y * o.x - self.x * o.y)
     }
 
     /// Unit vector at angle `a` (radians).

@@ -85,7 +85,8 @@ pub fn case_from_seed(seed: u64) -> Case {
             continue;
         }
         let r_min = 1.0 / cubic.max_abs_curvature();
-        if !(r_min >= 0.5) {
+        // NaN (a point-like cubic) is rejected too.
+        if r_min.is_nan() || r_min < 0.5 {
             continue;
         }
         let h = (frac * r_min).min(25.0);

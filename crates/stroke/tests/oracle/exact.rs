@@ -115,7 +115,8 @@ impl Cubic {
         let mut best = f(0.0);
         for i in 1..=N {
             let v = f(i as f64 / N as f64);
-            if !(v <= best) {
+            // An infinite or NaN sample wins: it flags a vanishing p'.
+            if v.is_nan() || v > best {
                 best = v;
                 best_i = i;
             }

@@ -175,10 +175,14 @@ pub struct Bracket {
     pub witness: V2,
 }
 
+/// A piece of A still to bound: its end points, each with (distance to B,
+/// index of the nearest segment of B).
+type PendingPiece = (V2, (f64, usize), V2, (f64, usize));
+
 /// Directed Hausdorff distance sup_{x ∈ ∪A} dist(x, ∪B), bracketed to `eps`.
 pub fn directed(a: &[Seg], b: &SegIndex, eps: f64) -> Bracket {
     let mut out = Bracket::default();
-    let mut stack: Vec<(V2, (f64, usize), V2, (f64, usize))> = Vec::new();
+    let mut stack: Vec<PendingPiece> = Vec::new();
     for &(p0, p1) in a {
         let n0 = b.nearest(p0);
         let n1 = b.nearest(p1);

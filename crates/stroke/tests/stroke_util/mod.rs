@@ -89,7 +89,11 @@ pub fn watertight(lines: &[Line]) -> Result<(), String> {
             .iter()
             .map(|((x, y), c)| format!("({}, {}) x{c}", f32::from_bits(*x), f32::from_bits(*y)))
             .collect();
-        Err(format!("{} lines, unmatched: {}", lines.len(), pts.join(", ")))
+        Err(format!(
+            "{} lines, unmatched: {}",
+            lines.len(),
+            pts.join(", ")
+        ))
     }
 }
 
@@ -106,7 +110,12 @@ pub fn signed_area(lines: &[Line]) -> f64 {
     lines
         .iter()
         .map(|l| {
-            let (x0, y0, x1, y1) = (l.p0[0] as f64, l.p0[1] as f64, l.p1[0] as f64, l.p1[1] as f64);
+            let (x0, y0, x1, y1) = (
+                l.p0[0] as f64,
+                l.p0[1] as f64,
+                l.p1[0] as f64,
+                l.p1[1] as f64,
+            );
             0.5 * (x0 * y1 - x1 * y0)
         })
         .sum()
@@ -149,7 +158,12 @@ pub fn nonzero_area(lines: &[Line], rows: usize) -> f64 {
         let y = b[1] + (r as f64 + 0.5) * dy;
         xs.clear();
         for l in lines {
-            let (x0, y0, x1, y1) = (l.p0[0] as f64, l.p0[1] as f64, l.p1[0] as f64, l.p1[1] as f64);
+            let (x0, y0, x1, y1) = (
+                l.p0[0] as f64,
+                l.p0[1] as f64,
+                l.p1[0] as f64,
+                l.p1[1] as f64,
+            );
             if (y0 <= y) != (y1 <= y) {
                 let t = (y - y0) / (y1 - y0);
                 xs.push((x0 + t * (x1 - x0), if y1 > y0 { 1 } else { -1 }));
@@ -171,7 +185,12 @@ pub fn nonzero_area(lines: &[Line], rows: usize) -> f64 {
 pub fn winding(lines: &[Line], p: [f64; 2]) -> i32 {
     let mut w = 0;
     for l in lines {
-        let (x0, y0, x1, y1) = (l.p0[0] as f64, l.p0[1] as f64, l.p1[0] as f64, l.p1[1] as f64);
+        let (x0, y0, x1, y1) = (
+            l.p0[0] as f64,
+            l.p0[1] as f64,
+            l.p1[0] as f64,
+            l.p1[1] as f64,
+        );
         if (y0 <= p[1]) != (y1 <= p[1]) {
             let t = (p[1] - y0) / (y1 - y0);
             if x0 + t * (x1 - x0) > p[0] {

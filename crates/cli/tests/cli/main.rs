@@ -1,0 +1,9 @@
+//! Integration tests of the `strokex` binary: one test binary (ripgrep
+//! style), one module per area. Each test writes its inputs to a fresh temp
+//! directory and runs the built binary on them.
+
+mod args;
+mod errors;
+mod info;
+mod render;
+mod util;
