@@ -27,7 +27,7 @@ pub struct Cli {
 
 #[derive(Debug, Args)]
 pub struct GlobalArgs {
-    /// Print what happens (adapter, sizes, timings) on stderr.
+    /// Print what happens (backend, sizes, timings) on stderr.
     #[arg(short, long, global = true, conflicts_with = "quiet")]
     pub verbose: bool,
     /// Silence warnings (errors are still printed).
@@ -37,7 +37,7 @@ pub struct GlobalArgs {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Render an SVG to a PNG (not available yet: lands with the rasterizer).
+    /// Render an SVG to a PNG (CPU twin; the GPU rasterizer is not available yet).
     Render(RenderArgs),
     /// Print what a scene holds and which pipeline stages it needs.
     Info(InfoArgs),
@@ -60,12 +60,15 @@ pub struct SizeArgs {
 }
 
 /// Which implementation runs the pipeline.
+///
+/// The GPU kernels are not written yet: `auto` runs the CPU twin (and `-v`
+/// says so), and `gpu` is an error, never a silent fallback to the CPU.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
 pub enum Backend {
-    /// A hardware GPU when there is one, else the CPU twin.
+    /// The best available implementation: the CPU twin for now.
     #[default]
     Auto,
-    /// Any wgpu adapter, software ones (lavapipe) included; none is an error.
+    /// The GPU kernels (not available yet: an error).
     Gpu,
     /// The CPU twin.
     Cpu,
@@ -96,12 +99,15 @@ pub struct RenderArgs {
     /// Flattening tolerance in device pixels (finite, > 0).
     #[arg(long, value_name = "PX", default_value_t = DEFAULT_TOLERANCE, value_parser = parse_tolerance, allow_negative_numbers = true)]
     pub tolerance: f32,
+    /// Which pipeline runs: `auto` and `cpu` run the CPU twin; the GPU
+    /// rasterizer is not available yet.
     #[arg(long, value_enum, default_value_t = Backend::Auto)]
     pub backend: Backend,
-    /// Background colour (accepted for resvg compatibility; used once
-    /// rendering lands).
-    #[arg(long, value_name = "COLOR")]
-    pub background: Option<String>,
+    /// Background colour under the scene: `#rgb`, `#rgba`, `#rrggbb`,
+    /// `#rrggbbaa` or a name (white, black, transparent, red, ...);
+    /// transparent when absent.
+    #[arg(long, value_name = "COLOR", value_parser = parse_color)]
+    pub background: Option<[u8; 4]>,
 }
 
 #[derive(Debug, Args)]
@@ -123,6 +129,74 @@ pub fn parse_tolerance(s: &str) -> Result<f32, String> {
 /// `--zoom`: a finite number > 0.
 pub fn parse_zoom(s: &str) -> Result<f32, String> {
     positive_finite(s, "zoom")
+}
+
+/// Named colours `--background` accepts (CSS basic colours and a few
+/// common extras), straight RGBA8.
+const NAMED_COLORS: &[(&str, [u8; 4])] = &[
+    ("transparent", [0, 0, 0, 0]),
+    ("black", [0, 0, 0, 255]),
+    ("white", [255, 255, 255, 255]),
+    ("red", [255, 0, 0, 255]),
+    ("green", [0, 128, 0, 255]),
+    ("blue", [0, 0, 255, 255]),
+    ("lime", [0, 255, 0, 255]),
+    ("yellow", [255, 255, 0, 255]),
+    ("cyan", [0, 255, 255, 255]),
+    ("aqua", [0, 255, 255, 255]),
+    ("magenta", [255, 0, 255, 255]),
+    ("fuchsia", [255, 0, 255, 255]),
+    ("gray", [128, 128, 128, 255]),
+    ("grey", [128, 128, 128, 255]),
+    ("silver", [192, 192, 192, 255]),
+    ("maroon", [128, 0, 0, 255]),
+    ("olive", [128, 128, 0, 255]),
+    ("navy", [0, 0, 128, 255]),
+    ("purple", [128, 0, 128, 255]),
+    ("teal", [0, 128, 128, 255]),
+    ("orange", [255, 165, 0, 255]),
+];
+
+/// `--background`: a CSS-like colour, `#rgb`, `#rgba`, `#rrggbb`,
+/// `#rrggbbaa` or a name from [`NAMED_COLORS`] (case-insensitive), as
+/// straight RGBA8.
+pub fn parse_color(s: &str) -> Result<[u8; 4], String> {
+    let t = s.trim();
+    let bad = || {
+        format!(
+            "colour must be #rgb, #rgba, #rrggbb, #rrggbbaa or a name such as white, \
+             black or transparent, got {s:?}"
+        )
+    };
+    if let Some(hex) = t.strip_prefix('#') {
+        if !hex.bytes().all(|b| b.is_ascii_hexdigit()) {
+            return Err(bad());
+        }
+        let digit = |i: usize| u8::from_str_radix(&hex[i..i + 1], 16).map_err(|_| bad());
+        let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).map_err(|_| bad());
+        return match hex.len() {
+            3 | 4 => {
+                let mut c = [255u8; 4];
+                for (i, v) in c.iter_mut().take(hex.len()).enumerate() {
+                    *v = digit(i)? * 17;
+                }
+                Ok(c)
+            }
+            6 | 8 => {
+                let mut c = [255u8; 4];
+                for (i, v) in c.iter_mut().take(hex.len() / 2).enumerate() {
+                    *v = byte(2 * i)?;
+                }
+                Ok(c)
+            }
+            _ => Err(bad()),
+        };
+    }
+    NAMED_COLORS
+        .iter()
+        .find(|(name, _)| name.eq_ignore_ascii_case(t))
+        .map(|&(_, c)| c)
+        .ok_or_else(bad)
 }
 
 fn positive_finite(s: &str, what: &str) -> Result<f32, String> {
@@ -155,6 +229,39 @@ mod tests {
         assert_eq!(parse_tolerance(" 2 "), Ok(2.0));
         for bad in ["0", "-1", "nan", "NaN", "inf", "-inf", "1e39", "abc", ""] {
             assert!(parse_tolerance(bad).is_err(), "{bad:?} accepted");
+        }
+    }
+
+    #[test]
+    fn color_parsing() {
+        assert_eq!(parse_color("#fff"), Ok([255, 255, 255, 255]));
+        assert_eq!(parse_color("#1a2"), Ok([0x11, 0xaa, 0x22, 255]));
+        assert_eq!(parse_color("#1a28"), Ok([0x11, 0xaa, 0x22, 0x88]));
+        assert_eq!(parse_color("#102030"), Ok([0x10, 0x20, 0x30, 255]));
+        assert_eq!(parse_color("#10203040"), Ok([0x10, 0x20, 0x30, 0x40]));
+        assert_eq!(parse_color("#ABCDEF"), Ok([0xab, 0xcd, 0xef, 255]));
+        assert_eq!(parse_color("white"), Ok([255, 255, 255, 255]));
+        assert_eq!(parse_color("Black"), Ok([0, 0, 0, 255]));
+        assert_eq!(parse_color("transparent"), Ok([0, 0, 0, 0]));
+        assert_eq!(parse_color("red"), Ok([255, 0, 0, 255]));
+        assert_eq!(parse_color("green"), Ok([0, 128, 0, 255]));
+        assert_eq!(parse_color("blue"), Ok([0, 0, 255, 255]));
+        for bad in [
+            "",
+            "#",
+            "#12",
+            "#12345",
+            "#1234567",
+            "#123456789",
+            "#ggg",
+            "#+12",
+            "#-1-",
+            "#é12",
+            "whit",
+            "rgb(1,2,3)",
+            "0xffffff",
+        ] {
+            assert!(parse_color(bad).is_err(), "{bad:?} accepted");
         }
     }
 

@@ -24,8 +24,8 @@ fn tolerance_must_be_finite_and_positive() {
     assert!(!t.path().join("o.png").exists());
 }
 
-/// A valid tolerance gets past argument parsing: the run then stops at
-/// "not available" (exit 1), not at a usage error.
+/// A valid tolerance gets past argument parsing and is used: the run
+/// succeeds and writes its output.
 #[test]
 fn valid_tolerance_is_accepted() {
     let t = TempDir::new();
@@ -42,8 +42,16 @@ fn valid_tolerance_is_accepted() {
             "cpu",
         ],
     );
-    r.expect_code(1);
-    assert!(r.stderr.contains("not available yet"), "{}", r.stderr);
+    r.expect_code(0);
+    assert!(t.path().join("o.png").is_file());
+    let r = strokex_in(
+        t.path(),
+        &["expand", "a.svg", "-o", "o.json", "--tolerance", "0.1"],
+    );
+    r.expect_code(0);
+    let j: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(t.path().join("o.json")).unwrap()).unwrap();
+    assert_eq!(j["tolerance"].as_f64().map(|v| v as f32), Some(0.1f32));
 }
 
 #[test]
@@ -92,7 +100,14 @@ fn help_and_version_exit_0() {
     }
     let r = strokex_in(t.path(), &["render", "--help"]);
     r.expect_code(0);
-    for opt in ["--width", "--height", "--zoom", "--tolerance", "--backend"] {
+    for opt in [
+        "--width",
+        "--height",
+        "--zoom",
+        "--tolerance",
+        "--backend",
+        "--background",
+    ] {
         assert!(r.stdout.contains(opt), "{opt} missing from:\n{}", r.stdout);
     }
     let r = strokex_in(t.path(), &["--version"]);

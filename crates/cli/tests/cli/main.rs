@@ -4,6 +4,7 @@
 
 mod args;
 mod errors;
+mod expand;
 mod info;
 mod render;
 mod util;

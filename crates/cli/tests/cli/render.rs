@@ -1,36 +1,134 @@
-//! `strokex render` before the rasterizer: load and encode, then say that
-//! rendering is not available, exit 1, and write nothing.
+//! `strokex render` with the CPU twin: PNG output of the right size and
+//! content, byte-identical across runs, written atomically; `--backend gpu`
+//! is an error (no GPU rasterizer yet), never a silent CPU fallback.
 
-use crate::util::{strokex_in, TempDir, SCENE};
+use crate::util::{
+    dir_entries, hello_svg, pixels_differing, resvg_png, strokex_in, Png, TempDir, SCENE,
+};
+
+fn render_hello(t: &TempDir, out: &str, extra: &[&str]) -> Png {
+    let svg = hello_svg();
+    let svg = svg.to_str().unwrap();
+    let mut args = vec!["render", svg, out];
+    args.extend_from_slice(extra);
+    let r = strokex_in(t.path(), &args);
+    r.expect_code(0);
+    assert!(r.stdout.is_empty(), "{}", r.stdout);
+    assert!(r.strokex_lines().is_empty(), "{}", r.stderr);
+    Png::read(&t.path().join(out))
+}
 
 #[test]
-fn render_reports_not_available_and_writes_no_file() {
+fn hello_renders_at_the_svg_size() {
     let t = TempDir::new();
-    t.write("a.svg", SCENE);
     for backend in ["cpu", "auto"] {
-        let r = strokex_in(
-            t.path(),
-            &["render", "a.svg", "out.png", "--backend", backend],
-        );
-        r.expect_code(1);
-        let lines = r.strokex_lines();
-        assert_eq!(lines.len(), 1, "{}", r.stderr);
+        let png = render_hello(&t, "out.png", &["--backend", backend]);
+        assert_eq!((png.width, png.height), (200, 120));
         assert!(
-            lines[0].starts_with("strokex: a.svg: rendering is not available yet"),
-            "{}",
-            lines[0]
+            png.rgba.chunks(4).any(|p| p[3] != 0),
+            "every pixel is transparent"
         );
+        // Outside the rounded rect (x, y >= 4): transparent.
+        assert_eq!(png.pixel(0, 0), [0, 0, 0, 0]);
+        // Inside the teal triangle (112,100 124,76 136,100): its fill
+        // #2a9d8f, opaque.
+        let p = png.pixel(124, 93);
+        let want = [0x2a, 0x9d, 0x8f, 255];
         assert!(
-            !t.path().join("out.png").exists(),
-            "render created its output"
+            p.iter().zip(want).all(|(a, b)| a.abs_diff(b) <= 2),
+            "{p:?} vs {want:?}"
         );
-        assert!(r.stdout.is_empty());
+        assert_eq!(dir_entries(t.path()), vec!["out.png".to_string()]);
     }
 }
 
-/// Input errors come before the not-available message, so they are real.
 #[test]
-fn render_reports_input_errors_first() {
+fn output_is_byte_identical_across_runs() {
+    let t = TempDir::new();
+    render_hello(&t, "a.png", &[]);
+    render_hello(&t, "b.png", &[]);
+    // Overwriting an existing output works too.
+    render_hello(&t, "b.png", &[]);
+    let a = std::fs::read(t.path().join("a.png")).unwrap();
+    let b = std::fs::read(t.path().join("b.png")).unwrap();
+    assert!(!a.is_empty());
+    assert!(a == b, "two renders of the same file differ");
+    assert_eq!(
+        dir_entries(t.path()),
+        vec!["a.png".to_string(), "b.png".to_string()]
+    );
+}
+
+#[test]
+fn width_scales_the_output() {
+    let t = TempDir::new();
+    let png = render_hello(&t, "w.png", &["--width", "100"]);
+    assert_eq!((png.width, png.height), (100, 60));
+    let png = render_hello(&t, "z.png", &["--zoom", "2"]);
+    assert_eq!((png.width, png.height), (400, 240));
+    // The triangle scales with the image.
+    assert_eq!(png.pixel(248, 186)[3], 255);
+}
+
+#[test]
+fn background_fills_every_pixel() {
+    let t = TempDir::new();
+    let png = render_hello(&t, "white.png", &["--background", "white"]);
+    assert!(
+        png.rgba.chunks(4).all(|p| p[3] == 255),
+        "a pixel is not opaque"
+    );
+    assert_eq!(png.pixel(0, 0), [255, 255, 255, 255]);
+    let png = render_hello(&t, "hex.png", &["--background", "#102030"]);
+    assert_eq!(png.pixel(0, 0), [0x10, 0x20, 0x30, 255]);
+    let png = render_hello(&t, "alpha.png", &["--background", "#ff000080"]);
+    assert_eq!(png.pixel(0, 0), [255, 0, 0, 0x80]);
+    let png = render_hello(&t, "none.png", &["--background", "transparent"]);
+    assert_eq!(png.pixel(0, 0), [0, 0, 0, 0]);
+}
+
+#[test]
+fn bad_background_is_a_usage_error() {
+    let t = TempDir::new();
+    t.write("a.svg", SCENE);
+    for bad in ["nope", "#12", "#gggggg", ""] {
+        let r = strokex_in(
+            t.path(),
+            &["render", "a.svg", "out.png", "--background", bad],
+        );
+        r.expect_code(2);
+        assert!(r.stderr.contains("--background"), "{bad}: {}", r.stderr);
+        assert!(r.stderr.contains("colour must be"), "{bad}: {}", r.stderr);
+    }
+    assert_eq!(dir_entries(t.path()), vec!["a.svg".to_string()]);
+}
+
+/// Solid fills and strokes (round joins and caps, a dashed stroke): the
+/// CPU twin matches resvg except along anti-aliased edges.
+#[test]
+fn matches_resvg_on_solid_paints() {
+    let t = TempDir::new();
+    t.write("a.svg", SCENE);
+    let r = strokex_in(t.path(), &["render", "a.svg", "out.png"]);
+    r.expect_code(0);
+    let ours = Png::read(&t.path().join("out.png"));
+    let reference = resvg_png(SCENE.as_bytes());
+    let total = (ours.width * ours.height) as usize;
+    // Anti-aliasing differs along edges by up to ~64 levels; more than
+    // that is a missing or misplaced shape (the 1-px dashed stroke alone
+    // covers about 30 pixels).
+    let over64 = pixels_differing(&ours, &reference, 64);
+    assert!(
+        over64 * 400 <= total,
+        "{over64} of {total} pixels differ by more than 64"
+    );
+    // Something was drawn: the red fill.
+    assert_eq!(ours.pixel(25, 30), [255, 0, 0, 255]);
+}
+
+/// Input errors are reported, and nothing is written.
+#[test]
+fn render_reports_input_errors() {
     let t = TempDir::new();
     t.write("bad.svg", "<svg");
     let r = strokex_in(
@@ -38,8 +136,33 @@ fn render_reports_input_errors_first() {
         &["render", "bad.svg", "out.png", "--backend", "cpu"],
     );
     r.expect_code(1);
-    assert!(r.stderr.contains("SVG data parsing failed"), "{}", r.stderr);
-    assert!(!r.stderr.contains("not available"), "{}", r.stderr);
+    let lines = r.strokex_lines();
+    assert_eq!(lines.len(), 1, "{}", r.stderr);
+    assert!(lines[0].starts_with("strokex: bad.svg: "), "{}", lines[0]);
+    assert!(lines[0].contains("SVG data parsing failed"), "{}", r.stderr);
+    assert_eq!(dir_entries(t.path()), vec!["bad.svg".to_string()]);
+}
+
+#[test]
+fn bad_output_directory_fails_cleanly() {
+    let t = TempDir::new();
+    t.write("a.svg", SCENE);
+    t.write("file", "x");
+    for out in ["no/such/dir/out.png", "file/out.png"] {
+        let r = strokex_in(t.path(), &["render", "a.svg", out]);
+        r.expect_code(1);
+        let lines = r.strokex_lines();
+        assert_eq!(lines.len(), 1, "{}", r.stderr);
+        assert!(
+            lines[0].starts_with(&format!("strokex: {out}: cannot create the output")),
+            "{}",
+            lines[0]
+        );
+    }
+    assert_eq!(
+        dir_entries(t.path()),
+        vec!["a.svg".to_string(), "file".to_string()]
+    );
 }
 
 #[test]
@@ -59,20 +182,33 @@ fn verbose_reports_backend_and_sizes() {
             "2",
         ],
     );
-    r.expect_code(1);
+    r.expect_code(0);
     assert!(
         r.stderr.contains("backend: CPU twin (--backend cpu)"),
         "{}",
         r.stderr
     );
     assert!(r.stderr.contains("output 200x160 px"), "{}", r.stderr);
+    assert!(r.stderr.contains("wrote out.png"), "{}", r.stderr);
+    let r = strokex_in(t.path(), &["-v", "render", "a.svg", "out.png"]);
+    r.expect_code(0);
+    assert!(
+        r.stderr.contains(
+            "backend: CPU twin (--backend auto: the GPU rasterizer is not available yet)"
+        ),
+        "{}",
+        r.stderr
+    );
+    // Without -v, a clean run prints nothing.
+    let r = strokex_in(t.path(), &["render", "a.svg", "out.png"]);
+    r.expect_code(0);
+    assert!(r.stderr.is_empty(), "{}", r.stderr);
 }
 
-/// `--backend gpu` takes any adapter; without one it is an error, never a
-/// silent CPU fallback. Which of the two happens depends on the machine, so
-/// the test checks whichever applies.
+/// `--backend gpu`: an error (the GPU rasterizer is not written yet), never
+/// a silent CPU fallback, and no output file.
 #[test]
-fn backend_gpu_uses_an_adapter_or_fails() {
+fn backend_gpu_is_an_error_without_fallback() {
     let t = TempDir::new();
     t.write("a.svg", SCENE);
     let r = strokex_in(
@@ -80,14 +216,20 @@ fn backend_gpu_uses_an_adapter_or_fails() {
         &["-v", "render", "a.svg", "out.png", "--backend", "gpu"],
     );
     r.expect_code(1);
-    let on_gpu = r.stderr.contains("backend: GPU, ");
-    let no_adapter = r.stderr.contains("no wgpu adapter");
-    assert!(on_gpu ^ no_adapter, "{}", r.stderr);
+    let errors = r.strokex_lines();
+    assert_eq!(errors.len(), 1, "{}", r.stderr);
+    assert!(
+        errors[0]
+            .starts_with("strokex: a.svg: --backend gpu: the GPU rasterizer is not available yet"),
+        "{}",
+        errors[0]
+    );
     assert!(!r.stderr.contains("CPU twin"), "{}", r.stderr);
+    assert_eq!(dir_entries(t.path()), vec!["a.svg".to_string()]);
 }
 
 #[test]
-fn unsupported_features_warn_unless_quiet() {
+fn unsupported_features_warn_once_unless_quiet() {
     let t = TempDir::new();
     t.write(
         "mask.svg",
@@ -100,18 +242,21 @@ fn unsupported_features_warn_unless_quiet() {
         t.path(),
         &["render", "mask.svg", "out.png", "--backend", "cpu"],
     );
-    r.expect_code(1);
-    assert!(
+    r.expect_code(0);
+    assert_eq!(
         r.stderr
-            .contains("strokex: warning: mask.svg: not drawn yet: mask"),
+            .matches("strokex: warning: mask.svg: not drawn yet: mask")
+            .count(),
+        1,
         "{}",
         r.stderr
     );
+    assert_eq!(r.stderr.matches("mask").count(), 2, "{}", r.stderr);
+    assert!(t.path().join("out.png").exists());
     let r = strokex_in(
         t.path(),
         &["-q", "render", "mask.svg", "out.png", "--backend", "cpu"],
     );
-    r.expect_code(1);
-    assert!(!r.stderr.contains("warning"), "{}", r.stderr);
-    assert!(r.stderr.contains("not available yet"), "{}", r.stderr);
+    r.expect_code(0);
+    assert!(r.stderr.is_empty(), "{}", r.stderr);
 }

@@ -102,3 +102,98 @@ pub const SCENE: &str = r#"<svg xmlns="http://www.w3.org/2000/svg" width="100" h
   <path d="M0 70 Q 10 60 20 70 L 30 70" fill="none" stroke="green" stroke-dasharray="4 2" stroke-linejoin="bevel"/>
 </svg>
 "#;
+
+/// The README example (gradient fill, round-joined strokes, a dashed
+/// stroke): 200 x 120.
+pub fn hello_svg() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testdata/examples/hello.svg")
+}
+
+/// The file names in `dir`, sorted (to check that nothing else, such as a
+/// leftover temporary file, was written).
+pub fn dir_entries(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// A decoded PNG: size and un-premultiplied RGBA8.
+pub struct Png {
+    pub width: u32,
+    pub height: u32,
+    pub rgba: Vec<u8>,
+}
+
+impl Png {
+    pub fn read(path: &Path) -> Png {
+        let img = image::open(path)
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+            .to_rgba8();
+        Png {
+            width: img.width(),
+            height: img.height(),
+            rgba: img.into_raw(),
+        }
+    }
+
+    pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
+        let i = ((y * self.width + x) * 4) as usize;
+        [
+            self.rgba[i],
+            self.rgba[i + 1],
+            self.rgba[i + 2],
+            self.rgba[i + 3],
+        ]
+    }
+}
+
+/// The reference rendering of `svg` by resvg at its own size, as
+/// un-premultiplied RGBA8.
+pub fn resvg_png(svg: &[u8]) -> Png {
+    let tree = usvg::Tree::from_data(svg, &usvg::Options::default()).unwrap();
+    let size = tree.size().to_int_size();
+    let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height()).unwrap();
+    resvg::render(&tree, tiny_skia::Transform::default(), &mut pixmap.as_mut());
+    let rgba = pixmap
+        .pixels()
+        .iter()
+        .flat_map(|p| {
+            let c = p.demultiply();
+            [c.red(), c.green(), c.blue(), c.alpha()]
+        })
+        .collect();
+    Png {
+        width: size.width(),
+        height: size.height(),
+        rgba,
+    }
+}
+
+/// How many pixels of two same-sized images differ by more than `by` in
+/// some premultiplied channel (so the colour of nearly transparent edge
+/// pixels counts as little as it shows).
+pub fn pixels_differing(a: &Png, b: &Png, by: u8) -> usize {
+    assert_eq!((a.width, a.height), (b.width, b.height), "sizes differ");
+    fn premul(p: &[u8]) -> [u32; 4] {
+        let a = u32::from(p[3]);
+        [
+            u32::from(p[0]) * a / 255,
+            u32::from(p[1]) * a / 255,
+            u32::from(p[2]) * a / 255,
+            a,
+        ]
+    }
+    a.rgba
+        .chunks(4)
+        .zip(b.rgba.chunks(4))
+        .filter(|(p, q)| {
+            premul(p)
+                .iter()
+                .zip(premul(q).iter())
+                .any(|(x, y)| x.abs_diff(*y) > u32::from(by))
+        })
+        .count()
+}

@@ -1,0 +1,358 @@
+//! `strokex expand`: the line soup of the CPU stroke twin as JSON or as an
+//! SVG of filled outlines ("stroke to path"), written atomically;
+//! `--backend gpu` is an error (no GPU stroke kernel yet).
+
+use std::collections::HashMap;
+
+use serde_json::Value;
+
+use crate::util::{
+    dir_entries, hello_svg, pixels_differing, resvg_png, strokex_in, Png, TempDir, SCENE,
+};
+
+/// One stroked line `M10 10 L50 10`, width 4, butt caps; and an unnamed
+/// fill after it.
+const LINE: &str = r#"<svg xmlns="http://www.w3.org/2000/svg" width="60" height="20">
+  <path id="bar" d="M10 10 L50 10" fill="none" stroke="black" stroke-width="4"/>
+  <path d="M0 0 H5 V5 Z" fill="red"/>
+</svg>
+"#;
+
+fn expand_json(t: &TempDir, svg: &str, extra: &[&str]) -> Value {
+    let mut args = vec!["expand", svg, "-o", "out.json"];
+    args.extend_from_slice(extra);
+    let r = strokex_in(t.path(), &args);
+    r.expect_code(0);
+    assert!(r.stdout.is_empty(), "{}", r.stdout);
+    assert!(r.strokex_lines().is_empty(), "{}", r.stderr);
+    let bytes = std::fs::read(t.path().join("out.json")).unwrap();
+    serde_json::from_slice(&bytes).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The segments of a JSON path entry as `[x0, y0, x1, y1]`.
+fn segments(path: &Value) -> Vec<[f64; 4]> {
+    path["segments"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| {
+            let s = s.as_array().unwrap();
+            assert_eq!(s.len(), 4, "{s:?}");
+            [0, 1, 2, 3].map(|i| s[i].as_f64().unwrap())
+        })
+        .collect()
+}
+
+/// Every point is left by as many segments as arrive at it (exact
+/// values): the segments form closed loops.
+fn assert_closed(segs: &[[f64; 4]]) {
+    let mut balance: HashMap<(u64, u64), i64> = HashMap::new();
+    for s in segs {
+        *balance.entry((s[0].to_bits(), s[1].to_bits())).or_default() += 1;
+        *balance.entry((s[2].to_bits(), s[3].to_bits())).or_default() -= 1;
+    }
+    let open: Vec<_> = balance.iter().filter(|(_, &n)| n != 0).collect();
+    assert!(open.is_empty(), "outline not closed at {open:?}");
+}
+
+#[test]
+fn json_of_a_butt_capped_line() {
+    let t = TempDir::new();
+    t.write("line.svg", LINE);
+    let j = expand_json(&t, "line.svg", &["--tolerance", "0.5", "--backend", "cpu"]);
+    let keys: Vec<&String> = j.as_object().unwrap().keys().collect();
+    assert_eq!(keys.len(), 2, "{j}");
+    assert_eq!(j["tolerance"], 0.5);
+    let paths = j["paths"].as_array().unwrap();
+    assert_eq!(paths.len(), 2, "{j}");
+    assert_eq!(paths[0]["id"], "bar");
+    // No id: the path index, as a string.
+    assert_eq!(paths[1]["id"], "1");
+    for p in paths {
+        assert_eq!(p.as_object().unwrap().len(), 2, "{p}");
+    }
+
+    let segs = segments(&paths[0]);
+    assert!(segs.len() >= 4, "{segs:?}");
+    assert_closed(&segs);
+    let (mut lo, mut hi) = ([f64::MAX; 2], [f64::MIN; 2]);
+    for s in &segs {
+        for p in [[s[0], s[1]], [s[2], s[3]]] {
+            for k in 0..2 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+    }
+    for (got, want) in lo.iter().chain(&hi).zip([10.0, 8.0, 50.0, 12.0]) {
+        assert!((got - want).abs() <= 1e-3, "bbox {lo:?}..{hi:?}");
+    }
+
+    // The fill is its own outline: the triangle's 3 sides.
+    let fill = segments(&paths[1]);
+    assert_eq!(fill.len(), 3, "{fill:?}");
+    assert_closed(&fill);
+}
+
+#[test]
+fn size_options_scale_the_outlines() {
+    let t = TempDir::new();
+    t.write("line.svg", LINE);
+    let j = expand_json(&t, "line.svg", &["--zoom", "2"]);
+    assert_eq!(j["tolerance"], 0.25);
+    let segs = segments(&j["paths"][0]);
+    let xmax = segs.iter().map(|s| s[0].max(s[2])).fold(f64::MIN, f64::max);
+    let ymin = segs.iter().map(|s| s[1].min(s[3])).fold(f64::MAX, f64::min);
+    assert!((xmax - 100.0).abs() <= 1e-3, "{xmax}");
+    assert!((ymin - 16.0).abs() <= 1e-3, "{ymin}");
+}
+
+#[test]
+fn every_path_of_a_scene_is_closed() {
+    let t = TempDir::new();
+    let hello = hello_svg();
+    let j = expand_json(&t, hello.to_str().unwrap(), &[]);
+    let paths = j["paths"].as_array().unwrap();
+    // rect, 2 strokes, circle fill + dashed stroke, polygon fill + stroke.
+    assert_eq!(paths.len(), 7, "{j}");
+    for p in paths {
+        let segs = segments(p);
+        assert!(!segs.is_empty(), "{p}");
+        assert_closed(&segs);
+    }
+}
+
+/// Count the paths of a usvg tree, and collect their fill colours and rules.
+fn usvg_paths(g: &usvg::Group, out: &mut Vec<([u8; 3], f32, usvg::FillRule)>) {
+    for n in g.children() {
+        match n {
+            usvg::Node::Group(g) => usvg_paths(g, out),
+            usvg::Node::Path(p) => {
+                let f = p.fill().expect("every path is filled");
+                let usvg::Paint::Color(c) = f.paint() else {
+                    panic!("not a solid fill")
+                };
+                assert!(p.stroke().is_none());
+                out.push(([c.red, c.green, c.blue], f.opacity().get(), f.rule()));
+            }
+            _ => panic!("unexpected node {n:?}"),
+        }
+    }
+}
+
+fn expand_svg(t: &TempDir, svg: &str, extra: &[&str]) -> String {
+    let mut args = vec!["expand", svg, "-o", "out.svg"];
+    args.extend_from_slice(extra);
+    let r = strokex_in(t.path(), &args);
+    r.expect_code(0);
+    assert!(r.strokex_lines().is_empty(), "{}", r.stderr);
+    std::fs::read_to_string(t.path().join("out.svg")).unwrap()
+}
+
+#[test]
+fn svg_output_has_one_filled_path_per_input_path() {
+    let t = TempDir::new();
+    t.write("a.svg", SCENE);
+    let text = expand_svg(&t, "a.svg", &[]);
+    let tree = usvg::Tree::from_str(&text, &usvg::Options::default()).unwrap();
+    assert_eq!((tree.size().width(), tree.size().height()), (100.0, 80.0));
+    let mut paths = Vec::new();
+    usvg_paths(tree.root(), &mut paths);
+    assert_eq!(
+        paths,
+        vec![
+            ([255, 0, 0], 1.0, usvg::FillRule::NonZero),
+            ([0, 0, 255], 1.0, usvg::FillRule::NonZero),
+            ([0, 128, 0], 1.0, usvg::FillRule::NonZero),
+        ]
+    );
+    assert_eq!(dir_entries(t.path()), vec!["a.svg", "out.svg"]);
+}
+
+/// "Stroke to path": resvg draws the expanded SVG like the original.
+#[test]
+fn svg_output_renders_like_the_original() {
+    let t = TempDir::new();
+    t.write("a.svg", SCENE);
+    let text = expand_svg(&t, "a.svg", &["--tolerance", "0.1"]);
+    let original = resvg_png(SCENE.as_bytes());
+    let expanded = resvg_png(text.as_bytes());
+    let total = (original.width * original.height) as usize;
+    // Anti-aliasing differs along edges by up to ~64 levels; more than
+    // that is a missing or misplaced shape (the 1-px dashed stroke alone
+    // covers about 30 pixels).
+    let over64 = pixels_differing(&original, &expanded, 64);
+    assert!(
+        over64 * 400 <= total,
+        "{over64} of {total} pixels differ by more than 64"
+    );
+    // The stroke is there: a pixel on the blue curve's middle (y ~ 2.5).
+    assert_eq!(original.pixel(25, 2), [0, 0, 255, 255]);
+    assert_eq!(expanded.pixel(25, 2), [0, 0, 255, 255]);
+    let blank = Png {
+        width: original.width,
+        height: original.height,
+        rgba: vec![0; total * 4],
+    };
+    assert!(pixels_differing(&expanded, &blank, 16) * 10 > total);
+}
+
+/// Fill opacity and even-odd fills carry over; gradients become black.
+#[test]
+fn svg_output_keeps_opacity_and_fill_rule() {
+    let t = TempDir::new();
+    t.write(
+        "o.svg",
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="40" height="40">
+  <defs><linearGradient id="g"><stop offset="0" stop-color="red"/><stop offset="1" stop-color="blue"/></linearGradient></defs>
+  <path id="a&amp;b" d="M0 0 H30 V30 H0 Z M10 10 H20 V20 H10 Z" fill="#336699" fill-opacity="0.5" fill-rule="evenodd"/>
+  <path d="M5 35 H35" stroke="url(#g)" stroke-width="2"/>
+</svg>"##,
+    );
+    let text = expand_svg(&t, "o.svg", &[]);
+    let tree = usvg::Tree::from_str(&text, &usvg::Options::default()).unwrap();
+    let mut paths = Vec::new();
+    usvg_paths(tree.root(), &mut paths);
+    assert_eq!(
+        paths,
+        vec![
+            ([0x33, 0x66, 0x99], 0.5, usvg::FillRule::EvenOdd),
+            ([0, 0, 0], 1.0, usvg::FillRule::NonZero),
+        ]
+    );
+    assert!(tree.node_by_id("a&b").is_some(), "{text}");
+}
+
+#[test]
+fn backend_gpu_is_an_error_and_writes_nothing() {
+    let t = TempDir::new();
+    t.write("a.svg", SCENE);
+    for out in ["out.json", "out.svg"] {
+        let r = strokex_in(
+            t.path(),
+            &["expand", "a.svg", "-o", out, "--backend", "gpu"],
+        );
+        r.expect_code(1);
+        let lines = r.strokex_lines();
+        assert_eq!(lines.len(), 1, "{}", r.stderr);
+        assert!(
+            lines[0].starts_with(
+                "strokex: a.svg: --backend gpu: the GPU stroke kernel is not available yet"
+            ),
+            "{}",
+            lines[0]
+        );
+        assert_eq!(dir_entries(t.path()), vec!["a.svg"]);
+    }
+}
+
+#[test]
+fn verbose_says_the_cpu_twin_ran() {
+    let t = TempDir::new();
+    t.write("a.svg", SCENE);
+    let r = strokex_in(t.path(), &["-v", "expand", "a.svg", "-o", "out.json"]);
+    r.expect_code(0);
+    assert!(
+        r.stderr.contains(
+            "backend: CPU twin (--backend auto: the GPU stroke kernel is not available yet)"
+        ),
+        "{}",
+        r.stderr
+    );
+    assert!(r.stderr.contains("wrote out.json"), "{}", r.stderr);
+    let r = strokex_in(t.path(), &["expand", "a.svg", "-o", "out.json"]);
+    r.expect_code(0);
+    assert!(r.stderr.is_empty(), "{}", r.stderr);
+}
+
+#[test]
+fn png_output_is_rejected() {
+    let t = TempDir::new();
+    t.write("a.svg", SCENE);
+    for out in ["out.png", "out", "out.json.tmp"] {
+        let r = strokex_in(t.path(), &["expand", "a.svg", "-o", out]);
+        r.expect_code(1);
+        let lines = r.strokex_lines();
+        assert_eq!(lines.len(), 1, "{}", r.stderr);
+        assert_eq!(
+            lines[0],
+            format!("strokex: {out}: output must end in .json or .svg")
+        );
+    }
+    assert_eq!(dir_entries(t.path()), vec!["a.svg"]);
+}
+
+#[test]
+fn input_and_output_errors_name_the_file() {
+    let t = TempDir::new();
+    t.write("a.svg", SCENE);
+    t.write("bad.svg", "<svg");
+    t.write("file", "x");
+    std::fs::create_dir(t.path().join("dir.json")).unwrap();
+    for (args, file, what) in [
+        (
+            &["expand", "missing.svg", "-o", "o.json"][..],
+            "missing.svg",
+            "cannot read",
+        ),
+        (
+            &["expand", "bad.svg", "-o", "o.svg"],
+            "bad.svg",
+            "SVG data parsing failed",
+        ),
+        (
+            &["expand", "a.svg", "-o", "no/dir/o.json"],
+            "no/dir/o.json",
+            "cannot create the output",
+        ),
+        (
+            &["expand", "a.svg", "-o", "file/o.svg"],
+            "file/o.svg",
+            "is not a directory",
+        ),
+        (
+            &["expand", "a.svg", "-o", "dir.json"],
+            "dir.json",
+            "is a directory",
+        ),
+    ] {
+        let r = strokex_in(t.path(), args);
+        r.expect_code(1);
+        let lines = r.strokex_lines();
+        assert_eq!(lines.len(), 1, "{args:?}: {}", r.stderr);
+        assert!(
+            lines[0].starts_with(&format!("strokex: {file}: ")) && lines[0].contains(what),
+            "{args:?}: {}",
+            lines[0]
+        );
+    }
+    assert_eq!(
+        dir_entries(t.path()),
+        vec!["a.svg", "bad.svg", "dir.json", "file"]
+    );
+}
+
+#[test]
+fn unsupported_features_warn_once() {
+    let t = TempDir::new();
+    t.write(
+        "mask.svg",
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10">
+  <mask id="m"><rect width="5" height="5" fill="white"/></mask>
+  <rect width="10" height="10" mask="url(#m)"/>
+</svg>"#,
+    );
+    let r = strokex_in(t.path(), &["expand", "mask.svg", "-o", "out.json"]);
+    r.expect_code(0);
+    assert_eq!(
+        r.stderr
+            .matches("strokex: warning: mask.svg: not drawn yet: mask")
+            .count(),
+        1,
+        "{}",
+        r.stderr
+    );
+    let r = strokex_in(t.path(), &["-q", "expand", "mask.svg", "-o", "out.json"]);
+    r.expect_code(0);
+    assert!(r.stderr.is_empty(), "{}", r.stderr);
+}
