@@ -3,7 +3,7 @@
 //! gap), all re-checked numerically.
 
 use strokex_stroke::euler::density::{
-    espc_int_approx, espc_int_exact, espc_int_inv_approx, X1, X2, X3,
+    espc_int_approx, espc_int_exact, espc_int_inv, espc_int_inv_approx, X1, X2, X3,
 };
 
 /// ∫_0^x √|1 - u²| du by composite Simpson in f64, splitting at u = 1 where
@@ -182,4 +182,49 @@ fn offset_density_mapping_matches_direct_integration() {
             "case {case}: L={len} a={a} b={b} h={h}: direct {direct} closed {closed}"
         );
     }
+}
+
+/// Why the flattener inverts the closed form rather than the approximation:
+/// over short ranges the approximation's differences are off by several
+/// percent (the chords would cover that much more integral than planned),
+/// while `espc_int_inv` (approximate inverse + Newton on the closed form)
+/// recovers the closed form's inverse.
+#[test]
+fn differences_of_the_approximation_and_the_refined_inverse() {
+    let mut worst: (f64, f64) = (1.0, 0.0);
+    for i in 0..6000 {
+        let a = i as f64 / 1000.0;
+        let b = a + 0.05;
+        let exact = f_numeric(b) - f_numeric(a);
+        let approx = (espc_int_approx(b as f32) - espc_int_approx(a as f32)) as f64;
+        if approx > 1e-6 {
+            let r = exact / approx;
+            if r > worst.0 {
+                worst = (r, a);
+            }
+        }
+    }
+    println!(
+        "worst (exact / approximate) integral over a 0.05 window: {:.4} at x = {:.3}",
+        worst.0, worst.1
+    );
+    assert!(
+        worst.0 > 1.03,
+        "the approximation is better than expected: {worst:?}"
+    );
+    let mut worst_inv: f32 = 0.0;
+    for i in -6000..=6000 {
+        let x = i as f32 / 1000.0;
+        let back = espc_int_inv(espc_int_exact(x));
+        // Near |x| = 1 F is flat (F' → 0), so x is ill-conditioned in y;
+        // compare in y there instead.
+        let err = if (x.abs() - 1.0).abs() < 0.05 {
+            (espc_int_exact(back) - espc_int_exact(x)).abs()
+        } else {
+            (back - x).abs() / x.abs().max(1.0)
+        };
+        worst_inv = worst_inv.max(err);
+    }
+    println!("espc_int_inv round trip worst error {worst_inv:e}");
+    assert!(worst_inv < 2e-5, "{worst_inv}");
 }

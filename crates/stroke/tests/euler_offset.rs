@@ -4,7 +4,7 @@
 //! The full 10,000-case oracle lives in `tests/oracle*`; this is a quick
 //! check of the geometry core alone.
 
-use strokex_stroke::euler::{flatten_offset, for_each_euler, split_tolerance, Vec2};
+use strokex_stroke::euler::{for_each_euler, split_tolerance, OffsetFlattener, Vec2};
 
 struct Rng(u64);
 impl Rng {
@@ -117,16 +117,18 @@ fn run_case(rng: &mut Rng, tol: f32) -> Option<Case> {
         let mut poly: Vec<P> = Vec::new();
         let start = segs[0].eval_offset(0.0, hs);
         poly.push((start.x as f64, start.y as f64));
+        // All spirals of the cubic flattened as one curve, as the stroker
+        // does.
+        let mut flat = OffsetFlattener::new(hs, flat_tol).unwrap();
+        let mut push = |p: Vec2| poly.push((p.x as f64, p.y as f64));
         for (i, es) in segs.iter().enumerate() {
             if i > 0 {
                 // Smooth cubic: consecutive offset polylines meet exactly.
                 assert_eq!(es.eval_offset(0.0, hs), segs[i - 1].eval_offset(1.0, hs));
             }
-            lines += flatten_offset(es, hs, flat_tol, &mut |p| {
-                poly.push((p.x as f64, p.y as f64));
-            })
-            .unwrap();
+            flat.push(es, &mut push);
         }
+        lines += flat.finish(&mut push);
         let d1 = poly
             .iter()
             .map(|&p| dist_to_polyline(p, &exact))

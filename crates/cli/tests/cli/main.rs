@@ -7,4 +7,5 @@ mod errors;
 mod expand;
 mod info;
 mod render;
+mod snapshots;
 mod util;

@@ -5,21 +5,21 @@
 //! A line's parallel curve is a line, so it needs no interior vertex. A
 //! quadratic or cubic is converted to Euler spiral segments
 //! ([`crate::euler::for_each_euler`], §7) and each spiral's parallel curve is
-//! flattened ([`crate::euler::flatten_offset`], §4). The local tolerance is
+//! flattened ([`crate::euler::OffsetFlattener`], §4), all the spirals of one
+//! segment as one curve, so that the line count is rounded up once per
+//! segment rather than once per spiral. The local tolerance is
 //! split between the two stages with [`crate::euler::split_tolerance`]: the
 //! two errors add (triangle inequality on the Fréchet distance).
 //!
-//! Spirals after the first start with their own offset start vertex (which
-//! `flatten_offset` does not emit): where the source curve is smooth it
-//! equals the previous end vertex bit for bit and the zero-length line is
-//! dropped; at a corner or exact cusp inside the source segment it is a
-//! different point and the chain connects the two with a straight line (the
-//! weakly correct inner/bevel connection). The last vertex of the last
-//! spiral is replaced by the canonical end point.
+//! Where the source curve is smooth, consecutive spirals' offset end points
+//! are bit-identical and no vertex is forced there; at a corner or exact cusp
+//! inside the source segment they differ, and the chain connects the two
+//! with a straight line (the weakly correct inner/bevel connection). The
+//! last vertex of the last spiral is replaced by the canonical end point.
 
 use super::emit::{Chain, Emitter};
 use super::vec::V2;
-use crate::euler::{flatten_offset, for_each_euler, split_tolerance, EulerError, Vec2};
+use crate::euler::{for_each_euler, split_tolerance, EulerError, OffsetFlattener, Vec2};
 use crate::soup::Line;
 use crate::StrokeError;
 
@@ -48,23 +48,10 @@ pub fn offset_interior<F: FnMut(Line)>(
         *b = Vec2::from_array(*p);
     }
     let (es_tol, flat_tol) = split_tolerance(tol_local);
-    let mut first = true;
-    let mut err: Option<EulerError> = None;
+    let mut flat = OffsetFlattener::new(h, flat_tol)?;
     for_each_euler(&buf[..n], es_tol, &mut |es| {
-        if err.is_some() {
-            return;
-        }
-        if !first {
-            chain.push(em, es.eval_offset(0.0, h).to_array());
-        }
-        first = false;
-        if let Err(e) = flatten_offset(es, h, flat_tol, &mut |v: Vec2| chain.push(em, v.to_array()))
-        {
-            err = Some(e);
-        }
+        flat.push(es, &mut |v: Vec2| chain.push(em, v.to_array()));
     })?;
-    match err {
-        Some(e) => Err(e.into()),
-        None => Ok(()),
-    }
+    flat.finish(&mut |v: Vec2| chain.push(em, v.to_array()));
+    Ok(())
 }

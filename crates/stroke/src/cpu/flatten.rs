@@ -113,12 +113,21 @@ pub fn flatten_segment(
         path_ix: idx.path,
         out,
     };
-    let tol_for = |pts: &[V2], h: f32| {
-        let mag = pts
-            .iter()
-            .fold(h.abs(), |m, p| m.max(p[0].abs()).max(p[1].abs()));
-        (tol / sigma).max(mag * REL_PRECISION)
+    let h_style = match style {
+        Style::Stroke(s) => 0.5 * s.width.abs(),
+        Style::Fill(_) => 0.0,
     };
+    let mag = pts
+        .iter()
+        .fold(h_style, |m, p| m.max(p[0].abs()).max(p[1].abs()));
+    // The output vertices are rounded to f32 in device space, which moves
+    // them by up to half an ulp of the device coordinates per coordinate
+    // (and the transform adds a few more roundings): keep that much of the
+    // tolerance in reserve so the rounded output still meets it.
+    let [_, _, _, _, tx, ty] = transform.0;
+    let dev_mag = tx.abs().max(ty.abs()) + sigma * (mag + h_style);
+    let tol = (tol - 4.0 * f32::EPSILON * dev_mag).max(0.5 * tol);
+    let tol_for = |_pts: &[V2], _h: f32| (tol / sigma).max(mag * REL_PRECISION);
     match style {
         Style::Fill(_) => {
             let tol_local = tol_for(pts, 0.0);

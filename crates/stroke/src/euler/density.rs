@@ -90,3 +90,25 @@ pub fn espc_int_inv_approx(y: f32) -> f32 {
     };
     x.copysign(y)
 }
+
+/// Inverse of the closed form [`espc_int_exact`]: the §4.3 inverse as the
+/// first guess, then two Newton steps on the closed form (F' = √|1 - x²|).
+///
+/// The approximation alone is within 1.2% of F, but its *differences* over
+/// short ranges are off by up to 5.5% (near x = 1.2), and the flattener
+/// spaces vertices by differences: a chord could then cover 5.5% more
+/// integral than planned and miss the tolerance by 11%.
+/// `tests/euler_density.rs` measures both.
+pub fn espc_int_inv(y: f32) -> f32 {
+    let mut x = espc_int_inv_approx(y);
+    for _ in 0..2 {
+        let d = (1.0 - x * x).abs().sqrt();
+        // Near |x| = 1 the derivative vanishes; the approximation's piece
+        // there is F's own leading term, so the guess is kept.
+        if !(d > 1e-2) {
+            break;
+        }
+        x -= (espc_int_exact(x) - y) / d;
+    }
+    x
+}

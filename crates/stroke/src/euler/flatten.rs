@@ -2,16 +2,20 @@
 //! §4).
 //!
 //! The flattening error of a curve piece is estimated as (1/8)(∫√|κ| ds)²
-//! (§2.1), so a curve needs n = ⌈∫√|κ| ds / √(8 tol)⌉ lines, with the
-//! vertices spaced evenly in the integral. In the segment's normalized units
+//! (§2.1), so a curve needs about ∫√|κ| ds / √(8 tol) lines, with the
+//! vertices spaced evenly in the integral; [`OffsetFlattener`] does the
+//! spacing across all the spirals of a source segment, with the safety
+//! factor and the crossing check its docs derive. In the segment's normalized units
 //! (arc length 1, κ_n(s) = k0 + k1 (s - 1/2), h_n = h / L) the integral in
 //! local units is √L times the normalized one.
 //!
 //! * General case (§4.2, §4.3): the density of the parallel curve at offset h
 //!   is √|κ (1 - hκ)| ds and, with u = 2 h_n κ_n - 1, its integral is
 //!   (F(u1) - F(u0)) / (4 |h_n|^1.5 |k1|) (derivation in [`super::density`];
-//!   `tests/euler_density.rs` re-checks it by quadrature). F is the §4.3
-//!   approximation, so the even spacing inverts it exactly.
+//!   `tests/euler_density.rs` re-checks it by quadrature). F is the closed
+//!   form; it is inverted by the §4.3 approximation's inverse refined by
+//!   Newton steps ([`super::density::espc_int_inv`]), because the
+//!   approximation's differences over short ranges are off by up to 5.5%.
 //! * Small offset (|h_n κ_n| < [`SMALL_HK`] on the whole segment, and fills
 //!   with h = 0): the u map degenerates (u ≈ -1), so the spiral's own
 //!   density √|κ| is used (§2.2): ∫ √|κ| ds = (2/3)(G(κ1) - G(κ0)) / k1 with
@@ -24,11 +28,11 @@
 //!   and vertices are evenly spaced in arc length (exact for arcs, §2.1).
 //! * Straight segments (k0 = k1 = 0) and zero-length ones: one line.
 //!
-//! Output is bounded: at most [`MAX_LINES_PER_SEG`] lines per call (that many
+//! Output is bounded: at most [`MAX_LINES_PER_SEG`] lines per spiral (that many
 //! is only reached when L / tol exceeds ~10⁸, beyond f32 resolution of the
 //! vertices anyway).
 
-use super::density::{espc_int_approx, espc_int_inv_approx};
+use super::density::{espc_int_exact, espc_int_inv};
 use super::error::{check_tol, EulerError};
 use super::seg::EulerSeg;
 use super::vec2::Vec2;
@@ -38,8 +42,19 @@ pub const SMALL_HK: f32 = 1e-2;
 /// Relative range of curvature / u below which the density is taken as
 /// constant (differences of F or G lose precision in f32 below it).
 pub const FLAT_RANGE: f32 = 1e-3;
-/// Most lines one call emits.
+/// A straight piece whose end tangents have a smaller dot product than
+/// this holds a corner (see [`OffsetFlattener`]).
+const CUSP_PIECE_DOT: f32 = 0.9999;
+/// Most lines one spiral contributes.
 pub const MAX_LINES_PER_SEG: u32 = 1 << 16;
+/// The §2.1 estimate (1/8)(∫√|κ| ds)² of a chord's distance from its curve is
+/// exact for constant curvature but low where the curvature varies along
+/// the chord: over all linear curvature profiles (Euler spirals) the worst
+/// is a slight inflection near one end, where the true distance is 1.196×
+/// the estimate (`tests/euler_flatten_bound.rs` derives the factor and
+/// scans the parallel curves' profiles too). The step is taken for
+/// `tol / FLATTEN_SAFETY` so the flattening error stays within `tol`.
+pub const FLATTEN_SAFETY: f32 = 1.2;
 
 /// Flatten the parallel curve at signed offset h of `es` (h > 0: left of the
 /// direction of travel, along (-dy, dx); h = 0: the spiral itself, for
@@ -47,37 +62,414 @@ pub const MAX_LINES_PER_SEG: u32 = 1 << 16;
 /// polyline vertex after the start vertex `es.eval_offset(0.0, h)`, in
 /// order; the last call is exactly `es.eval_offset(1.0, h)`. Returns the
 /// number of lines.
+///
+/// This is [`OffsetFlattener`] over a chain of one segment.
 pub fn flatten_offset(
     es: &EulerSeg,
     h: f32,
     tol: f32,
     emit: &mut impl FnMut(Vec2),
 ) -> Result<u32, EulerError> {
-    check_tol(tol)?;
-    if !h.is_finite() {
-        return Err(EulerError::BadOffset(h));
+    let mut f = OffsetFlattener::new(h, tol)?;
+    f.push(es, emit);
+    Ok(f.finish(emit))
+}
+
+/// Flattens the parallel curve of a chain of Euler spiral segments (those
+/// of one source segment, in order) as one curve.
+///
+/// Vertices are spaced by the subdivision-density integral ∫ √|κ_h| ds_h,
+/// one step `Δ = √(8 tol / FLATTEN_SAFETY)` per line, with the remainder
+/// (`carry`) taken from one spiral into the next. Flattening each spiral on
+/// its own would round its line count up once per spiral: a cubic
+/// typically becomes 5–10 spirals of one to three lines each, and that
+/// rounding alone added ~40% to the line count (`tests/oracle_strokex.rs`
+/// reports the distribution against n_opt).
+///
+/// Inside one spiral the curvature profile is linear, and the §2.1 estimate
+/// is then within [`FLATTEN_SAFETY`] of the true distance. A chord that runs
+/// on across spiral boundaries sees a profile pieced from several, for which
+/// the estimate has no such bound (curvature concentrated in a short spiral
+/// can make it arbitrarily low). Such a chord is checked directly: the
+/// curve under it is sampled at the spiral boundaries and at the quarter
+/// points (in the integral) of each spiral's portion, and the chord is
+/// accepted when the largest sample distance plus the bound on the curve's
+/// deviation between neighbouring samples (each gap lies inside one spiral:
+/// FLATTEN_SAFETY · I_gap² / 8) is within `tol`. This is a bound, not an
+/// estimate: every curve point is within that deviation of the segment
+/// between its two neighbouring samples, and distance to the chord is
+/// convex. A chord that fails the check, or would span more than
+/// [`MAX_SPAN`] spirals, ends at the boundaries instead (a vertex at each),
+/// which leaves only single-spiral chords.
+///
+/// Where the offset curve is smooth across a spiral boundary (the source
+/// tangent is continuous; `eval_offset` then gives bit-identical points
+/// from both sides) no vertex is forced at the boundary. Where it is not (a
+/// corner or an exact cusp inside the source segment) the previous end
+/// vertex and the next start vertex are both emitted and the remainder is
+/// reset, so no line spans the corner.
+///
+/// No allocation and no recursion (fixed-size sample buffer): the GPU
+/// kernel runs the same loop.
+#[derive(Clone, Copy, Debug)]
+pub struct OffsetFlattener {
+    h: f32,
+    tol: f32,
+    /// Integral per line, local units.
+    step: f32,
+    /// Integral covered since the last emitted vertex.
+    carry: f32,
+    /// The last emitted vertex (or the chain's start).
+    last: Vec2,
+    /// The previous spiral, and the arc fraction where the open chord's
+    /// portion on it begins.
+    prev: Option<Prev>,
+    /// Samples of the open chord's curve on earlier spirals; `true` marks a
+    /// spiral boundary.
+    samples: [(Vec2, bool); MAX_SAMPLES],
+    n_samples: usize,
+    /// Largest integral between neighbouring samples.
+    max_gap: f32,
+    /// Whether curve has been covered since the last emitted vertex.
+    open: bool,
+    lines: u32,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Prev {
+    es: EulerSeg,
+    plan: Plan,
+    total: f32,
+    /// Fraction of `total` where the open chord's portion begins.
+    x0: f32,
+}
+
+/// Samples per spiral portion under a crossing chord (quarter points and
+/// the far boundary).
+const PORTION_SAMPLES: usize = 4;
+/// Most spirals one chord may span.
+pub const MAX_SPAN: usize = 4;
+const MAX_SAMPLES: usize = PORTION_SAMPLES * MAX_SPAN;
+
+impl OffsetFlattener {
+    /// A flattener for signed offset `h` at tolerance `tol` (local units).
+    pub fn new(h: f32, tol: f32) -> Result<OffsetFlattener, EulerError> {
+        check_tol(tol)?;
+        if !h.is_finite() {
+            return Err(EulerError::BadOffset(h));
+        }
+        Ok(OffsetFlattener {
+            h,
+            tol,
+            step: (8.0 * tol / FLATTEN_SAFETY).sqrt(),
+            carry: 0.0,
+            last: Vec2::ZERO,
+            prev: None,
+            samples: [(Vec2::ZERO, false); MAX_SAMPLES],
+            n_samples: 0,
+            max_gap: 0.0,
+            open: false,
+            lines: 0,
+        })
     }
+
+    fn vertex(&mut self, v: Vec2, emit: &mut impl FnMut(Vec2)) {
+        emit(v);
+        self.last = v;
+        self.lines += 1;
+    }
+
+    /// Start a new chord at the last emitted vertex.
+    fn reset(&mut self) {
+        self.carry = 0.0;
+        self.n_samples = 0;
+        self.max_gap = 0.0;
+        self.open = false;
+    }
+
+    /// Go round a corner of the offset curve at centre `c`, from `a` (already
+    /// emitted) to `b` (emitted last), `t_in` being the direction of travel
+    /// into the corner. On the outer side of the turn this is a round join
+    /// (the stroke of an exact cusp is the limit of near cusps, whose
+    /// parallel curves sweep round the tip); on the inner side a line, as
+    /// for any join. At a 180° turn both sides are outer and go round the
+    /// front of the tip, through c + |h|·t_in.
+    fn corner(&mut self, c: Vec2, a: Vec2, b: Vec2, t_in: Vec2, emit: &mut impl FnMut(Vec2)) {
+        let (va, vb) = (a - c, b - c);
+        let mut angle = va.cross(vb).atan2(va.dot(vb));
+        let r = self.h.abs();
+        let near_half_turn = angle.abs() > core::f32::consts::PI - 1e-3;
+        if near_half_turn {
+            // Turn towards the front: from va, the rotation whose first
+            // step moves along t_in.
+            let toward_front = va.perp().dot(t_in) >= 0.0;
+            angle = if toward_front {
+                angle.abs()
+            } else {
+                -angle.abs()
+            };
+        } else {
+            // Inner side: the short arc would pass behind the corner.
+            let mid = va.cmul(Vec2::from_angle(0.5 * angle));
+            if mid.dot(t_in) < 0.0 {
+                self.vertex(b, emit);
+                return;
+            }
+        }
+        let n = crate::cpu::arc::arc_steps(angle.abs(), r, self.tol);
+        for i in 1..n {
+            let v = c + va.cmul(Vec2::from_angle(angle * (i as f32 / n as f32)));
+            self.vertex(v, emit);
+        }
+        self.vertex(b, emit);
+    }
+
+    /// End the open chord at every spiral boundary it crossed.
+    fn split_at_boundaries(&mut self, emit: &mut impl FnMut(Vec2)) {
+        for i in 0..self.n_samples {
+            let (v, boundary) = self.samples[i];
+            if boundary {
+                self.vertex(v, emit);
+            }
+        }
+        self.reset();
+    }
+
+    /// The quarter points of the portion [x0, x1] (fractions of `total`)
+    /// of a spiral, then (when `boundary`) its end at x1, appended to the
+    /// samples. Returns false when there is no room.
+    #[allow(clippy::too_many_arguments)]
+    fn add_portion(
+        &mut self,
+        es: &EulerSeg,
+        plan: &Plan,
+        total: f32,
+        x0: f32,
+        x1: f32,
+        end: Vec2,
+        boundary: bool,
+    ) -> bool {
+        if self.n_samples + PORTION_SAMPLES > MAX_SAMPLES {
+            return false;
+        }
+        for i in 1..PORTION_SAMPLES {
+            let x = x0 + (x1 - x0) * (i as f32 / PORTION_SAMPLES as f32);
+            self.samples[self.n_samples] =
+                (es.eval_offset(plan.param(x.clamp(0.0, 1.0)), self.h), false);
+            self.n_samples += 1;
+        }
+        self.samples[self.n_samples] = (end, boundary);
+        self.n_samples += 1;
+        self.max_gap = self.max_gap.max((x1 - x0) * total / PORTION_SAMPLES as f32);
+        true
+    }
+
+    /// Whether the chord from the last vertex to `end` is within tolerance
+    /// of every sample (with the between-samples bound).
+    fn chord_ok(&self, end: Vec2) -> bool {
+        let margin = FLATTEN_SAFETY * self.max_gap * self.max_gap / 8.0;
+        let limit = self.tol - margin;
+        self.samples[..self.n_samples]
+            .iter()
+            .all(|&(q, _)| dist_to_segment(q, self.last, end) <= limit)
+    }
+
+    /// A straight piece whose source tangents differ: the subdivision
+    /// reached its depth cap on an exact cusp (or a corner) and kept it in
+    /// one tiny piece. End the open chord at its start, go round the corner
+    /// there, and start afresh at its end.
+    fn cusp_piece(&mut self, es: &EulerSeg, start: Vec2, emit: &mut impl FnMut(Vec2)) {
+        let h = self.h;
+        match self.prev {
+            None => self.last = start,
+            Some(p) => {
+                let prev_end = p.es.eval_offset(1.0, h);
+                if start != prev_end {
+                    self.split_at_boundaries(emit);
+                    self.vertex(prev_end, emit);
+                    self.corner(es.p0, prev_end, start, p.es.tan1, emit);
+                } else if self.open {
+                    let _ = self.add_portion(&p.es, &p.plan, p.total, p.x0, 1.0, prev_end, true);
+                    self.split_at_boundaries(emit);
+                    if self.last != start {
+                        self.vertex(start, emit);
+                    }
+                }
+            }
+        }
+        let turned = es.p0 + es.tan1.perp() * h;
+        self.corner(es.p0, start, turned, es.tan0, emit);
+        self.vertex(es.eval_offset(1.0, h), emit);
+        self.reset();
+        self.prev = Some(Prev {
+            es: *es,
+            plan: Plan::Uniform { total: 0.0 },
+            total: 0.0,
+            x0: 1.0,
+        });
+    }
+
+    /// Add the next spiral of the chain, emitting the vertices that fall on
+    /// it (the start vertex of the first spiral is not emitted).
+    pub fn push(&mut self, es: &EulerSeg, emit: &mut impl FnMut(Vec2)) {
+        let h = self.h;
+        let len = es.arc_length();
+        let curved = !es.is_straight() && len > 0.0;
+        let plan = plan(es.k0, es.k1, if curved { h / len } else { 0.0 });
+        // ∫ √|κ_h| ds_h in local units is √L times the normalized integral.
+        let total = if curved {
+            plan.integral() * len.sqrt()
+        } else {
+            0.0
+        };
+        let total = if total > 0.0 && total.is_finite() {
+            total
+        } else {
+            0.0
+        };
+        let start = es.eval_offset(0.0, h);
+        let step = self.step;
+        if !curved && es.tan0.dot(es.tan1) < CUSP_PIECE_DOT {
+            self.cusp_piece(es, start, emit);
+            return;
+        }
+        // Integral into this spiral at which the next vertex goes.
+        let mut first = step;
+        match self.prev {
+            None => self.last = start,
+            Some(p) => {
+                let prev_end = p.es.eval_offset(1.0, h);
+                if start != prev_end {
+                    // Corner (an exact cusp) inside the source segment: end
+                    // this run here and go round the corner.
+                    self.split_at_boundaries(emit);
+                    self.vertex(prev_end, emit);
+                    self.corner(es.p0, prev_end, start, p.es.tan1, emit);
+                    self.reset();
+                } else if self.open {
+                    // The open chord runs on into this spiral.
+                    if !self.add_portion(&p.es, &p.plan, p.total, p.x0, 1.0, prev_end, true) {
+                        self.split_at_boundaries(emit);
+                        self.vertex(prev_end, emit);
+                        self.reset();
+                    } else if self.carry + total < step {
+                        // ...and covers it whole: checked where it ends.
+                        self.carry += total;
+                        self.open = true;
+                        self.prev = Some(Prev {
+                            es: *es,
+                            plan,
+                            total,
+                            x0: 0.0,
+                        });
+                        return;
+                    } else {
+                        let into = step - self.carry;
+                        let x1 = into / total;
+                        let end = es.eval_offset(plan.param(x1), h);
+                        let saved = (self.n_samples, self.max_gap);
+                        let room = self.add_portion(es, &plan, total, 0.0, x1, end, false);
+                        let ok = room && self.chord_ok(end);
+                        (self.n_samples, self.max_gap) = saved;
+                        if ok {
+                            first = into;
+                        } else {
+                            self.split_at_boundaries(emit);
+                        }
+                    }
+                }
+            }
+        }
+        if first >= total {
+            // Nothing ends here: a fresh chord starts at this spiral's
+            // start and covers it whole.
+            self.carry += total;
+            self.open = true;
+            self.prev = Some(Prev {
+                es: *es,
+                plan,
+                total,
+                x0: 0.0,
+            });
+            return;
+        }
+        // Vertices at integral first, first + step, ... from this spiral's
+        // start (x in (0, 1) of its total).
+        let n_f = ((total - first) / step).floor() + 1.0;
+        let n = if n_f >= MAX_LINES_PER_SEG as f32 {
+            MAX_LINES_PER_SEG
+        } else {
+            n_f as u32
+        };
+        let mut last_s = 0.0f32;
+        let mut at = first;
+        for j in 0..n {
+            let x = (first + j as f32 * step) / total;
+            if !(x < 1.0) {
+                break;
+            }
+            at = first + j as f32 * step;
+            let s = plan.param(x).clamp(last_s, 1.0);
+            last_s = s;
+            self.vertex(es.eval_offset(s, h), emit);
+        }
+        self.reset();
+        // A vertex skipped at x = 1 leaves carry = step: the next spiral
+        // then starts a chord on the shared end point, which the emitter
+        // drops as a zero-length line.
+        self.carry = (total - at).clamp(0.0, step);
+        self.open = true;
+        self.prev = Some(Prev {
+            es: *es,
+            plan,
+            total,
+            x0: (at / total).min(1.0),
+        });
+    }
+
+    /// Emit the end vertex of the last spiral (exactly its
+    /// `eval_offset(1.0, h)`) and return the number of lines.
+    pub fn finish(&mut self, emit: &mut impl FnMut(Vec2)) -> u32 {
+        if let Some(p) = self.prev.take() {
+            let end = p.es.eval_offset(1.0, self.h);
+            if self.n_samples > 0 {
+                // The last chord spans spirals: check it like any other.
+                // (A chord that covers one spiral only is bounded by the
+                // linear-profile bound, being shorter than a step.)
+                let saved = (self.n_samples, self.max_gap);
+                let room = self.add_portion(&p.es, &p.plan, p.total, p.x0, 1.0, end, false);
+                let ok = room && self.chord_ok(end);
+                (self.n_samples, self.max_gap) = saved;
+                if !ok {
+                    self.split_at_boundaries(emit);
+                }
+            }
+            self.vertex(end, emit);
+        }
+        self.lines
+    }
+}
+
+/// Distance from `p` to the segment a–b.
+fn dist_to_segment(p: Vec2, a: Vec2, b: Vec2) -> f32 {
+    let ab = b - a;
+    let l2 = ab.length_squared();
+    let t = if l2 > 0.0 {
+        ((p - a).dot(ab) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (p - (a + ab * t)).length()
+}
+
+/// ∫ √|κ_h| ds_h over the parallel curve of `es` at signed offset `h`, in
+/// local units (the quantity the flattener spaces its vertices by).
+pub fn offset_integral(es: &EulerSeg, h: f32) -> f32 {
     let len = es.arc_length();
     if es.is_straight() || !(len > 0.0) {
-        emit(es.eval_offset(1.0, h));
-        return Ok(1);
+        return 0.0;
     }
-    let plan = plan(es.k0, es.k1, h / len);
-    let scale = (len / (8.0 * tol)).sqrt();
-    let n_f = (plan.integral() * scale).ceil();
-    let n = if n_f >= MAX_LINES_PER_SEG as f32 {
-        MAX_LINES_PER_SEG
-    } else {
-        (n_f as u32).max(1)
-    };
-    let mut last_s = 0.0f32;
-    for i in 1..n {
-        let s = plan.param(i as f32 / n as f32).clamp(last_s, 1.0);
-        last_s = s;
-        emit(es.eval_offset(s, h));
-    }
-    emit(es.eval_offset(1.0, h));
-    Ok(n)
+    plan(es.k0, es.k1, h / len).integral() * len.sqrt()
 }
 
 /// How the vertices of one segment are placed (normalized units).
@@ -128,7 +520,7 @@ impl Plan {
                 (k - ka) / k1
             }
             Plan::Offset { f0, f1, ka, k1, h } => {
-                let u = espc_int_inv_approx(f0 + (f1 - f0) * x);
+                let u = espc_int_inv(f0 + (f1 - f0) * x);
                 let k = (u + 1.0) / (2.0 * h);
                 (k - ka) / k1
             }
@@ -168,8 +560,8 @@ fn plan(k0: f32, k1: f32, h: f32) -> Plan {
         return uniform();
     }
     Plan::Offset {
-        f0: espc_int_approx(ua),
-        f1: espc_int_approx(ub),
+        f0: espc_int_exact(ua),
+        f1: espc_int_exact(ub),
         ka,
         k1,
         h,

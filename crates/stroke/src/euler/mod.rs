@@ -36,14 +36,14 @@ pub mod vec2;
 
 pub use cubic::for_each_euler;
 pub use error::EulerError;
-pub use flatten::flatten_offset;
+pub use flatten::{flatten_offset, OffsetFlattener};
 pub use seg::EulerSeg;
 pub use vec2::Vec2;
 
 /// Fraction of the total tolerance given to the cubic → Euler spiral fit; the
 /// rest goes to flattening. The two errors add (triangle inequality), so
 /// using `(es_tol, flat_tol)` keeps the total within `tol`.
-pub const ES_TOL_FRACTION: f32 = 0.2;
+pub const ES_TOL_FRACTION: f32 = 0.05;
 
 /// Split a total tolerance into (Euler fit tolerance, flattening tolerance).
 pub fn split_tolerance(tol: f32) -> (f32, f32) {

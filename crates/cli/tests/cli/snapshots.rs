@@ -1,0 +1,56 @@
+//! `strokex info` for every SVG in `testdata/`, held as insta snapshots in
+//! the top-level `snapshots/info/`: a change to what the encoder sees in a
+//! scene (paths, segments, styles, stages needed) shows up in review.
+//! Files with `<text>` are left out: their outlines depend on the system
+//! fonts of the machine.
+
+use std::path::{Path, PathBuf};
+
+use crate::util::strokex_in;
+
+fn svgs(dir: &Path, out: &mut Vec<PathBuf>) {
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    entries.sort();
+    for p in entries {
+        if p.is_dir() {
+            svgs(&p, out);
+        } else if p.extension().is_some_and(|x| x == "svg") {
+            out.push(p);
+        }
+    }
+}
+
+#[test]
+fn info_of_every_testdata_svg() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let root = root.canonicalize().unwrap();
+    let mut files = Vec::new();
+    svgs(&root.join("testdata"), &mut files);
+    assert!(files.len() >= 20, "testdata/ has only {} SVGs", files.len());
+    let mut settings = insta::Settings::clone_current();
+    settings.set_snapshot_path(root.join("snapshots/info"));
+    settings.set_prepend_module_to_snapshot(false);
+    settings.bind(|| {
+        for f in &files {
+            let text = std::fs::read_to_string(f).unwrap();
+            if text.contains("<text") {
+                continue;
+            }
+            let rel = f
+                .strip_prefix(&root)
+                .unwrap()
+                .to_string_lossy()
+                .into_owned();
+            let run = strokex_in(&root, &["info", &rel]);
+            run.expect_code(0);
+            let name = rel
+                .trim_start_matches("testdata/")
+                .trim_end_matches(".svg")
+                .replace('/', "__");
+            insta::assert_snapshot!(name, run.stdout);
+        }
+    });
+}
