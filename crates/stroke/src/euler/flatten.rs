@@ -572,6 +572,72 @@ fn plan(k0: f32, k1: f32, h: f32) -> Plan {
 mod tests {
     use super::*;
 
+    /// ∫_0^1 √|κ (1 - hκ)| ds for κ = k0 + k1 (s - 1/2), by the midpoint
+    /// rule in f64 (normalized units).
+    fn integral_numeric(k0: f32, k1: f32, h: f32) -> f64 {
+        let n = 20000;
+        (0..n)
+            .map(|i| {
+                let s = (i as f64 + 0.5) / n as f64;
+                let k = k0 as f64 + k1 as f64 * (s - 0.5);
+                (k * (1.0 - h as f64 * k)).abs().sqrt() / n as f64
+            })
+            .sum()
+    }
+
+    /// Each degenerate regime takes its fallback plan, whose integral stays
+    /// close to the true one (never far below it: the count must not drop)
+    /// and whose vertex map is monotone from 0 to 1.
+    #[test]
+    fn fallback_plans_match_the_integral() {
+        // (k0, k1, h, expected plan, allowed relative error)
+        let cases: [(f32, f32, f32, &str, f64); 7] = [
+            // Near-zero curvature variation: uniform in arc length.
+            (1.5, 1e-5, 0.2, "Uniform", 1e-3),
+            (-0.7, 2e-4, -0.5, "Uniform", 1e-3),
+            // Offset near zero (and fills, h = 0): the spiral's own density.
+            (0.3, 2.0, 1e-4, "Spiral", 1e-2),
+            (0.3, 2.0, 0.0, "Spiral", 1e-4),
+            // Large curvature with little relative variation and a tiny
+            // offset: the spiral plan, with |G| ~ 3·10⁴ in f32 (the ends
+            // of its vertex map are then good to ~10⁻⁴ of the arc only).
+            (1e3, 2.0, 1e-9, "Spiral", 1e-2),
+            // Relative u range below FLAT_RANGE: uniform.
+            (1.0, 1.5e-3, 0.3, "Uniform", 1e-3),
+            // General case for comparison.
+            (1.0, 1.5, 0.3, "Offset", 1e-4),
+        ];
+        for (k0, k1, h, want, rel) in cases {
+            let p = plan(k0, k1, h);
+            let name = match p {
+                Plan::Uniform { .. } => "Uniform",
+                Plan::Spiral { .. } => "Spiral",
+                Plan::Offset { .. } => "Offset",
+            };
+            assert_eq!(name, want, "k0 {k0} k1 {k1} h {h}");
+            let got = p.integral() as f64;
+            let exact = integral_numeric(k0, k1, h);
+            assert!(
+                got >= exact * (1.0 - 1e-4) && got <= exact * (1.0 + rel),
+                "{want}: integral {got} vs {exact} (k0 {k0} k1 {k1} h {h})"
+            );
+            let mut last = -1e-6f32;
+            for i in 0..=64 {
+                let s = p.param(i as f32 / 64.0);
+                assert!(
+                    s.is_finite() && s >= last - 1e-5,
+                    "{want}: {s} after {last}"
+                );
+                last = s;
+            }
+            let (a, b) = (p.param(0.0), p.param(1.0));
+            assert!(
+                a.abs() < 1e-3 && (b - 1.0).abs() < 1e-3,
+                "{want}: ends at {a}, {b} (k0 {k0} k1 {k1} h {h})"
+            );
+        }
+    }
+
     #[test]
     fn arc_count_matches_section_2_1() {
         // Normalized arc with turning angle 2 (k0 = 2, k1 = 0), h = 0: the
