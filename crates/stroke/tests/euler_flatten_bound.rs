@@ -122,3 +122,63 @@ fn parallel_curve_profiles_stay_within_the_safety_factor() {
     );
     assert!(worst.0 <= FLATTEN_SAFETY as f64, "{worst:?}");
 }
+
+/// The range bound of `range_safety`: for curvature within [1, R] the worst
+/// profile is R on a centred band of width w and 1 elsewhere. At the
+/// centre the true distance is (1 + (R - 1)(2w - w²))/8 and the estimate
+/// (1 + w(√R - 1))²/8; their ratio peaks at w = 1/(1 + √R), where it is
+/// exactly (1 + √R)/2. Checked against a numeric scan of band profiles
+/// (width and position), and against random piecewise-linear profiles in
+/// [1, R], none of which may exceed it.
+#[test]
+fn range_bound_is_the_band_profile() {
+    use strokex_stroke::euler::flatten::range_safety;
+    for r in [1.2f64, 1.5, 1.96, 2.0, 4.0, 8.0, 32.0] {
+        let formula = 0.5 * (1.0 + r.sqrt());
+        assert!((range_safety(1.0, r as f32) as f64 - formula).abs() < 1e-5);
+        assert!((range_safety(-(r as f32), -1.0) as f64 - formula).abs() < 1e-5);
+        let mut best: f64 = 0.0;
+        for wi in 1..40 {
+            let w = wi as f64 / 40.0;
+            for ci in 0..=10 {
+                let c = w / 2.0 + (1.0 - w) * ci as f64 / 10.0;
+                let k = |s: f64| if (s - c).abs() <= w / 2.0 { r } else { 1.0 };
+                best = best.max(ratio(k, 2000));
+            }
+        }
+        assert!(
+            best <= formula * (1.0 + 2e-3),
+            "R {r}: scan {best} > {formula}"
+        );
+        assert!(
+            best >= formula * 0.98,
+            "R {r}: scan {best} well below {formula}"
+        );
+        // Random piecewise-linear profiles (4 knots) within [1, R].
+        let mut seed = 0x9E37_79B9_7F4A_7C15u64 ^ r.to_bits();
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..200 {
+            let knots: Vec<f64> = (0..5).map(|_| 1.0 + (r - 1.0) * rnd()).collect();
+            let k = |s: f64| {
+                let x = s * 4.0;
+                let i = (x.floor() as usize).min(3);
+                let f = x - i as f64;
+                knots[i] * (1.0 - f) + knots[i + 1] * f
+            };
+            let got = ratio(k, 1000);
+            assert!(
+                got <= formula * (1.0 + 2e-3),
+                "R {r}: {got} > {formula} for {knots:?}"
+            );
+        }
+    }
+    assert!(range_safety(-1.0, 1.0).is_infinite());
+    assert!(range_safety(0.0, 1.0).is_infinite());
+    // The acceptance threshold used by the flattener: R ≤ 1.96.
+    assert!(range_safety(1.0, 1.96) <= FLATTEN_SAFETY);
+}

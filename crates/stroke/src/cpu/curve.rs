@@ -55,3 +55,35 @@ pub fn offset_interior<F: FnMut(Line)>(
     flat.finish(&mut |v: Vec2| chain.push(em, v.to_array()));
     Ok(())
 }
+
+/// [`offset_interior`] for both sides at once (offsets `h` and `-h` into
+/// `chains[0]` and `chains[1]`), converting the segment to Euler spirals
+/// only once. The two sides' lines interleave in the output; each side's
+/// stay in order.
+pub fn offset_interior_both<F: FnMut(Line)>(
+    em: &mut Emitter<'_, F>,
+    chains: [&mut Chain; 2],
+    pts: &[V2],
+    h: f32,
+    tol_local: f32,
+) -> Result<(), StrokeError> {
+    if pts.len() == 2 {
+        return Ok(());
+    }
+    let mut buf = [Vec2::ZERO; 4];
+    let n = pts.len().min(4);
+    for (b, p) in buf.iter_mut().zip(pts) {
+        *b = Vec2::from_array(*p);
+    }
+    let (es_tol, flat_tol) = split_tolerance(tol_local);
+    let [left, right] = chains;
+    let mut fl = OffsetFlattener::new(h, flat_tol)?;
+    let mut fr = OffsetFlattener::new(-h, flat_tol)?;
+    for_each_euler(&buf[..n], es_tol, &mut |es| {
+        fl.push(es, &mut |v: Vec2| left.push(em, v.to_array()));
+        fr.push(es, &mut |v: Vec2| right.push(em, v.to_array()));
+    })?;
+    fl.finish(&mut |v: Vec2| left.push(em, v.to_array()));
+    fr.finish(&mut |v: Vec2| right.push(em, v.to_array()));
+    Ok(())
+}

@@ -37,7 +37,7 @@
 use strokex_encode::{Encoding, PathTag, SegmentIndices, Style, TagMonoid};
 
 use super::cap::{emit_end_cap, emit_start_cap, CapStyle};
-use super::curve::offset_interior;
+use super::curve::{offset_interior, offset_interior_both};
 use super::emit::{Chain, Emitter};
 use super::join::{emit_join, JoinStyle};
 use super::tangent::{first_tangent, last_tangent, offset_point};
@@ -160,11 +160,14 @@ pub fn flatten_segment(
             let p3 = pts[pts.len() - 1];
             let t_first = first_tangent(pts);
             let t_last = last_tangent(pts);
-            for side in [h, -h] {
-                let mut chain = Chain::new(offset_point(p0, t_first, side), side < 0.0);
-                offset_interior(&mut em, &mut chain, pts, side, tol_local)?;
-                chain.finish(&mut em, offset_point(p3, t_last, side));
-            }
+            // Both parallel curves from one Euler spiral conversion; the
+            // right side's lines are reversed so the outline has one
+            // orientation.
+            let mut left = Chain::new(offset_point(p0, t_first, h), false);
+            let mut right = Chain::new(offset_point(p0, t_first, -h), true);
+            offset_interior_both(&mut em, [&mut left, &mut right], pts, h, tol_local)?;
+            left.finish(&mut em, offset_point(p3, t_last, h));
+            right.finish(&mut em, offset_point(p3, t_last, -h));
             let join_style = JoinStyle {
                 join: s.join,
                 miter_limit: s.miter_limit,

@@ -80,7 +80,9 @@ pub fn espc_int_inv_approx(y: f32) -> f32 {
         (C1 * a).min(1.0).asin() * (1.0 / C1)
     } else if a < y2 {
         let t = (a - FRAC_PI_4) * (1.0 / SQRT8_3);
-        1.0 + t.abs().powf(2.0 / 3.0).copysign(t)
+        // |t|^(2/3) as cbrt² (cheaper than powf).
+        let c = t.abs().cbrt();
+        1.0 + (c * c).copysign(t)
     } else if a < y3 {
         let disc = (0.81 * 0.81 - 4.0 * 0.6406 * (C2 - a)).max(0.0);
         (0.81 + disc.sqrt()) * (1.0 / (2.0 * 0.6406))

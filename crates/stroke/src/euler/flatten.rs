@@ -90,26 +90,33 @@ pub fn flatten_offset(
 /// is then within [`FLATTEN_SAFETY`] of the true distance. A chord that runs
 /// on across spiral boundaries sees a profile pieced from several, for which
 /// the estimate has no such bound (curvature concentrated in a short spiral
-/// can make it arbitrarily low). Such a chord is checked directly: the
-/// curve under it is sampled at the spiral boundaries and at the quarter
-/// points (in the integral) of each spiral's portion, and the chord is
-/// accepted when the largest sample distance plus the bound on the curve's
-/// deviation between neighbouring samples (each gap lies inside one spiral:
-/// FLATTEN_SAFETY · I_gap² / 8) is within `tol`. This is a bound, not an
-/// estimate: every curve point is within that deviation of the segment
-/// between its two neighbouring samples, and distance to the chord is
-/// convex. A chord that fails the check, or would span more than
-/// [`MAX_SPAN`] spirals, ends at the boundaries instead (a vertex at each),
-/// which leaves only single-spiral chords.
+/// can make it arbitrarily low). Such a chord is accepted in one of two
+/// ways:
+/// * by its curvature range: for any profile with κ_h within [m, M] the
+///   estimate is within (1 + √(M/m))/2 of the truth ([`range_safety`]), so
+///   a range with M/m ≤ 1.96 needs nothing more (the common case: adjacent
+///   spirals of a smooth curve have similar curvature);
+/// * otherwise by a direct check: the curve under it is sampled at the
+///   spiral boundaries and at the quarter points (in the integral) of each
+///   spiral's portion, and the chord is accepted when the largest sample
+///   distance plus the bound on the curve's deviation between neighbouring
+///   samples (each gap lies inside one spiral: FLATTEN_SAFETY · I_gap² / 8)
+///   is within `tol`. Every curve point is within that deviation of the
+///   segment between its two neighbouring samples, and distance to the
+///   chord is convex, so this is a bound, not an estimate.
+///
+/// A chord that fails, or would span more than [`MAX_SPAN`] spirals, ends at
+/// every boundary it crossed instead (a vertex at each), which leaves only
+/// single-spiral chords.
 ///
 /// Where the offset curve is smooth across a spiral boundary (the source
 /// tangent is continuous; `eval_offset` then gives bit-identical points
 /// from both sides) no vertex is forced at the boundary. Where it is not (a
 /// corner or an exact cusp inside the source segment) the previous end
-/// vertex and the next start vertex are both emitted and the remainder is
-/// reset, so no line spans the corner.
+/// vertex and the next start vertex are both emitted, joined round the
+/// corner, and the remainder is reset, so no line spans the corner.
 ///
-/// No allocation and no recursion (fixed-size sample buffer): the GPU
+/// No allocation and no recursion (a fixed-size portion buffer): the GPU
 /// kernel runs the same loop.
 #[derive(Clone, Copy, Debug)]
 pub struct OffsetFlattener {
@@ -121,35 +128,35 @@ pub struct OffsetFlattener {
     carry: f32,
     /// The last emitted vertex (or the chain's start).
     last: Vec2,
-    /// The previous spiral, and the arc fraction where the open chord's
-    /// portion on it begins.
-    prev: Option<Prev>,
-    /// Samples of the open chord's curve on earlier spirals; `true` marks a
-    /// spiral boundary.
-    samples: [(Vec2, bool); MAX_SAMPLES],
-    n_samples: usize,
-    /// Largest integral between neighbouring samples.
-    max_gap: f32,
+    /// The previous spiral, and where the open chord's portion on it begins.
+    prev: Option<Portion>,
+    /// Earlier, complete portions of the open chord (each ends at a spiral
+    /// boundary).
+    portions: [Option<Portion>; MAX_SPAN],
+    n_portions: usize,
     /// Whether curve has been covered since the last emitted vertex.
     open: bool,
     lines: u32,
 }
 
+/// The part of one spiral under the open chord: integral fractions x0..x1,
+/// arc fractions s0..s1, ending at `end`.
 #[derive(Clone, Copy, Debug)]
-struct Prev {
+struct Portion {
     es: EulerSeg,
     plan: Plan,
     total: f32,
-    /// Fraction of `total` where the open chord's portion begins.
     x0: f32,
+    x1: f32,
+    s0: f32,
+    s1: f32,
+    end: Vec2,
 }
 
-/// Samples per spiral portion under a crossing chord (quarter points and
-/// the far boundary).
-const PORTION_SAMPLES: usize = 4;
 /// Most spirals one chord may span.
 pub const MAX_SPAN: usize = 4;
-const MAX_SAMPLES: usize = PORTION_SAMPLES * MAX_SPAN;
+/// Interior samples per portion in the direct check: the quarter points.
+const PORTION_SAMPLES: usize = 4;
 
 impl OffsetFlattener {
     /// A flattener for signed offset `h` at tolerance `tol` (local units).
@@ -165,9 +172,8 @@ impl OffsetFlattener {
             carry: 0.0,
             last: Vec2::ZERO,
             prev: None,
-            samples: [(Vec2::ZERO, false); MAX_SAMPLES],
-            n_samples: 0,
-            max_gap: 0.0,
+            portions: [None; MAX_SPAN],
+            n_portions: 0,
             open: false,
             lines: 0,
         })
@@ -182,9 +188,77 @@ impl OffsetFlattener {
     /// Start a new chord at the last emitted vertex.
     fn reset(&mut self) {
         self.carry = 0.0;
-        self.n_samples = 0;
-        self.max_gap = 0.0;
+        self.n_portions = 0;
         self.open = false;
+    }
+
+    /// End the open chord at every spiral boundary it crossed.
+    fn split_at_boundaries(&mut self, emit: &mut impl FnMut(Vec2)) {
+        for i in 0..self.n_portions {
+            if let Some(p) = self.portions[i] {
+                self.vertex(p.end, emit);
+            }
+        }
+        self.reset();
+    }
+
+    /// Store the previous spiral's portion (up to its end) as part of the
+    /// open chord. False when there is no room.
+    fn store_prev(&mut self, p: Portion) -> bool {
+        if self.n_portions >= MAX_SPAN {
+            return false;
+        }
+        self.portions[self.n_portions] = Some(p);
+        self.n_portions += 1;
+        true
+    }
+
+    /// Parallel-curve curvature at arc fraction s of `es`, and the sign of
+    /// 1 - hκ there (the parallel curve's cusp is where it changes).
+    fn k_h(&self, es: &EulerSeg, s: f32) -> (f32, bool) {
+        if es.is_straight() {
+            return (0.0, true);
+        }
+        let k = es.curvature(s);
+        let d = 1.0 - self.h * k;
+        (k / d, d > 0.0)
+    }
+
+    /// Whether the chord from the last vertex to `end` stays within
+    /// tolerance of the stored portions and the closing portion `c`.
+    fn chord_ok(&self, c: &Portion, end: Vec2) -> bool {
+        let all = self.portions[..self.n_portions]
+            .iter()
+            .flatten()
+            .chain(core::iter::once(c));
+        // By the curvature range.
+        let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+        let mut regular = true;
+        for p in all.clone() {
+            for s in [p.s0, p.s1] {
+                let (k, side) = self.k_h(&p.es, s);
+                lo = lo.min(k);
+                hi = hi.max(k);
+                regular &= side;
+            }
+        }
+        if regular && range_safety(lo, hi) <= FLATTEN_SAFETY {
+            return true;
+        }
+        // Directly.
+        let mut max_gap = 0.0f32;
+        let mut worst = 0.0f32;
+        for p in all {
+            max_gap = max_gap.max((p.x1 - p.x0) * p.total / PORTION_SAMPLES as f32);
+            for i in 1..PORTION_SAMPLES {
+                let x = p.x0 + (p.x1 - p.x0) * (i as f32 / PORTION_SAMPLES as f32);
+                let q = p.es.eval_offset(p.plan.param(x.clamp(0.0, 1.0)), self.h);
+                worst = worst.max(dist_to_segment(q, self.last, end));
+            }
+            worst = worst.max(dist_to_segment(p.end, self.last, end));
+        }
+        let margin = FLATTEN_SAFETY * max_gap * max_gap / 8.0;
+        worst <= self.tol - margin
     }
 
     /// Go round a corner of the offset curve at centre `c`, from `a` (already
@@ -224,56 +298,6 @@ impl OffsetFlattener {
         self.vertex(b, emit);
     }
 
-    /// End the open chord at every spiral boundary it crossed.
-    fn split_at_boundaries(&mut self, emit: &mut impl FnMut(Vec2)) {
-        for i in 0..self.n_samples {
-            let (v, boundary) = self.samples[i];
-            if boundary {
-                self.vertex(v, emit);
-            }
-        }
-        self.reset();
-    }
-
-    /// The quarter points of the portion [x0, x1] (fractions of `total`)
-    /// of a spiral, then (when `boundary`) its end at x1, appended to the
-    /// samples. Returns false when there is no room.
-    #[allow(clippy::too_many_arguments)]
-    fn add_portion(
-        &mut self,
-        es: &EulerSeg,
-        plan: &Plan,
-        total: f32,
-        x0: f32,
-        x1: f32,
-        end: Vec2,
-        boundary: bool,
-    ) -> bool {
-        if self.n_samples + PORTION_SAMPLES > MAX_SAMPLES {
-            return false;
-        }
-        for i in 1..PORTION_SAMPLES {
-            let x = x0 + (x1 - x0) * (i as f32 / PORTION_SAMPLES as f32);
-            self.samples[self.n_samples] =
-                (es.eval_offset(plan.param(x.clamp(0.0, 1.0)), self.h), false);
-            self.n_samples += 1;
-        }
-        self.samples[self.n_samples] = (end, boundary);
-        self.n_samples += 1;
-        self.max_gap = self.max_gap.max((x1 - x0) * total / PORTION_SAMPLES as f32);
-        true
-    }
-
-    /// Whether the chord from the last vertex to `end` is within tolerance
-    /// of every sample (with the between-samples bound).
-    fn chord_ok(&self, end: Vec2) -> bool {
-        let margin = FLATTEN_SAFETY * self.max_gap * self.max_gap / 8.0;
-        let limit = self.tol - margin;
-        self.samples[..self.n_samples]
-            .iter()
-            .all(|&(q, _)| dist_to_segment(q, self.last, end) <= limit)
-    }
-
     /// A straight piece whose source tangents differ: the subdivision
     /// reached its depth cap on an exact cusp (or a corner) and kept it in
     /// one tiny piece. End the open chord at its start, go round the corner
@@ -289,7 +313,7 @@ impl OffsetFlattener {
                     self.vertex(prev_end, emit);
                     self.corner(es.p0, prev_end, start, p.es.tan1, emit);
                 } else if self.open {
-                    let _ = self.add_portion(&p.es, &p.plan, p.total, p.x0, 1.0, prev_end, true);
+                    let _ = self.store_prev(Portion { end: prev_end, ..p });
                     self.split_at_boundaries(emit);
                     if self.last != start {
                         self.vertex(start, emit);
@@ -301,11 +325,15 @@ impl OffsetFlattener {
         self.corner(es.p0, start, turned, es.tan0, emit);
         self.vertex(es.eval_offset(1.0, h), emit);
         self.reset();
-        self.prev = Some(Prev {
+        self.prev = Some(Portion {
             es: *es,
             plan: Plan::Uniform { total: 0.0 },
             total: 0.0,
             x0: 1.0,
+            x1: 1.0,
+            s0: 1.0,
+            s1: 1.0,
+            end: es.eval_offset(1.0, h),
         });
     }
 
@@ -333,64 +361,66 @@ impl OffsetFlattener {
             self.cusp_piece(es, start, emit);
             return;
         }
+        // The portion of this spiral from its start, up to fraction x1.
+        let head = |x1: f32, s1: f32, end: Vec2| Portion {
+            es: *es,
+            plan,
+            total,
+            x0: 0.0,
+            x1,
+            s0: 0.0,
+            s1,
+            end,
+        };
         // Integral into this spiral at which the next vertex goes.
         let mut first = step;
-        match self.prev {
-            None => self.last = start,
-            Some(p) => {
-                let prev_end = p.es.eval_offset(1.0, h);
-                if start != prev_end {
-                    // Corner (an exact cusp) inside the source segment: end
-                    // this run here and go round the corner.
+        if let Some(p) = self.prev {
+            let prev_end = p.es.eval_offset(1.0, h);
+            if start != prev_end {
+                // Corner (an exact cusp) inside the source segment: end this
+                // run here and go round the corner.
+                self.split_at_boundaries(emit);
+                self.vertex(prev_end, emit);
+                self.corner(es.p0, prev_end, start, p.es.tan1, emit);
+                self.reset();
+            } else if self.open {
+                // The open chord runs on into this spiral.
+                let whole_prev = Portion {
+                    x1: 1.0,
+                    s1: 1.0,
+                    end: prev_end,
+                    ..p
+                };
+                if !self.store_prev(whole_prev) {
                     self.split_at_boundaries(emit);
                     self.vertex(prev_end, emit);
-                    self.corner(es.p0, prev_end, start, p.es.tan1, emit);
                     self.reset();
-                } else if self.open {
-                    // The open chord runs on into this spiral.
-                    if !self.add_portion(&p.es, &p.plan, p.total, p.x0, 1.0, prev_end, true) {
-                        self.split_at_boundaries(emit);
-                        self.vertex(prev_end, emit);
-                        self.reset();
-                    } else if self.carry + total < step {
-                        // ...and covers it whole: checked where it ends.
-                        self.carry += total;
-                        self.open = true;
-                        self.prev = Some(Prev {
-                            es: *es,
-                            plan,
-                            total,
-                            x0: 0.0,
-                        });
-                        return;
+                } else if self.carry + total < step {
+                    // ...and covers it whole: checked where it ends.
+                    self.carry += total;
+                    self.prev = Some(head(0.0, 0.0, start));
+                    return;
+                } else {
+                    let into = step - self.carry;
+                    let x1 = into / total;
+                    let s1 = plan.param(x1);
+                    let end = es.eval_offset(s1, h);
+                    if self.chord_ok(&head(x1, s1, end), end) {
+                        first = into;
                     } else {
-                        let into = step - self.carry;
-                        let x1 = into / total;
-                        let end = es.eval_offset(plan.param(x1), h);
-                        let saved = (self.n_samples, self.max_gap);
-                        let room = self.add_portion(es, &plan, total, 0.0, x1, end, false);
-                        let ok = room && self.chord_ok(end);
-                        (self.n_samples, self.max_gap) = saved;
-                        if ok {
-                            first = into;
-                        } else {
-                            self.split_at_boundaries(emit);
-                        }
+                        self.split_at_boundaries(emit);
                     }
                 }
             }
+        } else {
+            self.last = start;
         }
         if first >= total {
-            // Nothing ends here: a fresh chord starts at this spiral's
-            // start and covers it whole.
+            // Nothing ends here: a chord starts at this spiral's start and
+            // covers it whole.
             self.carry += total;
             self.open = true;
-            self.prev = Some(Prev {
-                es: *es,
-                plan,
-                total,
-                x0: 0.0,
-            });
+            self.prev = Some(head(0.0, 0.0, start));
             return;
         }
         // Vertices at integral first, first + step, ... from this spiral's
@@ -419,11 +449,10 @@ impl OffsetFlattener {
         // drops as a zero-length line.
         self.carry = (total - at).clamp(0.0, step);
         self.open = true;
-        self.prev = Some(Prev {
-            es: *es,
-            plan,
-            total,
+        self.prev = Some(Portion {
             x0: (at / total).min(1.0),
+            s0: last_s,
+            ..head(1.0, 1.0, start)
         });
     }
 
@@ -432,15 +461,16 @@ impl OffsetFlattener {
     pub fn finish(&mut self, emit: &mut impl FnMut(Vec2)) -> u32 {
         if let Some(p) = self.prev.take() {
             let end = p.es.eval_offset(1.0, self.h);
-            if self.n_samples > 0 {
+            if self.open && self.n_portions > 0 {
                 // The last chord spans spirals: check it like any other.
-                // (A chord that covers one spiral only is bounded by the
-                // linear-profile bound, being shorter than a step.)
-                let saved = (self.n_samples, self.max_gap);
-                let room = self.add_portion(&p.es, &p.plan, p.total, p.x0, 1.0, end, false);
-                let ok = room && self.chord_ok(end);
-                (self.n_samples, self.max_gap) = saved;
-                if !ok {
+                // (One within a single spiral is shorter than a step.)
+                let tail = Portion {
+                    x1: 1.0,
+                    s1: 1.0,
+                    end,
+                    ..p
+                };
+                if !self.chord_ok(&tail, end) {
                     self.split_at_boundaries(emit);
                 }
             }
@@ -448,6 +478,27 @@ impl OffsetFlattener {
         }
         self.lines
     }
+}
+
+/// How far the §2.1 estimate may fall short of the true distance for a
+/// chord whose curvature lies in [lo, hi], whatever the profile: for
+/// curvature within [m, M], R = M/m, the worst profile is M on a middle
+/// band of width 1/(1 + √R) and m elsewhere, off by (1 + √R)/2
+/// (`tests/euler_flatten_bound.rs` derives it). A range that contains 0 is
+/// unbounded (infinity).
+pub fn range_safety(lo: f32, hi: f32) -> f32 {
+    let (lo_a, hi_a) = if lo > 0.0 {
+        (lo, hi)
+    } else if hi < 0.0 {
+        (-hi, -lo)
+    } else {
+        return f32::INFINITY;
+    };
+    let r = hi_a / lo_a;
+    if !r.is_finite() {
+        return f32::INFINITY;
+    }
+    0.5 * (1.0 + r.sqrt())
 }
 
 /// Distance from `p` to the segment a–b.
@@ -516,7 +567,9 @@ impl Plan {
             Plan::Uniform { .. } => x,
             Plan::Spiral { g0, g1, ka, k1, .. } => {
                 let g = g0 + (g1 - g0) * x;
-                let k = g.abs().powf(2.0 / 3.0).copysign(g);
+                // |g|^(2/3) as cbrt² (cheaper than powf).
+                let c = g.abs().cbrt();
+                let k = (c * c).copysign(g);
                 (k - ka) / k1
             }
             Plan::Offset { f0, f1, ka, k1, h } => {

@@ -40,8 +40,16 @@ impl Vec2 {
         self.dot(self)
     }
 
+    /// Euclidean length. `sqrt(x² + y²)` where the square neither
+    /// overflows nor underflows (the common case, and much cheaper than
+    /// `hypot`, which dominated profiles); `hypot` otherwise.
     pub fn length(self) -> f32 {
-        self.x.hypot(self.y)
+        let l2 = self.dot(self);
+        if l2 < 1e36 && l2 > 1e-36 {
+            l2.sqrt()
+        } else {
+            self.x.hypot(self.y)
+        }
     }
 
     /// Linear interpolation `self + t (o - self)`.
