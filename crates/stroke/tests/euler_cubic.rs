@@ -3,7 +3,9 @@
 //! bounded, and the spiral chain is within tolerance of the cubic (f64
 //! dense-sampling check).
 
+mod test_rng;
 use strokex_stroke::euler::{flatten_offset, for_each_euler, EulerError, EulerSeg, Vec2};
+use test_rng::Rng;
 
 fn v(x: f32, y: f32) -> Vec2 {
     Vec2::new(x, y)
@@ -156,19 +158,6 @@ fn bad_input_is_an_error() {
         flatten_offset(&es, 1.0, -1.0, &mut |_| {}),
         Err(EulerError::BadTolerance(_))
     ));
-}
-
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
 }
 
 fn cubic64(c: &[Vec2], t: f64) -> (f64, f64) {

@@ -2,9 +2,11 @@
 //! inverse, and the derivation of the Euler-spiral → F mapping (the paper's
 //! gap), all re-checked numerically.
 
+mod test_rng;
 use strokex_stroke::euler::density::{
     espc_int_approx, espc_int_exact, espc_int_inv, espc_int_inv_approx, X1, X2, X3,
 };
+use test_rng::Rng;
 
 /// ∫_0^x √|1 - u²| du by composite Simpson in f64, splitting at u = 1 where
 /// the integrand has a square-root kink.
@@ -106,18 +108,6 @@ fn inverse_round_trip() {
 }
 
 /// Small deterministic RNG (xorshift64*).
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
-}
 
 /// The mapping derivation: for κ(s) = a s + b on [0, L] and offset h along
 /// the left normal, ∫ √|κ_h| ds_h over the parallel curve equals

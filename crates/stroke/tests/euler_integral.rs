@@ -1,8 +1,10 @@
 //! The f32 Euler-spiral position integral (composite Gauss–Legendre) and
 //! segment evaluation against f64 adaptive Simpson quadrature.
 
+mod test_rng;
 use strokex_stroke::euler::integral::spiral_integral;
 use strokex_stroke::euler::{EulerSeg, Vec2};
+use test_rng::Rng;
 
 fn simpson64(c: f64, k0: f64, k1: f64, a: f64, b: f64) -> (f64, f64) {
     let n = 4000;
@@ -25,19 +27,6 @@ fn simpson64(c: f64, k0: f64, k1: f64, a: f64, b: f64) -> (f64, f64) {
         y += w * cy;
     }
     (x * h / 3.0, y * h / 3.0)
-}
-
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
 }
 
 #[test]

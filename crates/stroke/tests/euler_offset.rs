@@ -4,20 +4,9 @@
 //! The full 10,000-case oracle lives in `tests/oracle*`; this is a quick
 //! check of the geometry core alone.
 
+mod test_rng;
 use strokex_stroke::euler::{for_each_euler, split_tolerance, OffsetFlattener, Vec2};
-
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
-}
+use test_rng::Rng;
 
 type P = (f64, f64);
 

@@ -42,11 +42,7 @@ pub fn offset_interior<F: FnMut(Line)>(
     if pts.len() == 2 {
         return Ok(());
     }
-    let mut buf = [Vec2::ZERO; 4];
-    let n = pts.len().min(4);
-    for (b, p) in buf.iter_mut().zip(pts) {
-        *b = Vec2::from_array(*p);
-    }
+    let (buf, n) = euler_points(pts);
     let (es_tol, flat_tol) = split_tolerance(tol_local);
     let mut flat = OffsetFlattener::new(h, flat_tol)?;
     for_each_euler(&buf[..n], es_tol, &mut |es| {
@@ -70,11 +66,7 @@ pub fn offset_interior_both<F: FnMut(Line)>(
     if pts.len() == 2 {
         return Ok(());
     }
-    let mut buf = [Vec2::ZERO; 4];
-    let n = pts.len().min(4);
-    for (b, p) in buf.iter_mut().zip(pts) {
-        *b = Vec2::from_array(*p);
-    }
+    let (buf, n) = euler_points(pts);
     let (es_tol, flat_tol) = split_tolerance(tol_local);
     let [left, right] = chains;
     let mut fl = OffsetFlattener::new(h, flat_tol)?;
@@ -86,4 +78,14 @@ pub fn offset_interior_both<F: FnMut(Line)>(
     fl.finish(&mut |v: Vec2| left.push(em, v.to_array()));
     fr.finish(&mut |v: Vec2| right.push(em, v.to_array()));
     Ok(())
+}
+
+/// The segment's points (2 to 4) as the geometry core's vectors.
+fn euler_points(pts: &[V2]) -> ([Vec2; 4], usize) {
+    let mut buf = [Vec2::ZERO; 4];
+    let n = pts.len().min(4);
+    for (b, p) in buf.iter_mut().zip(pts) {
+        *b = Vec2::from_array(*p);
+    }
+    (buf, n)
 }
