@@ -37,8 +37,12 @@ pub struct GlobalArgs {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Render an SVG to a PNG (CPU twin; the GPU rasterizer is not available yet).
+    /// Render an SVG to a PNG, or many SVGs into a folder with `-o DIR`
+    /// (CPU twin; the GPU rasterizer is not available yet).
     Render(RenderArgs),
+    /// Compare two PNGs pixel by pixel; exit 1 when they differ beyond the
+    /// thresholds (and write a diff image).
+    Compare(CompareArgs),
     /// Print what a scene holds and which pipeline stages it needs.
     Info(InfoArgs),
     /// Expand the strokes of an SVG into fill outlines (JSON or SVG).
@@ -88,12 +92,77 @@ impl From<Backend> for strokex_gpu::BackendRequest {
 /// the true outline and its approximation.
 pub const DEFAULT_TOLERANCE: f32 = 0.25;
 
+/// `strokex render`: `IN.svg OUT.png` (single file), or `INPUT... -o
+/// OUTDIR` (batch: files and folders, searched recursively for `*.svg`).
 #[derive(Debug, Args)]
 pub struct RenderArgs {
-    /// Input SVG file.
-    pub input: PathBuf,
-    /// Output PNG file.
-    pub output: PathBuf,
+    /// `IN.svg OUT.png`, or with `-o DIR`: input SVG files and folders
+    /// (searched recursively for *.svg).
+    #[arg(value_name = "PATH", required = true, num_args = 1..)]
+    pub paths: Vec<PathBuf>,
+    /// Batch mode: render every input into this folder, mirroring the
+    /// structure of input folders (created as needed).
+    #[arg(short = 'o', long = "out-dir", value_name = "OUTDIR")]
+    pub out_dir: Option<PathBuf>,
+    /// Batch mode: number of files rendered in parallel (default: every core).
+    #[arg(short = 'j', long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..), requires = "out_dir")]
+    pub jobs: Option<u32>,
+    /// Batch mode: leave outputs that already exist alone (counted as skipped).
+    #[arg(long, requires = "out_dir")]
+    pub skip_existing: bool,
+    /// Single-file mode: after writing OUT.png, compare it with this PNG
+    /// (like `strokex compare EXPECTED OUT.png`); exit 1 beyond the thresholds.
+    #[arg(long, value_name = "EXPECTED.png", conflicts_with = "out_dir")]
+    pub expect: Option<PathBuf>,
+    #[command(flatten)]
+    pub thresholds: CompareOptions,
+    #[command(flatten)]
+    pub opts: RenderOptions,
+}
+
+impl RenderArgs {
+    /// The single-file form `IN.svg OUT.png`: no `-o`, two paths, the
+    /// second ending in `.png`, the first not a folder.
+    pub fn single(&self) -> Option<(&PathBuf, &PathBuf)> {
+        match (&self.out_dir, self.paths.as_slice()) {
+            (None, [input, output])
+                if !input.is_dir()
+                    && output
+                        .extension()
+                        .is_some_and(|e| e.eq_ignore_ascii_case("png")) =>
+            {
+                Some((input, output))
+            }
+            _ => None,
+        }
+    }
+
+    /// A usage error when the paths fit neither form.
+    pub fn usage_error(&self) -> Option<String> {
+        if self.out_dir.is_some() || self.single().is_some() {
+            return None;
+        }
+        Some(match self.paths.as_slice() {
+            [_] => "missing the output: give `IN.svg OUT.png`, or `INPUT... -o OUTDIR` \
+                    to render files and folders into a folder"
+                .to_string(),
+            [input, _] if input.is_dir() => format!(
+                "{} is a folder: to render folders, give an output folder with `-o OUTDIR`",
+                input.display()
+            ),
+            [_, output] => format!(
+                "output {} does not end in .png: give `IN.svg OUT.png`, or \
+                 `INPUT... -o OUTDIR` to render several files",
+                output.display()
+            ),
+            _ => "several inputs need an output folder: `INPUT... -o OUTDIR`".to_string(),
+        })
+    }
+}
+
+/// How each file is drawn (the same for every file of a batch).
+#[derive(Debug, Args, Clone)]
+pub struct RenderOptions {
     #[command(flatten)]
     pub size: SizeArgs,
     /// Flattening tolerance in device pixels (finite, > 0).
@@ -110,6 +179,32 @@ pub struct RenderArgs {
     pub background: Option<[u8; 4]>,
 }
 
+/// `strokex compare EXPECTED.png ACTUAL.png`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// The reference PNG.
+    pub expected: PathBuf,
+    /// The PNG to check.
+    pub actual: PathBuf,
+    #[command(flatten)]
+    pub thresholds: CompareOptions,
+}
+
+/// Comparison thresholds and the diff image (`compare`, `render --expect`).
+#[derive(Debug, Args, Clone, PartialEq)]
+pub struct CompareOptions {
+    /// A pixel differs when some RGBA channel differs by more than N (0..=255).
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub channel_tolerance: u8,
+    /// The share of pixels allowed to differ (0..=1).
+    #[arg(long, value_name = "F", default_value_t = 0.0, value_parser = parse_share)]
+    pub max_diff_share: f64,
+    /// Where to write the diff image when the images differ beyond the
+    /// thresholds [default: next to ACTUAL as `<stem>.diff.png`].
+    #[arg(long, value_name = "OUT.png")]
+    pub diff: Option<PathBuf>,
+}
+
 #[derive(Debug, Args)]
 pub struct InfoArgs {
     /// Input SVG file.
@@ -119,6 +214,18 @@ pub struct InfoArgs {
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `--max-diff-share`: a number in 0..=1.
+pub fn parse_share(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("share must be a number, got {s:?}"))?;
+    if !(0.0..=1.0).contains(&v) {
+        return Err(format!("share must be between 0 and 1, got {s}"));
+    }
+    Ok(v)
 }
 
 /// `--tolerance`: a finite number > 0.
@@ -277,8 +384,54 @@ mod tests {
         let Command::Render(r) = cli.command else {
             panic!("not render")
         };
-        assert_eq!(r.tolerance, DEFAULT_TOLERANCE);
-        assert_eq!(r.backend, Backend::Auto);
-        assert_eq!(r.size, SizeArgs::default());
+        assert_eq!(r.opts.tolerance, DEFAULT_TOLERANCE);
+        assert_eq!(r.opts.backend, Backend::Auto);
+        assert_eq!(r.opts.size, SizeArgs::default());
+        assert_eq!(r.thresholds.channel_tolerance, 1);
+        assert_eq!(r.thresholds.max_diff_share, 0.0);
+        assert_eq!(
+            r.single().map(|(i, o)| (i.clone(), o.clone())),
+            Some(("a.svg".into(), "b.png".into()))
+        );
+        assert!(r.usage_error().is_none());
+    }
+
+    #[test]
+    fn render_forms() {
+        let parse = |args: &[&str]| {
+            let mut v = vec!["strokex", "render"];
+            v.extend_from_slice(args);
+            match Cli::try_parse_from(v).map(|c| c.command) {
+                Ok(Command::Render(r)) => Ok(r),
+                Ok(_) => panic!("not render"),
+                Err(e) => Err(e),
+            }
+        };
+        let r = parse(&["a.svg", "b.svg", "-o", "out"]).unwrap();
+        assert!(r.single().is_none() && r.usage_error().is_none());
+        assert_eq!(r.paths.len(), 2);
+        for bad in [
+            &["a.svg", "b.svg"][..],
+            &["a.svg", "b.png", "c.png"],
+            &["a.svg"],
+        ] {
+            assert!(parse(bad).unwrap().usage_error().is_some(), "{bad:?}");
+        }
+        // Batch-only options need -o; --expect is single-file only.
+        assert!(parse(&["a.svg", "b.png", "--jobs", "2"]).is_err());
+        assert!(parse(&["a.svg", "b.png", "--skip-existing"]).is_err());
+        assert!(parse(&["a.svg", "-o", "d", "--jobs", "0"]).is_err());
+        assert!(parse(&["a.svg", "-o", "d", "--expect", "g.png"]).is_err());
+        assert!(parse(&["a.svg", "-o", "d", "--jobs", "3", "--skip-existing"]).is_ok());
+    }
+
+    #[test]
+    fn share_parsing() {
+        assert_eq!(parse_share("0"), Ok(0.0));
+        assert_eq!(parse_share("0.01"), Ok(0.01));
+        assert_eq!(parse_share("1"), Ok(1.0));
+        for bad in ["-0.1", "1.5", "nan", "inf", "x", ""] {
+            assert!(parse_share(bad).is_err(), "{bad:?} accepted");
+        }
     }
 }

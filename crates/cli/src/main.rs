@@ -13,13 +13,25 @@ mod size;
 
 use std::process::ExitCode;
 
-use clap::Parser;
+use clap::{CommandFactory as _, Parser};
 
 fn main() -> ExitCode {
     let cli = args::Cli::parse();
+    if let args::Command::Render(r) = &cli.command {
+        if let Some(msg) = r.usage_error() {
+            let mut cmd = args::Cli::command();
+            cmd.build();
+            let render = cmd
+                .find_subcommand_mut("render")
+                .expect("render subcommand");
+            render
+                .error(clap::error::ErrorKind::WrongNumberOfValues, msg)
+                .exit();
+        }
+    }
     let ctx = context::Context::from_args(&cli.global);
     match cmd::run(&cli.command, &ctx) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(code) => code,
         Err(e) => {
             // `{:#}` prints the whole context chain: "file: problem: cause".
             eprintln!("strokex: {e:#}");

@@ -1,19 +1,27 @@
 //! One module per subcommand.
 
+pub mod batch;
+pub mod compare;
 pub mod expand;
 pub mod info;
 pub mod render;
+
+use std::process::ExitCode;
 
 use anyhow::Result;
 
 use crate::args::Command;
 use crate::context::Context;
 
-pub fn run(command: &Command, ctx: &Context) -> Result<()> {
+/// Run the command. `Ok(code)` when the command reported its own outcome
+/// (a batch with failures exits 1 after its summary); `Err` is printed by
+/// `main` and exits 1.
+pub fn run(command: &Command, ctx: &Context) -> Result<ExitCode> {
     match command {
         Command::Render(a) => render::run(a, ctx),
-        Command::Info(a) => info::run(a, ctx),
-        Command::Expand(a) => expand::run(a, ctx),
+        Command::Compare(a) => compare::run(a, ctx),
+        Command::Info(a) => info::run(a, ctx).map(|()| ExitCode::SUCCESS),
+        Command::Expand(a) => expand::run(a, ctx).map(|()| ExitCode::SUCCESS),
     }
 }
 

@@ -3,6 +3,8 @@
 //! directory and runs the built binary on them.
 
 mod args;
+mod batch;
+mod compare;
 mod errors;
 mod expand;
 mod info;
