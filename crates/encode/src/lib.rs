@@ -26,7 +26,7 @@ pub use streams::*;
 pub use style::normalize_dashes;
 pub use tag::{bits, exclusive_scan, PathTag, SegmentIndices, TagMonoid};
 pub use tangent::{first_tangent, last_tangent, DEGENERATE_TANGENT};
-pub use walk::encode;
+pub use walk::{encode, encode_all};
 
 /// Why a scene could not be encoded. Messages name the SVG element.
 #[derive(Debug, thiserror::Error, PartialEq)]

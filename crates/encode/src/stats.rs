@@ -30,6 +30,8 @@ pub struct SceneStats {
     pub max_transform_scale: f32,
     /// Unsupported features present, sorted and unique.
     pub unsupported: Vec<&'static str>,
+    /// Paint left out by the encoder (outside the output, or invisible).
+    pub skipped: crate::Skipped,
 }
 
 /// Which stages a scene needs.
@@ -75,6 +77,7 @@ impl SceneStats {
                 .map(|t| t.max_scale())
                 .fold(0.0, f32::max),
             unsupported: enc.unsupported.clone(),
+            skipped: enc.skipped,
             ..SceneStats::default()
         };
         for style in &enc.styles_per_path() {

@@ -114,6 +114,14 @@ impl Style {
     pub fn is_stroke(&self) -> bool {
         matches!(self, Style::Stroke(_))
     }
+
+    /// The stroke, for a stroke style.
+    pub fn stroke(&self) -> Option<&Stroke> {
+        match self {
+            Style::Stroke(s) => Some(s),
+            Style::Fill(_) => None,
+        }
+    }
 }
 
 /// GPU layout of a style entry, shared with `Style` in `shaders/flatten.wgsl`:
@@ -267,6 +275,17 @@ pub struct Clip {
     pub clip: Option<u32>,
 }
 
+/// Paint the encoder left out because it cannot change a pixel (issue 6:
+/// work a scene does not need is skipped before expansion).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Skipped {
+    /// Fills and strokes whose device-space bounds, stroke extent and one
+    /// pixel of anti-aliasing included, lie wholly outside the output.
+    pub culled: u32,
+    /// Fills and strokes with opacity 0, and strokes of zero width.
+    pub invisible: u32,
+}
+
 /// The encoded scene.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Encoding {
@@ -286,6 +305,8 @@ pub struct Encoding {
     /// Output size in pixels.
     pub width: u32,
     pub height: u32,
+    /// What was left out, and why.
+    pub skipped: Skipped,
 }
 
 impl Encoding {

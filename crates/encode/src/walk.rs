@@ -40,13 +40,34 @@ struct Builder {
     enc: Encoding,
     unsupported: BTreeSet<&'static str>,
     clip_mode: bool,
+    /// Leave out paint that cannot change a pixel ([`crate::Skipped`]).
+    skip_unseen: bool,
     last_transform: Option<Transform>,
     last_style: Option<Style>,
 }
 
 /// Encodes a usvg tree into streams. See the module docs of
 /// [`crate::streams`] for the layout and of this module for the walk.
+///
+/// Paint that cannot change a pixel is left out and counted in
+/// [`Encoding::skipped`]: fills and strokes wholly outside the output, and
+/// those with opacity 0 or zero width.
 pub fn encode(tree: &usvg::Tree, opts: &EncodeOptions) -> Result<Encoding, EncodeError> {
+    encode_inner(tree, opts, true)
+}
+
+/// [`encode`], keeping every visible element's paint even where it cannot
+/// change a pixel: for tests that compare the streams with the source tree
+/// one to one.
+pub fn encode_all(tree: &usvg::Tree, opts: &EncodeOptions) -> Result<Encoding, EncodeError> {
+    encode_inner(tree, opts, false)
+}
+
+fn encode_inner(
+    tree: &usvg::Tree,
+    opts: &EncodeOptions,
+    skip_unseen: bool,
+) -> Result<Encoding, EncodeError> {
     let root = Affine::from_transform(opts.root_transform);
     if root.to_f32().is_none() {
         return Err(EncodeError::NonFinite {
@@ -56,6 +77,7 @@ pub fn encode(tree: &usvg::Tree, opts: &EncodeOptions) -> Result<Encoding, Encod
     }
     let mut walk = Walk { paths_seen: 0 };
     let mut b = Builder::new(opts.width, opts.height, false);
+    b.skip_unseen = skip_unseen;
     b.group(tree.root(), 0, root, &mut walk)?;
     Ok(b.finish())
 }
@@ -74,6 +96,7 @@ impl Builder {
             },
             unsupported: BTreeSet::new(),
             clip_mode,
+            skip_unseen: false,
             last_transform: None,
             last_style: None,
         }
@@ -208,6 +231,13 @@ impl Builder {
             .to_f32()
             .ok_or_else(|| non_finite(element(), "transform"))?;
         let subs = subpath::split(p.data());
+        // Device-space bounds of the control points (they bound the curves).
+        let mut bounds = [
+            f32::INFINITY,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NEG_INFINITY,
+        ];
         for s in &subs {
             let pts =
                 std::iter::once(s.start).chain(s.segs.iter().flat_map(|g| g.points().to_vec()));
@@ -219,6 +249,12 @@ impl Builder {
                 if !(o[0].is_finite() && o[1].is_finite()) {
                     return Err(non_finite(element(), "coordinate in output pixels"));
                 }
+                bounds = [
+                    bounds[0].min(o[0]),
+                    bounds[1].min(o[1]),
+                    bounds[2].max(o[0]),
+                    bounds[3].max(o[1]),
+                ];
             }
         }
 
@@ -269,6 +305,20 @@ impl Builder {
                 let prepared: Vec<_> = subs.iter().map(subpath::prepare_stroke).collect();
                 (style, s.paint(), s.opacity().get(), prepared)
             };
+            if self.skip_unseen {
+                if !(opacity > 0.0) || style.stroke().is_some_and(|st| !(st.width > 0.0)) {
+                    self.enc.skipped.invisible += 1;
+                    continue;
+                }
+                let reach = match &style {
+                    Style::Fill(_) => 0.0,
+                    Style::Stroke(st) => 0.5 * st.width * transform.max_scale() * stroke_extent(st),
+                };
+                if !self.may_touch_output(bounds, reach) {
+                    self.enc.skipped.culled += 1;
+                    continue;
+                }
+            }
             let paint = crate::paint::convert(paint, full).map_err(|w| non_finite(element(), w))?;
             if let Paint::Unsupported(what) = paint {
                 self.unsupported.insert(what);
@@ -283,6 +333,16 @@ impl Builder {
                 .map_err(|w| non_finite(element(), w))?;
         }
         Ok(())
+    }
+
+    /// Whether geometry with device bounds `b`, grown by `reach` (the
+    /// stroke's extent) and one pixel of anti-aliasing, can touch the output.
+    fn may_touch_output(&self, b: [f32; 4], reach: f32) -> bool {
+        let m = reach + 1.0;
+        !(b[2] + m < 0.0
+            || b[3] + m < 0.0
+            || b[0] - m > self.enc.width as f32
+            || b[1] - m > self.enc.height as f32)
     }
 
     /// Appends one encoded path. Writes nothing when `subpaths` is empty.
@@ -356,6 +416,21 @@ impl Builder {
         enc.draws.push(draw);
         Ok(())
     }
+}
+
+/// How far a stroke reaches beyond its path, in half-widths: a miter join up
+/// to the miter limit (SVG's limit is on miter length / stroke width, so the
+/// tip is at most `miter_limit` half-widths out), a square cap √2 (its
+/// corners), and 1 otherwise.
+fn stroke_extent(st: &crate::Stroke) -> f32 {
+    let mut e: f32 = 1.0;
+    if matches!(st.join, crate::Join::Miter | crate::Join::MiterClip) {
+        e = e.max(st.miter_limit);
+    }
+    if st.start_cap == crate::Cap::Square || st.end_cap == crate::Cap::Square {
+        e = e.max(std::f32::consts::SQRT_2);
+    }
+    e
 }
 
 #[cfg(test)]

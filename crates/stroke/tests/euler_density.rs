@@ -107,8 +107,6 @@ fn inverse_round_trip() {
     }
 }
 
-/// Small deterministic RNG (xorshift64*).
-
 /// The mapping derivation: for κ(s) = a s + b on [0, L] and offset h along
 /// the left normal, ∫ √|κ_h| ds_h over the parallel curve equals
 /// |F(u1) - F(u0)| / (4 |h|^1.5 |a|) with u = 2hκ - 1. The left side is

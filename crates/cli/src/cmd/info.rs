@@ -129,6 +129,11 @@ pub fn to_text(scene: &Scene, st: &SceneStats) -> String {
         st.unsupported.join(", ")
     };
     let _ = writeln!(s, "unsupported: {unsupported}");
+    let _ = writeln!(
+        s,
+        "skipped paint: {} culled (outside the output), {} invisible (opacity 0 or zero width)",
+        st.skipped.culled, st.skipped.invisible
+    );
     let _ = writeln!(s, "stages:");
     for l in stage_lines(st, st.stages()) {
         let verdict = if l.needed { "needed" } else { "skipped" };
@@ -167,6 +172,7 @@ pub fn to_json(scene: &Scene, st: &SceneStats) -> serde_json::Value {
             json!(st.max_transform_scale)
         },
         "unsupported": st.unsupported,
+        "skipped": { "culled": st.skipped.culled, "invisible": st.skipped.invisible },
         "stages": stages,
     })
 }

@@ -31,7 +31,7 @@ fn corpus_roundtrips() {
             continue;
         };
         let opts = strokex_encode::EncodeOptions::for_tree(&tree);
-        match strokex_encode::encode(&tree, &opts) {
+        match strokex_encode::encode_all(&tree, &opts) {
             Ok(enc) => match check_structure(&enc)
                 .and_then(|_| check_roundtrip(&tree, &enc))
                 .and_then(|_| check_clips(tree.root(), &enc, usvg::Transform::identity()))

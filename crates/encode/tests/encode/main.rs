@@ -2,6 +2,7 @@
 //! concern.
 
 mod corpus;
+mod culling;
 mod errors;
 mod features;
 mod invariants;

@@ -178,7 +178,15 @@ pub fn parse(svg: &str) -> usvg::Tree {
     usvg::Tree::from_str(svg, &usvg::Options::default()).expect("test SVG parses")
 }
 
+/// Every visible element's paint, one to one with the tree (no culling):
+/// what the model compares against.
 pub fn encode_tree(tree: &usvg::Tree) -> Encoding {
+    strokex_encode::encode_all(tree, &strokex_encode::EncodeOptions::for_tree(tree))
+        .expect("encodes")
+}
+
+/// The encoder as the renderer runs it (culling, invisible paint skipped).
+pub fn encode_culled(tree: &usvg::Tree) -> Encoding {
     strokex_encode::encode(tree, &strokex_encode::EncodeOptions::for_tree(tree)).expect("encodes")
 }
 
