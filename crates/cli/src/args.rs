@@ -61,6 +61,10 @@ pub struct SizeArgs {
     /// Scale the SVG size by this factor.
     #[arg(short = 'z', long, value_name = "FACTOR", value_parser = parse_zoom, allow_negative_numbers = true, conflicts_with_all = ["width", "height"])]
     pub zoom: Option<f32>,
+    /// Refuse outputs of more pixels than this [default: 67108864, i.e.
+    /// 8192 x 8192].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub max_pixels: Option<u64>,
 }
 
 /// Which implementation runs the pipeline.

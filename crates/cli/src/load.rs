@@ -164,6 +164,7 @@ mod tests {
             width: Some(30),
             height: Some(40),
             zoom: None,
+            max_pixels: None,
         };
         let svg = br#"<svg xmlns="http://www.w3.org/2000/svg"><rect width="10" height="8"/></svg>"#;
         let tree = parse(svg, Path::new("x.svg"), &args, &ctx).unwrap();

@@ -23,6 +23,12 @@ use crate::args::SizeArgs;
 /// buffer (tiles, coverage, the PNG) bounded for any input.
 pub const MAX_DIMENSION: u32 = 1 << 16;
 
+/// Default limit on the output's pixel count (8192 x 8192, 256 MiB of
+/// RGBA8); `--max-pixels` raises or lowers it. A declared size of
+/// 100000 x 100000 is far more likely a hostile or broken file than a
+/// wanted image.
+pub const DEFAULT_MAX_PIXELS: u64 = 1 << 26;
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OutputSize {
     pub width: u32,
@@ -85,6 +91,14 @@ pub fn output_size(svg: (f32, f32), args: &SizeArgs) -> Result<OutputSize> {
              (use --width, --height or --zoom to make it smaller)"
         );
     }
+    let limit = args.max_pixels.unwrap_or(DEFAULT_MAX_PIXELS);
+    let pixels = pw as u64 * ph as u64;
+    if pixels > limit {
+        bail!(
+            "output size {pw} x {ph} = {pixels} pixels is above the limit of {limit} pixels \
+             (raise it with --max-pixels, or use --width, --height or --zoom)"
+        );
+    }
     let (scale_x, scale_y) = (tw / w, th / h);
     if !(scale_x.is_finite() && scale_y.is_finite() && scale_x > 0.0 && scale_y > 0.0) {
         bail!("scale {scale_x} x {scale_y} from SVG size {w} x {h} is not positive and finite");
@@ -117,6 +131,7 @@ mod tests {
             width,
             height,
             zoom,
+            max_pixels: None,
         }
     }
 

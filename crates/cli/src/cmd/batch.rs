@@ -52,9 +52,7 @@ pub fn plan(inputs: &[PathBuf], out_dir: &Path) -> (Vec<Job>, Vec<(PathBuf, Stri
     for input in inputs {
         if input.is_dir() {
             let mut found = Vec::new();
-            if let Err(e) = find_svgs(input, &mut found) {
-                bad.push((input.clone(), format!("{e:#}")));
-            }
+            find_svgs(input, &mut found, &mut bad);
             found.sort();
             for svg in found {
                 let rel = svg.strip_prefix(input).unwrap_or(&svg);
@@ -99,29 +97,39 @@ pub fn plan(inputs: &[PathBuf], out_dir: &Path) -> (Vec<Job>, Vec<(PathBuf, Stri
     (jobs, bad)
 }
 
-/// Every `*.svg` file under `dir` (extension case-insensitive), recursively.
-/// Symbolic links to folders are not followed (no cycles).
-fn find_svgs(dir: &Path, found: &mut Vec<PathBuf>) -> Result<()> {
-    let entries = std::fs::read_dir(dir)
-        .map_err(|e| anyhow!("cannot read the folder: {e}"))
-        .with_context(|| dir.display().to_string())?;
+/// Every `*.svg` entry under `dir` (extension case-insensitive),
+/// recursively. Symbolic links to folders are not followed (no cycles).
+/// Entries named `*.svg` that are not folders are all taken, readable or
+/// not (a dangling link, a special file), so that rendering reports them.
+/// A folder that cannot be read is recorded in `bad` and the search goes on.
+fn find_svgs(dir: &Path, found: &mut Vec<PathBuf>, bad: &mut Vec<(PathBuf, String)>) {
+    let entries = match std::fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) => {
+            bad.push((dir.to_path_buf(), format!("cannot read the folder: {e}")));
+            return;
+        }
+    };
     for entry in entries {
-        let entry = entry
-            .map_err(|e| anyhow!("cannot read the folder: {e}"))
-            .with_context(|| dir.display().to_string())?;
+        let entry = match entry {
+            Ok(e) => e,
+            Err(e) => {
+                bad.push((dir.to_path_buf(), format!("cannot read the folder: {e}")));
+                continue;
+            }
+        };
         let path = entry.path();
         let is_dir = entry.file_type().map(|t| t.is_dir()).unwrap_or(false);
         if is_dir {
-            find_svgs(&path, found)?;
+            find_svgs(&path, found, bad);
         } else if path
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("svg"))
-            && path.is_file()
+            && !path.is_dir()
         {
             found.push(path);
         }
     }
-    Ok(())
 }
 
 pub fn run(args: &RenderArgs, ctx: &Context) -> Result<ExitCode> {

@@ -7,6 +7,7 @@ mod batch;
 mod compare;
 mod errors;
 mod expand;
+mod hostile;
 mod info;
 mod render;
 mod snapshots;
