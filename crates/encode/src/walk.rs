@@ -305,7 +305,7 @@ impl Builder {
                 let prepared: Vec<_> = subs.iter().map(subpath::prepare_stroke).collect();
                 (style, s.paint(), s.opacity().get(), prepared)
             };
-            if self.skip_unseen {
+            if self.skip_unseen && !prepared.is_empty() {
                 if !(opacity > 0.0) || style.stroke().is_some_and(|st| !(st.width > 0.0)) {
                     self.enc.skipped.invisible += 1;
                     continue;
