@@ -3,26 +3,15 @@
 //! `encode_all` (which keeps everything), and at a zoom that pushes most
 //! of each scene out of the output.
 
-use std::path::{Path, PathBuf};
+mod compare_util;
+
+use std::path::Path;
+
+use compare_util::svgs;
 
 use strokex_encode::{encode, encode_all, EncodeOptions, Encoding, Transform};
 use strokex_raster::render;
 use strokex_stroke::expand_cpu;
-
-fn svgs(dir: &Path, out: &mut Vec<PathBuf>) {
-    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    entries.sort();
-    for p in entries {
-        if p.is_dir() {
-            svgs(&p, out);
-        } else if p.extension().is_some_and(|x| x == "svg") {
-            out.push(p);
-        }
-    }
-}
 
 fn pixels(enc: &Encoding) -> Vec<u8> {
     let soup = expand_cpu(enc, 0.25).unwrap();

@@ -3,9 +3,9 @@
 //! bounded, and the spiral chain is within tolerance of the cubic (f64
 //! dense-sampling check).
 
-mod test_rng;
+mod core_util;
+use core_util::{dist_to_polyline, Rng};
 use strokex_stroke::euler::{flatten_offset, for_each_euler, EulerError, EulerSeg, Vec2};
-use test_rng::Rng;
 
 fn v(x: f32, y: f32) -> Vec2 {
     Vec2::new(x, y)
@@ -169,22 +169,6 @@ fn cubic64(c: &[Vec2], t: f64) -> (f64, f64) {
         p.1 += w[i] * c[i].y as f64;
     }
     p
-}
-
-fn dist_to_polyline(p: (f64, f64), poly: &[(f64, f64)]) -> f64 {
-    let mut best = f64::INFINITY;
-    for w in poly.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-        let l2 = dx * dx + dy * dy;
-        let t = if l2 > 0.0 {
-            (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / l2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        best = best.min((p.0 - a.0 - t * dx).hypot(p.1 - a.1 - t * dy));
-    }
-    best
 }
 
 /// Spiral chain vs cubic: two-sided Hausdorff distance by dense sampling

@@ -2,11 +2,11 @@
 //! inverse, and the derivation of the Euler-spiral → F mapping (the paper's
 //! gap), all re-checked numerically.
 
-mod test_rng;
+mod core_util;
+use core_util::Rng;
 use strokex_stroke::euler::density::{
     espc_int_approx, espc_int_exact, espc_int_inv, espc_int_inv_approx, X1, X2, X3,
 };
-use test_rng::Rng;
 
 /// ∫_0^x √|1 - u²| du by composite Simpson in f64, splitting at u = 1 where
 /// the integrand has a square-root kink.

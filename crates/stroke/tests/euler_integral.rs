@@ -1,10 +1,10 @@
 //! The f32 Euler-spiral position integral (composite Gauss–Legendre) and
 //! segment evaluation against f64 adaptive Simpson quadrature.
 
-mod test_rng;
+mod core_util;
+use core_util::Rng;
 use strokex_stroke::euler::integral::spiral_integral;
 use strokex_stroke::euler::{EulerSeg, Vec2};
-use test_rng::Rng;
 
 fn simpson64(c: f64, k0: f64, k1: f64, a: f64, b: f64) -> (f64, f64) {
     let n = 4000;

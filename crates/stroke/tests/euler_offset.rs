@@ -4,9 +4,9 @@
 //! The full 10,000-case oracle lives in `tests/oracle*`; this is a quick
 //! check of the geometry core alone.
 
-mod test_rng;
+mod core_util;
+use core_util::{dist_to_polyline, Rng};
 use strokex_stroke::euler::{for_each_euler, split_tolerance, OffsetFlattener, Vec2};
-use test_rng::Rng;
 
 type P = (f64, f64);
 
@@ -29,22 +29,6 @@ fn cubic64(c: &[Vec2], t: f64) -> (P, P, P) {
         }
     }
     (r[0], r[1], r[2])
-}
-
-fn dist_to_polyline(p: P, poly: &[P]) -> f64 {
-    let mut best = f64::INFINITY;
-    for w in poly.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-        let l2 = dx * dx + dy * dy;
-        let t = if l2 > 0.0 {
-            (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / l2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        best = best.min((p.0 - a.0 - t * dx).hypot(p.1 - a.1 - t * dy));
-    }
-    best
 }
 
 /// ∫ √|κ| ds of a dense polyline (turning angle × length at each vertex).

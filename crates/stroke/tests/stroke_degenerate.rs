@@ -548,32 +548,9 @@ fn intersection(a: &[(f64, f64)], b: &[(f64, f64)]) -> f64 {
     s
 }
 
-/// Where the nonzero winding number of `lines` is non-zero along the row y
-/// (same crossing rule as `stroke_util::nonzero_area`).
+/// Where the nonzero winding number of `lines` is non-zero along the row y.
 fn nonzero_row(lines: &[Line], y: f64) -> Vec<(f64, f64)> {
-    let mut xs: Vec<(f64, i32)> = Vec::new();
-    for l in lines {
-        let (x0, y0, x1, y1) = (
-            l.p0[0] as f64,
-            l.p0[1] as f64,
-            l.p1[0] as f64,
-            l.p1[1] as f64,
-        );
-        if (y0 <= y) != (y1 <= y) {
-            let t = (y - y0) / (y1 - y0);
-            xs.push((x0 + t * (x1 - x0), if y1 > y0 { 1 } else { -1 }));
-        }
-    }
-    xs.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut out = Vec::new();
-    let mut w = 0;
-    for i in 0..xs.len() {
-        w += xs[i].1;
-        if w != 0 && i + 1 < xs.len() {
-            out.push((xs[i].0, xs[i + 1].0));
-        }
-    }
-    merge(out)
+    merge(stroke_util::nonzero_row(lines, y))
 }
 
 #[derive(Clone, Copy, Debug)]

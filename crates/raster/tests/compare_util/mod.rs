@@ -1,6 +1,7 @@
 //! Helpers for `resvg_compare`: rendering one SVG with resvg/tiny-skia and
 //! with the strokex CPU pipeline at the same size, and the per-file
-//! difference figures.
+//! difference figures. Shared by several test binaries, each using part.
+#![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
 

@@ -127,10 +127,10 @@ pub fn flatten_segment(
     let [_, _, _, _, tx, ty] = transform.0;
     let dev_mag = tx.abs().max(ty.abs()) + sigma * (mag + h_style);
     let tol = (tol - 4.0 * f32::EPSILON * dev_mag).max(0.5 * tol);
-    let tol_for = |_pts: &[V2], _h: f32| (tol / sigma).max(mag * REL_PRECISION);
+    // Local tolerance (module docs), floored at what f32 can resolve.
+    let tol_local = (tol / sigma).max(mag * REL_PRECISION);
     match style {
         Style::Fill(_) => {
-            let tol_local = tol_for(pts, 0.0);
             let mut chain = Chain::new(pts[0], false);
             offset_interior(&mut em, &mut chain, pts, 0.0, tol_local)?;
             chain.finish(&mut em, pts[pts.len() - 1]);
@@ -141,7 +141,6 @@ pub fn flatten_segment(
             if !(h > 0.0) {
                 return Ok(());
             }
-            let tol_local = tol_for(pts, h);
             let r_dev = h * sigma;
             let cap_style = |cap| CapStyle {
                 cap,
