@@ -38,7 +38,7 @@ pub struct GlobalArgs {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Render an SVG to a PNG, or many SVGs into a folder with `-o DIR`
-    /// (CPU twin; the GPU rasterizer is not available yet).
+    /// (strokes expanded on the GPU or the CPU twin, rasterized on the CPU).
     Render(RenderArgs),
     /// Compare two PNGs pixel by pixel; exit 1 when they differ beyond the
     /// thresholds (and write a diff image).
@@ -67,16 +67,17 @@ pub struct SizeArgs {
     pub max_pixels: Option<u64>,
 }
 
-/// Which implementation runs the pipeline.
-///
-/// The GPU kernels are not written yet: `auto` runs the CPU twin (and `-v`
-/// says so), and `gpu` is an error, never a silent fallback to the CPU.
+/// Which implementation expands strokes (rasterizing is on the CPU for
+/// both: the GPU rasterizer is not written yet). `-v` prints the choice
+/// and the adapter.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
 pub enum Backend {
-    /// The best available implementation: the CPU twin for now.
+    /// A hardware GPU when there is one, else the CPU twin (a software
+    /// Vulkan driver such as lavapipe is slower than the CPU twin).
     #[default]
     Auto,
-    /// The GPU kernels (not available yet: an error).
+    /// The GPU kernels on any wgpu adapter, lavapipe included; an error
+    /// without one, never a silent fallback.
     Gpu,
     /// The CPU twin.
     Cpu,
@@ -93,8 +94,9 @@ impl From<Backend> for strokex_gpu::BackendRequest {
 }
 
 /// Flattening tolerance: the largest distance, in device pixels, between
-/// the true outline and its approximation.
-pub const DEFAULT_TOLERANCE: f32 = 0.25;
+/// the true outline and its approximation (see
+/// `strokex_stroke::DEFAULT_TOLERANCE` for why 0.1).
+pub const DEFAULT_TOLERANCE: f32 = strokex_stroke::DEFAULT_TOLERANCE;
 
 /// `strokex render`: `IN.svg OUT.png` (single file), or `INPUT... -o
 /// OUTDIR` (batch: files and folders, searched recursively for `*.svg`).
@@ -172,8 +174,9 @@ pub struct RenderOptions {
     /// Flattening tolerance in device pixels (finite, > 0).
     #[arg(long, value_name = "PX", default_value_t = DEFAULT_TOLERANCE, value_parser = parse_tolerance, allow_negative_numbers = true)]
     pub tolerance: f32,
-    /// Which pipeline runs: `auto` and `cpu` run the CPU twin; the GPU
-    /// rasterizer is not available yet.
+    /// Where strokes are expanded: `gpu` (any adapter, lavapipe included;
+    /// an error without one), `cpu` (the CPU twin) or `auto` (a hardware GPU
+    /// if there is one, else the CPU twin). Rasterizing runs on the CPU.
     #[arg(long, value_enum, default_value_t = Backend::Auto)]
     pub backend: Backend,
     /// Background colour under the scene: `#rgb`, `#rgba`, `#rrggbb`,

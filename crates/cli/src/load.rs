@@ -8,6 +8,14 @@
 //! without it parses with an empty database. A false positive (the bytes in
 //! a comment) only costs the load; a namespaced `<svg:text` is not detected
 //! and renders no text.
+//!
+//! Parsing has a time limit ([`parse_timeout`], 30 s unless
+//! `STROKEX_PARSE_TIMEOUT_S` says otherwise). usvg's path parser (svgtypes
+//! 0.16) takes time quadratic in the number of curves it makes of an arc, so
+//! an arc far from the origin (`M0 0 L1e38 0 A5 5 0 0 1 10 10`, found by the
+//! fuzzer in `tests/cli/fuzz.rs`) never finishes. Parsing runs on its own
+//! thread; past the limit the file fails with an error that says so, and the
+//! stuck thread is abandoned (it ends with the process).
 
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, OnceLock};
@@ -73,6 +81,49 @@ pub fn parse(bytes: &[u8], path: &Path, size: &SizeArgs, ctx: &Context) -> Resul
     usvg::Tree::from_data(bytes, &opt).map_err(|e| anyhow!("{e}"))
 }
 
+/// How long parsing one file may take: `STROKEX_PARSE_TIMEOUT_S` seconds
+/// (a positive number), else 30 s.
+pub fn parse_timeout() -> std::time::Duration {
+    std::env::var("STROKEX_PARSE_TIMEOUT_S")
+        .ok()
+        .and_then(|v| v.trim().parse::<f64>().ok())
+        .filter(|s| s.is_finite() && *s > 0.0)
+        .map_or(
+            std::time::Duration::from_secs(30),
+            std::time::Duration::from_secs_f64,
+        )
+}
+
+/// [`parse`] on its own thread, giving up after [`parse_timeout`].
+fn parse_with_timeout(
+    bytes: Vec<u8>,
+    path: &Path,
+    size: &SizeArgs,
+    ctx: &Context,
+) -> Result<usvg::Tree> {
+    let limit = parse_timeout();
+    let (tx, rx) = std::sync::mpsc::channel();
+    let (path_owned, size_owned, ctx_owned) = (path.to_path_buf(), size.clone(), *ctx);
+    std::thread::Builder::new()
+        .name("strokex-parse".into())
+        .spawn(move || {
+            // The receiver may have given up; then nobody needs the tree.
+            let _ = tx.send(parse(&bytes, &path_owned, &size_owned, &ctx_owned));
+        })
+        .map_err(|e| anyhow!("cannot start the parser thread: {e}"))?;
+    match rx.recv_timeout(limit) {
+        Ok(result) => result,
+        Err(std::sync::mpsc::RecvTimeoutError::Timeout) => Err(anyhow!(
+            "parsing took longer than {:.0?} and was abandoned (usvg is very slow on some \
+             path data, e.g. an arc far from the origin; STROKEX_PARSE_TIMEOUT_S sets the limit)",
+            limit
+        )),
+        Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
+            Err(anyhow!("the parser thread stopped without a result"))
+        }
+    }
+}
+
 /// Read, parse and encode `path` at the size `size` asks for. Errors carry
 /// the file name as their outer context.
 pub fn load_scene(path: &Path, size: &SizeArgs, ctx: &Context) -> Result<Scene> {
@@ -86,7 +137,7 @@ fn load_scene_inner(path: &Path, size_args: &SizeArgs, ctx: &Context) -> Result<
     }
     let bytes = std::fs::read(path).map_err(|e| anyhow!("cannot read: {e}"))?;
     let t = std::time::Instant::now();
-    let tree = parse(&bytes, path, size_args, ctx)?;
+    let tree = parse_with_timeout(bytes, path, size_args, ctx)?;
     ctx.note(format_args!("parsed in {:.1?}", t.elapsed()));
     let svg_size = (tree.size().width(), tree.size().height());
     let size = output_size(svg_size, size_args)?;

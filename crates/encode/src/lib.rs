@@ -11,6 +11,7 @@
 
 mod affine;
 pub mod decode;
+pub mod line_like;
 mod paint;
 pub mod stats;
 pub mod streams;

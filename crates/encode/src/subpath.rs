@@ -144,9 +144,20 @@ pub(crate) fn prepare_fill(s: &SourceSubpath) -> Option<Prepared> {
     })
 }
 
-/// Applies the stroke rules of the module docs.
+/// Applies the stroke rules of the module docs. Line-like curves become
+/// lines first ([`crate::line_like`], Skia's convention).
 pub(crate) fn prepare_stroke(s: &SourceSubpath) -> Prepared {
-    let mut segs = s.segs.clone();
+    let mut segs = Vec::with_capacity(s.segs.len());
+    let mut at = s.start;
+    for seg in &s.segs {
+        let mut pts = vec![at];
+        pts.extend_from_slice(seg.points());
+        match crate::line_like::line_like(&pts) {
+            Some(ends) => segs.extend(ends.into_iter().map(Seg::line)),
+            None => segs.push(*seg),
+        }
+        at = seg.end();
+    }
     if segs.is_empty() {
         segs.push(Seg::line(s.start));
     }

@@ -153,7 +153,8 @@ impl Gpu {
         let summary = AdapterSummary::from_info(&adapter.get_info());
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("strokex"),
-            required_features: wgpu::Features::empty(),
+            // Timestamps time the kernels in benchmarks; optional.
+            required_features: adapter.features() & wgpu::Features::TIMESTAMP_QUERY,
             required_limits: adapter.limits(),
             experimental_features: wgpu::ExperimentalFeatures::disabled(),
             memory_hints: wgpu::MemoryHints::Performance,
@@ -183,6 +184,13 @@ impl Gpu {
     /// The adapter in use, for `-v`.
     pub fn summary(&self) -> &AdapterSummary {
         &self.summary
+    }
+
+    /// True when the device can write timestamps in compute passes.
+    pub fn has_timestamps(&self) -> bool {
+        self.device
+            .features()
+            .contains(wgpu::Features::TIMESTAMP_QUERY)
     }
 
     /// The device's limits (the adapter's own).

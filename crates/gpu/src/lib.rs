@@ -17,6 +17,7 @@ pub mod readback;
 pub mod shaders;
 pub mod smoke;
 pub mod test_support;
+pub mod timer;
 
 #[cfg(test)]
 mod validate_wgsl;

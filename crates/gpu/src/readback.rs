@@ -17,14 +17,27 @@ impl Gpu {
         size: u64,
         what: &str,
     ) -> Result<Vec<u8>, GpuError> {
+        self.read_bytes_at(src, 0, size, what)
+    }
+
+    /// Read `size` bytes of `src` from byte `offset` (both multiples of 4).
+    pub fn read_bytes_at(
+        &self,
+        src: &wgpu::Buffer,
+        offset: u64,
+        size: u64,
+        what: &str,
+    ) -> Result<Vec<u8>, GpuError> {
         if size == 0 {
             return Ok(Vec::new());
         }
-        if !size.is_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT) || size > src.size() {
+        let aligned = size.is_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT)
+            && offset.is_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT);
+        if !aligned || offset.checked_add(size).is_none_or(|e| e > src.size()) {
             return Err(GpuError::Map {
                 what: what.to_string(),
                 message: format!(
-                    "read of {size} bytes from a {}-byte buffer (needs a multiple of {})",
+                    "read of {size} bytes at {offset} from a {}-byte buffer (needs multiples of {})",
                     src.size(),
                     wgpu::COPY_BUFFER_ALIGNMENT
                 ),
@@ -40,7 +53,7 @@ impl Gpu {
             let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("strokex readback"),
             });
-            enc.copy_buffer_to_buffer(src, 0, &staging, 0, size);
+            enc.copy_buffer_to_buffer(src, offset, &staging, 0, size);
             self.queue.submit([enc.finish()]);
             staging
         })?;

@@ -26,6 +26,7 @@ pub use bin::{BinStats, Grid, PathTiles, Piece, TileEntry, TILE};
 pub use coverage::{coverage, PathCoverage};
 pub use line::{group_by_path, polygon, AsLine, LineSeg, LineSource};
 pub use render::{render, render_cpu, to_rgba8, Image, Rendered};
+pub use validate::path_rules;
 
 /// Why a scene could not be rasterized.
 #[derive(Debug, thiserror::Error, PartialEq)]

@@ -12,7 +12,7 @@ fn bad(msg: String) -> RasterError {
 
 /// The fill rule of every path (a stroke outline is filled nonzero), with
 /// the style lookup bounds-checked.
-pub(crate) fn path_rules(enc: &Encoding) -> Result<Vec<FillRule>, RasterError> {
+pub fn path_rules(enc: &Encoding) -> Result<Vec<FillRule>, RasterError> {
     let scan = strokex_encode::exclusive_scan(&enc.path_tags);
     let mut out = Vec::with_capacity(enc.draws.len());
     for (i, (&tag, &m)) in enc.path_tags.iter().zip(&scan).enumerate() {

@@ -30,9 +30,9 @@ mod compare_util;
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use compare_util::{diff, render_pair, side_by_side, svgs, Diff, Sizing};
+use compare_util::{diff, render_pair, side_by_side, svgs, workspace, Diff, Sizing};
 
 /// A file fails when more than this share of its compared pixels differ by
 /// more than 16 in some channel *outside the anti-aliasing band*, i.e. at a
@@ -72,13 +72,6 @@ const CORPUS_STRICT: &[&str] = &[
     "painting/stroke-linejoin",
     "shapes/",
 ];
-
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .canonicalize()
-        .unwrap()
-}
 
 /// One file's result.
 struct Row {

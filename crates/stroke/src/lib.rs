@@ -27,6 +27,7 @@
 pub mod builder;
 pub mod cpu;
 pub mod euler;
+pub mod gpu;
 pub mod soup;
 pub mod validate;
 
@@ -36,6 +37,15 @@ use strokex_encode::{Cap, Encoding, Join, Style, Transform};
 
 /// Default bound on the number of output lines (16.7 M lines, 320 MiB).
 pub const MAX_LINES: usize = 1 << 24;
+
+/// The tolerance strokex renders with unless told otherwise (device
+/// pixels), the CLI's `--tolerance` default. At 0.25 px, the flattening
+/// error of curved edges showed in the 16× ground truth comparison
+/// (`crates/raster/tests/ground_truth.rs`): strokex's mean error on the
+/// corpus' shape tests was above tiny-skia's (0.626 against 0.595); at
+/// 0.1 px it is below (BENCHMARKS.md has the figures). The price is about
+/// √2.5 ≈ 1.6 times the lines.
+pub const DEFAULT_TOLERANCE: f32 = 0.1;
 
 /// Tolerances below this (device pixels) are raised to it: f32 device
 /// coordinates of a few thousand pixels resolve about 2·10⁻⁴ px, so a finer
@@ -57,6 +67,10 @@ pub enum StrokeError {
     TooManyDashes { path: usize, limit: usize },
     #[error("path {path}: device-space output overflows f32")]
     Overflow { path: u32 },
+    /// A wgpu failure of the GPU kernels (device, validation, memory,
+    /// readback), with wgpu's message.
+    #[error("GPU: {0}")]
+    Gpu(String),
 }
 
 /// Options of [`expand_cpu_with`].

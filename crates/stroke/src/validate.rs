@@ -9,6 +9,12 @@ use crate::StrokeError;
 
 /// Check `enc` with its exclusive tag scan `monoids`.
 pub fn validate(enc: &Encoding, monoids: &[TagMonoid]) -> Result<(), StrokeError> {
+    validate_last(enc, monoids.last())
+}
+
+/// [`validate`] given only the exclusive prefix of the last tag (all the
+/// checks need), so a caller without the whole scan can run it.
+pub fn validate_last(enc: &Encoding, last_monoid: Option<&TagMonoid>) -> Result<(), StrokeError> {
     for (i, p) in enc.path_data.iter().enumerate() {
         if !(p[0].is_finite() && p[1].is_finite()) {
             return Err(StrokeError::NonFinite(format!(
@@ -44,7 +50,7 @@ pub fn validate(enc: &Encoding, monoids: &[TagMonoid]) -> Result<(), StrokeError
             )));
         }
     }
-    if let (Some(&last_m), Some(&last_t)) = (monoids.last(), enc.path_tags.last()) {
+    if let (Some(&last_m), Some(&last_t)) = (last_monoid, enc.path_tags.last()) {
         let total = last_m.combine(TagMonoid::new(last_t));
         if total.path_ix as usize != enc.draws.len() {
             return Err(StrokeError::Malformed(format!(

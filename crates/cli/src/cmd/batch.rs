@@ -4,7 +4,10 @@
 //! `*.svg` (sorted, so the job list is deterministic) and mirrored under
 //! OUTDIR (`dir/a/b.svg` → `OUTDIR/a/b.png`); a file given directly goes to
 //! `OUTDIR/<stem>.png`. Files render in parallel on a local rayon pool
-//! (`--jobs N`, default every core), each through the same
+//! (`--jobs N`, default every core). With the GPU backend one device serves
+//! the whole batch: each file's stroke expansion takes its turn on it while
+//! the other files parse, encode and rasterize on the CPU threads (a
+//! pipeline through one device). Each file goes through the same
 //! [`render_file`](super::render::render_file) as single-file rendering, so
 //! the PNGs are byte-identical to it. One failed file never stops the
 //! others: each failure is listed at the end with its reason, followed by
@@ -27,6 +30,7 @@ use rayon::prelude::*;
 
 use crate::args::RenderArgs;
 use crate::context::Context;
+use crate::expander::Expander;
 
 /// One file to render.
 #[derive(Debug, Clone, PartialEq)]
@@ -138,8 +142,7 @@ pub fn run(args: &RenderArgs, ctx: &Context) -> Result<ExitCode> {
         .out_dir
         .as_deref()
         .ok_or_else(|| anyhow!("batch rendering needs an output folder (-o OUTDIR)"))?;
-    super::render::check_backend(args.opts.backend, None)?;
-    super::render::note_backend(args.opts.backend, ctx);
+    let expander = Expander::select(args.opts.backend, ctx).context("nothing was written")?;
     if out_dir.exists() && !out_dir.is_dir() {
         return Err(anyhow!("the output folder is not a folder"))
             .context(out_dir.display().to_string());
@@ -168,7 +171,7 @@ pub fn run(args: &RenderArgs, ctx: &Context) -> Result<ExitCode> {
     let outcomes: Vec<Outcome> = pool.install(|| {
         jobs.par_iter()
             .map(|job| {
-                let outcome = run_job(job, args, ctx, &progress);
+                let outcome = run_job(job, args, ctx, &progress, &expander);
                 progress.done(&job.input, &outcome);
                 outcome
             })
@@ -201,7 +204,13 @@ pub fn run(args: &RenderArgs, ctx: &Context) -> Result<ExitCode> {
     })
 }
 
-fn run_job(job: &Job, args: &RenderArgs, ctx: &Context, progress: &Progress) -> Outcome {
+fn run_job(
+    job: &Job,
+    args: &RenderArgs,
+    ctx: &Context,
+    progress: &Progress,
+    expander: &Expander,
+) -> Outcome {
     if args.skip_existing && job.output.exists() {
         return Outcome::Skipped;
     }
@@ -211,7 +220,7 @@ fn run_job(job: &Job, args: &RenderArgs, ctx: &Context, progress: &Progress) -> 
                 .map_err(|e| anyhow!("cannot create the output folder: {e}"))
                 .with_context(|| parent.display().to_string())?;
         }
-        super::render::render_file(&job.input, &job.output, &args.opts, ctx)
+        super::render::render_file(&job.input, &job.output, &args.opts, ctx, expander)
     })();
     match result {
         Ok(warning) => {

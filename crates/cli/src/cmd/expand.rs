@@ -1,12 +1,13 @@
 //! `strokex expand IN.svg -o OUT.json|OUT.svg`: stroke expansion only, the
 //! outlines written as JSON or SVG.
 //!
-//! The scene is encoded, then expanded by the CPU twin of the stroke kernel
-//! (`strokex_stroke::expand_cpu`) into a line soup in output pixels: for
-//! every drawn path (fills included, in draw order), directed lines that
-//! form closed loops under the nonzero rule. There is no GPU stroke kernel
-//! yet, so `--backend auto` runs the CPU twin and `--backend gpu` is an
-//! error (never a silent fallback).
+//! The scene is encoded, then expanded by the backend's stroke kernels
+//! (`--backend`: the GPU kernels, or their CPU twin
+//! `strokex_stroke::expand_cpu`; see [`Expander`]) into a line soup in
+//! output pixels: for every drawn path (fills included, in draw order),
+//! directed lines that form closed loops under the nonzero rule. Both
+//! backends write the same format; `--backend gpu` without an adapter is an
+//! error, never a silent fallback.
 //!
 //! * JSON: `{"tolerance": T, "paths": [{"id": ID, "segments":
 //!   [[x0, y0, x1, y1], ...]}, ...]}`, one entry per drawn path; `ID` is
@@ -36,6 +37,7 @@ use strokex_stroke::{Line, LineSoup};
 
 use crate::args::{parse_tolerance, Backend, SizeArgs, DEFAULT_TOLERANCE};
 use crate::context::Context;
+use crate::expander::Expander;
 
 #[derive(Debug, Args)]
 pub struct ExpandArgs {
@@ -49,8 +51,9 @@ pub struct ExpandArgs {
     /// Flattening tolerance in device pixels (finite, > 0).
     #[arg(long, value_name = "PX", default_value_t = DEFAULT_TOLERANCE, value_parser = parse_tolerance, allow_negative_numbers = true)]
     pub tolerance: f32,
-    /// Which stroke expansion runs: `auto` and `cpu` run the CPU twin; the
-    /// GPU stroke kernel is not available yet.
+    /// Which stroke expansion runs: `gpu` (any adapter, lavapipe included;
+    /// an error without one), `cpu` (the CPU twin) or `auto` (a hardware GPU
+    /// if there is one, else the CPU twin).
     #[arg(long, value_enum, default_value_t = Backend::Auto)]
     pub backend: Backend,
 }
@@ -81,24 +84,14 @@ pub fn run(args: &ExpandArgs, ctx: &Context) -> Result<()> {
     let format = ExpandFormat::from_path(&args.output)?;
     crate::output::check_output_path(&args.output)?;
     let input = args.input.display().to_string();
-    match args.backend {
-        Backend::Gpu => {
-            return Err(anyhow!(
-                "--backend gpu: the GPU stroke kernel is not available yet \
-                 (use --backend cpu or auto); {} was not written",
-                args.output.display()
-            ))
-            .context(input)
-        }
-        Backend::Cpu => ctx.note("backend: CPU twin (--backend cpu)"),
-        Backend::Auto => ctx
-            .note("backend: CPU twin (--backend auto: the GPU stroke kernel is not available yet)"),
-    }
+    let expander = Expander::select(args.backend, ctx)
+        .with_context(|| format!("{input}: {} was not written", args.output.display()))?;
     let scene = crate::load::load_scene(&args.input, &args.size, ctx)?;
     super::warn_unsupported(&scene, ctx);
     let enc = &scene.encoding;
     let t = std::time::Instant::now();
-    let soup = strokex_stroke::expand_cpu(enc, args.tolerance)
+    let soup = expander
+        .expand(enc, args.tolerance)
         .map_err(|e| anyhow!("stroke expansion: {e}"))
         .with_context(|| input.clone())?;
     check_finite(enc, &soup).with_context(|| input.clone())?;

@@ -139,7 +139,25 @@ pub fn to_text(scene: &Scene, st: &SceneStats) -> String {
         let verdict = if l.needed { "needed" } else { "skipped" };
         let _ = writeln!(s, "  {}: {verdict} ({})", l.name, l.why);
     }
+    let _ = writeln!(s, "gpu pipelines: {}", gpu_pipelines(scene));
     s
+}
+
+/// The GPU pipelines `--backend gpu` builds for this scene: the flatten
+/// kernel's variant is chosen by the same function the stroker uses, so a
+/// fill-only scene names no stroke code and a lines-only scene no Euler
+/// spiral conversion.
+fn gpu_pipelines(scene: &Scene) -> String {
+    let enc = &scene.encoding;
+    if enc.path_tags.is_empty() {
+        return "none (nothing to expand)".into();
+    }
+    let (strokes, curves) = strokex_stroke::gpu::streams::scene_features(enc);
+    format!(
+        "pathtag_scan, flatten (strokes: {}, euler: {})",
+        if strokes { "built" } else { "skipped" },
+        if curves { "built" } else { "skipped" }
+    )
 }
 
 pub fn to_json(scene: &Scene, st: &SceneStats) -> serde_json::Value {
@@ -174,5 +192,6 @@ pub fn to_json(scene: &Scene, st: &SceneStats) -> serde_json::Value {
         "unsupported": st.unsupported,
         "skipped": { "culled": st.skipped.culled, "invisible": st.skipped.invisible },
         "stages": stages,
+        "gpu_pipelines": gpu_pipelines(scene),
     })
 }

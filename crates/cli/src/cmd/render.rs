@@ -1,14 +1,14 @@
 //! `strokex render IN.svg OUT.png`.
 //!
 //! Checks the output path, loads and encodes the SVG, expands strokes with
-//! the CPU twin of the stroke kernel (`strokex_stroke::expand_cpu`), then
-//! rasterizes with the CPU rasterizer (`strokex_raster::render`) and writes
-//! an un-premultiplied RGBA8 PNG atomically (`output::write_atomic`): the
-//! same input gives the same bytes on every run.
+//! the backend's stroke kernels ([`Expander`]: the GPU kernels or their CPU
+//! twin), then rasterizes with the CPU rasterizer (`strokex_raster::render`)
+//! and writes an un-premultiplied RGBA8 PNG atomically
+//! (`output::write_atomic`): the same input and backend give the same bytes
+//! on every run.
 //!
-//! The GPU kernels are not written yet: `--backend auto` runs the CPU twin
-//! (`-v` says so) and `--backend gpu` is an error, never a silent fallback
-//! to the CPU. Scene features the renderer does not draw (masks, filters,
+//! `--backend gpu` never falls back to the CPU: without an adapter it is an
+//! error. Scene features the renderer does not draw (masks, filters,
 //! patterns, ...) are named once per file in a warning, unless `--quiet`.
 
 use std::collections::BTreeSet;
@@ -18,8 +18,9 @@ use std::process::ExitCode;
 use anyhow::{anyhow, Context as _, Result};
 use image::ImageEncoder as _;
 
-use crate::args::{Backend, RenderArgs, RenderOptions};
+use crate::args::{RenderArgs, RenderOptions};
 use crate::context::Context;
+use crate::expander::Expander;
 
 pub fn run(args: &RenderArgs, ctx: &Context) -> Result<ExitCode> {
     let Some((input, output)) = args.single() else {
@@ -32,9 +33,9 @@ pub fn run(args: &RenderArgs, ctx: &Context) -> Result<ExitCode> {
                 .context(expected.display().to_string());
         }
     }
-    check_backend(args.opts.backend, Some(output)).context(input.display().to_string())?;
-    note_backend(args.opts.backend, ctx);
-    if let Some(warning) = render_file(input, output, &args.opts, ctx)? {
+    let expander = Expander::select(args.opts.backend, ctx)
+        .with_context(|| format!("{}: {} was not written", input.display(), output.display()))?;
+    if let Some(warning) = render_file(input, output, &args.opts, ctx, &expander)? {
         ctx.warn(warning);
     }
     match &args.expect {
@@ -46,33 +47,7 @@ pub fn run(args: &RenderArgs, ctx: &Context) -> Result<ExitCode> {
     }
 }
 
-/// `--backend gpu` is an error (no GPU rasterizer yet), never a silent
-/// fallback to the CPU. `output` is named as not written.
-pub fn check_backend(backend: Backend, output: Option<&Path>) -> Result<()> {
-    if backend == Backend::Gpu {
-        let what = match output {
-            Some(o) => format!("{} was not written", o.display()),
-            None => "nothing was written".to_string(),
-        };
-        return Err(anyhow!(
-            "--backend gpu: the GPU rasterizer is not available yet \
-             (use --backend cpu or auto); {what}"
-        ));
-    }
-    Ok(())
-}
-
-pub fn note_backend(backend: Backend, ctx: &Context) {
-    match backend {
-        Backend::Gpu => {}
-        Backend::Cpu => ctx.note("backend: CPU twin (--backend cpu)"),
-        Backend::Auto => {
-            ctx.note("backend: CPU twin (--backend auto: the GPU rasterizer is not available yet)")
-        }
-    }
-}
-
-/// Render `input` to `output` with the CPU twin and write the PNG
+/// Render `input` to `output` with `expander` and write the PNG
 /// atomically: the one code path of single-file and batch rendering, so
 /// both give the same bytes. Returns the "not drawn yet" warning, if any,
 /// for the caller to print. Errors name the input (or the output, for
@@ -82,31 +57,33 @@ pub fn render_file(
     output: &Path,
     opts: &RenderOptions,
     ctx: &Context,
+    expander: &Expander,
 ) -> Result<Option<String>> {
     crate::output::check_output_path(output)?;
     let shown = input.display().to_string();
-    check_backend(opts.backend, Some(output)).with_context(|| shown.clone())?;
     let scene = crate::load::load_scene(input, &opts.size, ctx)?;
     let enc = &scene.encoding;
     let tol = opts.tolerance;
     ctx.note(format_args!("tolerance {tol} px"));
 
     let t = std::time::Instant::now();
-    let soup = strokex_stroke::expand_cpu(enc, tol)
+    let soup = expander
+        .expand(enc, tol)
         .map_err(|e| anyhow!("stroke expansion: {e}"))
         .with_context(|| shown.clone())?;
     ctx.note(format_args!(
-        "expanded {} paths into {} lines in {:.1?}",
+        "expanded {} paths into {} lines in {:.1?} ({})",
         enc.n_paths(),
         soup.lines.len(),
-        t.elapsed()
+        t.elapsed(),
+        expander.name_for(enc)
     ));
 
     let t = std::time::Instant::now();
     let rendered = strokex_raster::render(
         enc,
         &soup,
-        |e: &strokex_encode::Encoding| strokex_stroke::expand_cpu(e, tol),
+        |e: &strokex_encode::Encoding| expander.expand(e, tol),
         opts.background,
     )
     .map_err(|e| anyhow!("rasterizing: {e}"))

@@ -287,7 +287,8 @@ fn batch_usage_and_setup_errors() {
     ] {
         strokex_in(t.path(), args).expect_code(2);
     }
-    // The output folder is a file; --backend gpu: one clear error.
+    // The output folder is a file; --backend gpu without an adapter: one
+    // clear error.
     let r = strokex_in(t.path(), &["render", "a.svg", "-o", "file"]);
     r.expect_code(1);
     assert!(
@@ -296,18 +297,78 @@ fn batch_usage_and_setup_errors() {
         "{}",
         r.stderr
     );
-    let r = strokex_in(
+    let r = crate::util::strokex_env(
         t.path(),
         &["render", "a.svg", "-o", "out", "--backend", "gpu"],
+        crate::util::NO_ADAPTER_ENV,
     );
     r.expect_code(1);
     assert!(
         r.stderr
-            .contains("--backend gpu: the GPU rasterizer is not available yet"),
+            .contains("nothing was written: --backend gpu: no wgpu adapter"),
         "{}",
         r.stderr
     );
     let mut entries = crate::util::dir_entries(t.path());
     entries.sort();
     assert_eq!(entries, vec!["a.svg".to_string(), "file".to_string()]);
+}
+
+/// `--backend gpu` batch: every file goes through the one shared device,
+/// and each PNG is byte-identical to the same file rendered alone with the
+/// GPU backend (the soup is sorted, so the order in which the files' CPU
+/// threads reach the device does not matter).
+#[test]
+fn gpu_batch_matches_single_gpu_renders() {
+    if !crate::util::have_gpu() {
+        return;
+    }
+    let t = TempDir::new();
+    std::fs::create_dir_all(t.path().join("in")).unwrap();
+    let names = ["a", "b", "c", "d"];
+    for (i, n) in names.iter().enumerate() {
+        // Different stroke widths, so the files differ.
+        let svg = SCENE.replace("stroke-width=\"3\"", &format!("stroke-width=\"{}\"", i + 2));
+        t.write(&format!("in/{n}.svg"), svg);
+    }
+    let r = strokex_in(
+        t.path(),
+        &[
+            "-v",
+            "render",
+            "in",
+            "-o",
+            "out",
+            "--backend",
+            "gpu",
+            "--jobs",
+            "2",
+        ],
+    );
+    r.expect_code(0);
+    assert!(
+        r.stderr.contains("backend: GPU stroke expansion on "),
+        "{}",
+        r.stderr
+    );
+    assert!(r.stderr.contains("4 rendered, 0 failed"), "{}", r.stderr);
+    for n in names {
+        let single = format!("{n}.png");
+        strokex_in(
+            t.path(),
+            &[
+                "render",
+                &format!("in/{n}.svg"),
+                &single,
+                "--backend",
+                "gpu",
+            ],
+        )
+        .expect_code(0);
+        assert_eq!(
+            std::fs::read(t.path().join("out").join(&single)).unwrap(),
+            std::fs::read(t.path().join(&single)).unwrap(),
+            "{n}"
+        );
+    }
 }

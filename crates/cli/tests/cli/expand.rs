@@ -99,7 +99,11 @@ fn size_options_scale_the_outlines() {
     let t = TempDir::new();
     t.write("line.svg", LINE);
     let j = expand_json(&t, "line.svg", &["--zoom", "2"]);
-    assert_eq!(j["tolerance"], 0.25);
+    // The f32 default, written in its shortest round-trip form.
+    assert_eq!(
+        j["tolerance"].as_f64().unwrap() as f32,
+        strokex_stroke::DEFAULT_TOLERANCE
+    );
     let segs = segments(&j["paths"][0]);
     let xmax = segs.iter().map(|s| s[0].max(s[2])).fold(f64::MIN, f64::max);
     let ymin = segs.iter().map(|s| s[1].min(s[3])).fold(f64::MAX, f64::min);
@@ -223,38 +227,141 @@ fn svg_output_keeps_opacity_and_fill_rule() {
     assert!(tree.node_by_id("a&b").is_some(), "{text}");
 }
 
+/// `--backend gpu` without an adapter: one clear error, nothing written,
+/// never a silent CPU fallback.
 #[test]
-fn backend_gpu_is_an_error_and_writes_nothing() {
+fn backend_gpu_without_an_adapter_is_an_error_and_writes_nothing() {
     let t = TempDir::new();
     t.write("a.svg", SCENE);
     for out in ["out.json", "out.svg"] {
-        let r = strokex_in(
+        let r = crate::util::strokex_env(
             t.path(),
-            &["expand", "a.svg", "-o", out, "--backend", "gpu"],
+            &["-v", "expand", "a.svg", "-o", out, "--backend", "gpu"],
+            crate::util::NO_ADAPTER_ENV,
         );
         r.expect_code(1);
         let lines = r.strokex_lines();
         assert_eq!(lines.len(), 1, "{}", r.stderr);
         assert!(
-            lines[0].starts_with(
-                "strokex: a.svg: --backend gpu: the GPU stroke kernel is not available yet"
-            ),
+            lines[0].starts_with(&format!(
+                "strokex: a.svg: {out} was not written: --backend gpu: no wgpu adapter"
+            )),
             "{}",
             lines[0]
         );
+        assert!(!r.stderr.contains("CPU twin"), "{}", r.stderr);
         assert_eq!(dir_entries(t.path()), vec!["a.svg"]);
     }
 }
 
+/// `--backend gpu` writes the CPU backend's JSON format: the same keys, the
+/// same paths with the same ids in the same order, and per path a line
+/// count within 1 % of the CPU twin's.
 #[test]
-fn verbose_says_the_cpu_twin_ran() {
+fn backend_gpu_writes_the_cpu_json_format() {
+    if !crate::util::have_gpu() {
+        return;
+    }
+    let t = TempDir::new();
+    t.write("a.svg", SCENE);
+    let mut docs = Vec::new();
+    for backend in ["cpu", "gpu"] {
+        let out = format!("{backend}.json");
+        let r = strokex_in(
+            t.path(),
+            &["-v", "expand", "a.svg", "-o", &out, "--backend", backend],
+        );
+        r.expect_code(0);
+        if backend == "gpu" {
+            assert!(
+                r.stderr.contains("backend: GPU stroke expansion on "),
+                "{}",
+                r.stderr
+            );
+        }
+        let text = std::fs::read_to_string(t.path().join(&out)).unwrap();
+        docs.push(serde_json::from_str::<serde_json::Value>(&text).unwrap());
+    }
+    let (cpu, gpu) = (&docs[0], &docs[1]);
+    let keys = |v: &serde_json::Value| {
+        let mut k: Vec<String> = v.as_object().unwrap().keys().cloned().collect();
+        k.sort();
+        k
+    };
+    assert_eq!(keys(cpu), keys(gpu));
+    assert_eq!(cpu["tolerance"], gpu["tolerance"]);
+    let (cp, gp) = (
+        cpu["paths"].as_array().unwrap(),
+        gpu["paths"].as_array().unwrap(),
+    );
+    assert_eq!(cp.len(), 3);
+    assert_eq!(cp.len(), gp.len());
+    for (c, g) in cp.iter().zip(gp) {
+        assert_eq!(keys(c), keys(g));
+        assert_eq!(c["id"], g["id"]);
+        let (cs, gs) = (
+            c["segments"].as_array().unwrap(),
+            g["segments"].as_array().unwrap(),
+        );
+        assert!(!cs.is_empty());
+        assert!(
+            cs.len().abs_diff(gs.len()) as f64 <= 0.01 * cs.len() as f64,
+            "path {}: {} CPU lines, {} GPU lines",
+            c["id"],
+            cs.len(),
+            gs.len()
+        );
+        for seg in gs {
+            let v = seg.as_array().unwrap();
+            assert_eq!(v.len(), 4);
+            assert!(v.iter().all(|x| x.as_f64().is_some_and(f64::is_finite)));
+        }
+    }
+}
+
+/// auto: a scene of 10,000 segments or more probes for a hardware GPU
+/// (once) and says what it found: on lavapipe-only CI, none.
+#[test]
+fn auto_probes_for_a_gpu_only_for_large_scenes() {
+    let t = TempDir::new();
+    let mut d = String::from("M0 0");
+    for i in 0..10_000 {
+        d.push_str(&format!(" L{} {}", i % 100, (i / 100) % 2 * 5));
+    }
+    t.write(
+        "big.svg",
+        format!(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="100" height="10"><path d="{d}" fill="none" stroke="black"/></svg>"#
+        ),
+    );
+    let r = strokex_in(t.path(), &["-v", "expand", "big.svg", "-o", "out.json"]);
+    r.expect_code(0);
+    assert!(
+        r.stderr
+            .contains("backend: auto: CPU twin for every scene (")
+            || r.stderr.contains("backend: auto: GPU stroke expansion on "),
+        "{}",
+        r.stderr
+    );
+}
+
+#[test]
+fn verbose_names_the_backend_that_ran() {
     let t = TempDir::new();
     t.write("a.svg", SCENE);
     let r = strokex_in(t.path(), &["-v", "expand", "a.svg", "-o", "out.json"]);
     r.expect_code(0);
+    // auto: a small scene runs on the CPU twin without probing for a
+    // device (which would cost ~50 ms per process).
+    assert!(
+        !r.stderr.contains("backend: auto: GPU") && !r.stderr.contains("for every scene"),
+        "{}",
+        r.stderr
+    );
     assert!(
         r.stderr.contains(
-            "backend: CPU twin (--backend auto: the GPU stroke kernel is not available yet)"
+            "backend: auto: the CPU twin for scenes under 10000 segments, \
+             a hardware GPU (probed when first needed) for larger ones"
         ),
         "{}",
         r.stderr

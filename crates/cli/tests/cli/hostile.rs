@@ -1,7 +1,8 @@
 //! Hostile input (issue 6, part 3): each case ends with a clear error that
 //! names the file and exit 1, or renders (exit 0); never a panic, never a
 //! partial output file. (Memory and time bounds are not asserted here; the
-//! 1,000,000-segment case doubles as a check that the pipeline finishes.)
+//! 1,000,000-segment case doubles as a check that the pipeline finishes, and
+//! the usvg arc case checks the parse time limit.)
 
 use crate::util::{strokex_in, TempDir};
 
@@ -216,4 +217,36 @@ fn the_pixel_limit_refuses_and_a_flag_moves_it() {
     assert!(!out.exists());
     run("400").expect_code(0);
     assert!(out.exists());
+}
+
+/// An arc far from the origin hangs usvg's path parser (svgtypes 0.16,
+/// quadratic in the arc's curve count; found by `fuzz.rs`). The CLI bounds
+/// parsing time: the file fails with a clear error once the limit passes,
+/// writes nothing, and in a batch the other files still render.
+#[test]
+fn an_arc_that_hangs_usvg_fails_within_the_parse_limit() {
+    let t = TempDir::new();
+    let bad = svg(r#"<path d="M0 0 L1e38 0 A5 5 0 0 1 10 10" fill="red" stroke="blue"/>"#);
+    t.write("arc.svg", &bad);
+    t.write("ok.svg", svg(r#"<rect width="10" height="10"/>"#));
+    let limit = [("STROKEX_PARSE_TIMEOUT_S", "1")];
+    let started = std::time::Instant::now();
+    let r = crate::util::strokex_env(t.path(), &["render", "arc.svg", "arc.png"], &limit);
+    r.expect_code(1);
+    let err = r.strokex_lines().join("\n");
+    assert!(
+        err.contains("arc.svg: parsing took longer than 1s and was abandoned"),
+        "{err}"
+    );
+    assert!(!t.path().join("arc.png").exists());
+    // Generous: the limit is 1 s; a hang would never return at all.
+    assert!(started.elapsed().as_secs() < 20, "{:?}", started.elapsed());
+    let r = crate::util::strokex_env(
+        t.path(),
+        &["render", "arc.svg", "ok.svg", "-o", "out"],
+        &limit,
+    );
+    r.expect_code(1);
+    assert!(r.stderr.contains("1 rendered, 1 failed"), "{}", r.stderr);
+    assert!(t.path().join("out/ok.png").exists());
 }

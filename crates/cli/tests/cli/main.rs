@@ -5,8 +5,10 @@
 mod args;
 mod batch;
 mod compare;
+mod culling;
 mod errors;
 mod expand;
+mod fuzz;
 mod hostile;
 mod info;
 mod render;

@@ -194,7 +194,8 @@ fn verbose_reports_backend_and_sizes() {
     r.expect_code(0);
     assert!(
         r.stderr.contains(
-            "backend: CPU twin (--backend auto: the GPU rasterizer is not available yet)"
+            "backend: auto: the CPU twin for scenes under 10000 segments, \
+             a hardware GPU (probed when first needed) for larger ones"
         ),
         "{}",
         r.stderr
@@ -205,27 +206,52 @@ fn verbose_reports_backend_and_sizes() {
     assert!(r.stderr.is_empty(), "{}", r.stderr);
 }
 
-/// `--backend gpu`: an error (the GPU rasterizer is not written yet), never
-/// a silent CPU fallback, and no output file.
+/// `--backend gpu` without an adapter: an error, never a silent CPU
+/// fallback, and no output file.
 #[test]
-fn backend_gpu_is_an_error_without_fallback() {
+fn backend_gpu_without_an_adapter_is_an_error_without_fallback() {
     let t = TempDir::new();
     t.write("a.svg", SCENE);
-    let r = strokex_in(
+    let r = crate::util::strokex_env(
         t.path(),
         &["-v", "render", "a.svg", "out.png", "--backend", "gpu"],
+        crate::util::NO_ADAPTER_ENV,
     );
     r.expect_code(1);
     let errors = r.strokex_lines();
     assert_eq!(errors.len(), 1, "{}", r.stderr);
     assert!(
-        errors[0]
-            .starts_with("strokex: a.svg: --backend gpu: the GPU rasterizer is not available yet"),
+        errors[0].starts_with(
+            "strokex: a.svg: out.png was not written: --backend gpu: no wgpu adapter found"
+        ),
         "{}",
         errors[0]
     );
+    assert!(errors[0].contains("mesa-vulkan-drivers"), "{}", errors[0]);
     assert!(!r.stderr.contains("CPU twin"), "{}", r.stderr);
     assert_eq!(dir_entries(t.path()), vec!["a.svg".to_string()]);
+}
+
+/// `--backend gpu` on any adapter (lavapipe in CI): the image matches the
+/// CPU twin's within 1 per channel (the soups agree to f32 rounding), and
+/// two GPU runs give the same bytes.
+#[test]
+fn backend_gpu_renders_like_the_cpu_twin() {
+    if !crate::util::have_gpu() {
+        return;
+    }
+    let t = TempDir::new();
+    t.write("a.svg", SCENE);
+    for (backend, out) in [("cpu", "cpu.png"), ("gpu", "gpu.png"), ("gpu", "gpu2.png")] {
+        strokex_in(t.path(), &["render", "a.svg", out, "--backend", backend]).expect_code(0);
+    }
+    let cpu = crate::util::Png::read(&t.path().join("cpu.png"));
+    let gpu = crate::util::Png::read(&t.path().join("gpu.png"));
+    assert_eq!(crate::util::pixels_differing(&cpu, &gpu, 1), 0);
+    assert_eq!(
+        std::fs::read(t.path().join("gpu.png")).unwrap(),
+        std::fs::read(t.path().join("gpu2.png")).unwrap()
+    );
 }
 
 #[test]

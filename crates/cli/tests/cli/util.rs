@@ -87,12 +87,32 @@ impl Run {
 
 /// Run `strokex` with `args` in `cwd`.
 pub fn strokex_in(cwd: &Path, args: &[&str]) -> Run {
+    strokex_env(cwd, args, &[])
+}
+
+/// [`strokex_in`] with extra environment variables.
+pub fn strokex_env(cwd: &Path, args: &[&str], env: &[(&str, &str)]) -> Run {
     let out = Command::new(env!("CARGO_BIN_EXE_strokex"))
         .args(args)
+        .envs(env.iter().copied())
         .current_dir(cwd)
         .output()
         .expect("spawn strokex");
     Run::from_output(out)
+}
+
+/// Environment under which wgpu finds no adapter: Vulkan only, pointed at
+/// an ICD file that does not exist.
+pub const NO_ADAPTER_ENV: &[(&str, &str)] = &[
+    ("WGPU_BACKEND", "vulkan"),
+    ("VK_ICD_FILENAMES", "/nonexistent/strokex-no-icd.json"),
+    ("VK_DRIVER_FILES", "/nonexistent/strokex-no-icd.json"),
+];
+
+/// True when this machine has a wgpu adapter (printing why a GPU test is
+/// skipped when not; failing under STROKEX_REQUIRE_GPU=1).
+pub fn have_gpu() -> bool {
+    strokex_gpu::test_support::gpu_or_skip().is_some()
 }
 
 /// A small valid SVG: one fill, two strokes.

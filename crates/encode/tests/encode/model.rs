@@ -7,7 +7,9 @@
 //!   line when the last point differs from the start;
 //! * strokes keep zero-length subpaths (`M x y Z` as one zero-length line),
 //!   encode a closed zero-length subpath as open, and give a closed subpath
-//!   whose last point differs from its start a closing line.
+//!   whose last point differs from its start a closing line; a line-like
+//!   curve becomes the lines `strokex_encode::line_like::line_like` names
+//!   (Skia's convention, unit-tested on its own in the encoder).
 //!
 //! So a decoded subpath equals usvg's segments plus at most one trailing
 //! closing line (or the single zero-length line of `M x y Z`), which is how
@@ -107,6 +109,30 @@ pub fn expected_stroke(src: &[Sub]) -> Vec<Sub> {
     src.iter()
         .map(|s| {
             let mut e = s.clone();
+            e.segs = s
+                .segs
+                .iter()
+                .flat_map(|seg| {
+                    let pts: Vec<P> = match *seg {
+                        Segment::Line(p) => p.to_vec(),
+                        Segment::Quad(p) => p.to_vec(),
+                        Segment::Cubic(p) => p.to_vec(),
+                    };
+                    match strokex_encode::line_like::line_like(&pts) {
+                        Some(ends) => {
+                            let mut at = pts[0];
+                            ends.into_iter()
+                                .map(|p| {
+                                    let l = Segment::Line([at, p]);
+                                    at = p;
+                                    l
+                                })
+                                .collect()
+                        }
+                        None => vec![*seg],
+                    }
+                })
+                .collect();
             if e.segs.is_empty() {
                 e.segs.push(Segment::Line([s.start, s.start]));
             }

@@ -9,8 +9,17 @@ use strokex_encode::{encode, EncodeOptions, Encoding, Transform};
 use strokex_raster::render;
 use strokex_stroke::expand_cpu;
 
-/// Flattening tolerance of the strokex pipeline, in output pixels.
-pub const TOL: f32 = 0.25;
+/// Flattening tolerance of the strokex pipeline, in output pixels: what
+/// `strokex render` uses by default.
+pub const TOL: f32 = strokex_stroke::DEFAULT_TOLERANCE;
+
+/// The workspace root.
+pub fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .canonicalize()
+        .unwrap()
+}
 
 /// Every `.svg` below `dir`, sorted by path.
 pub fn svgs(dir: &Path, out: &mut Vec<PathBuf>) {

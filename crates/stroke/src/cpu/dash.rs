@@ -88,7 +88,7 @@ pub fn dash_encoding(enc: &Encoding, tol: f32) -> Result<Option<Encoding>, Strok
                 }
                 let mut out = Vec::new();
                 for sp in &p.subpaths {
-                    dash_subpath(
+                    let finite = dash_subpath(
                         sp,
                         &pattern,
                         s.dash_offset as f64,
@@ -96,6 +96,11 @@ pub fn dash_encoding(enc: &Encoding, tol: f32) -> Result<Option<Encoding>, Strok
                         dot_caps,
                         &mut out,
                     )?;
+                    if !finite {
+                        return Err(StrokeError::Overflow {
+                            path: path_ix as u32,
+                        });
+                    }
                 }
                 subpaths = out;
             }
@@ -192,7 +197,9 @@ struct Dash {
     tan: Vec2,
 }
 
-/// The dashes of one subpath, appended to `out`.
+/// The dashes of one subpath, appended to `out`. `Ok(false)` when a spiral's
+/// arc length overflows f32 (control points near `f32::MAX`): the walk
+/// along it would never reach its end, so the path cannot be dashed.
 fn dash_subpath(
     sp: &DecodedSubpath,
     pattern: &[f32],
@@ -200,7 +207,7 @@ fn dash_subpath(
     tol_local: f32,
     dot_caps: bool,
     out: &mut Vec<Subpath>,
-) -> Result<(), StrokeError> {
+) -> Result<bool, StrokeError> {
     let first_out = out.len();
     let (mut i, mut left) = pattern_start(pattern, offset);
     let starts_on = i % 2 == 0;
@@ -215,10 +222,17 @@ fn dash_subpath(
         });
     }
     let es_tol = tol_local * DASH_TOL_FRACTION;
+    let mut overflow = false;
     for seg in &sp.segments {
         let pts: Vec<Vec2> = seg.points().iter().map(|&p| Vec2::from_array(p)).collect();
         for_each_euler(&pts, es_tol, &mut |es: &EulerSeg| {
             let len = es.arc_length() as f64;
+            // An infinite or NaN length never satisfies `left > avail`
+            // below: the loop would not end.
+            if overflow || !len.is_finite() {
+                overflow = true;
+                return;
+            }
             let mut s = 0.0f64;
             loop {
                 let avail = len - s;
@@ -247,13 +261,16 @@ fn dash_subpath(
                 s = s_end;
             }
         })?;
+        if overflow {
+            return Ok(false);
+        }
     }
     let ends_on = cur.is_some();
     if let Some(d) = cur {
         if sp.closed && !toggled {
             // One dash covers the whole closed subpath: keep it closed.
             out.push(to_subpath(sp));
-            return Ok(());
+            return Ok(true);
         }
         if sp.closed && starts_on && ends_on && out.len() > first_out {
             // Join the last dash with the first across the start point.
@@ -265,11 +282,11 @@ fn dash_subpath(
                 segs,
                 closed: false,
             });
-            return Ok(());
+            return Ok(true);
         }
         finish_dash(d, dot_caps, out);
     }
-    Ok(())
+    Ok(true)
 }
 
 fn frac(s: f64, len: f64) -> f32 {
@@ -299,6 +316,13 @@ fn push_piece(d: &mut Dash, es: &EulerSeg, s0: f64, s1: f64, len: f64) {
     let arm = |th: f32| 2.0 / (3.0 * (1.0 + th.cos())) * chord;
     let c1 = sub.p0 + sub.tan0 * arm(sub.th0);
     let c2 = sub.p1 - sub.tan1 * arm(sub.th1);
+    if !(c1.is_finite() && c2.is_finite()) {
+        // An end angle of ±π (1 + cos θ = 0), or a NaN one, has no §7.1
+        // cubic: keep the piece as its chord rather than a NaN control
+        // point, which the flattener would reject as malformed.
+        d.segs.push(Seg::Line(p1));
+        return;
+    }
     d.segs.push(Seg::Cubic(c1.to_array(), c2.to_array(), p1));
 }
 
@@ -333,5 +357,41 @@ mod tests {
         assert_eq!(pattern_start(&pat, -6.0), (1, 1.0));
         // A leading zero-length dash at offset 0 is kept (a dot at the start).
         assert_eq!(pattern_start(&[0.0, 4.0], 0.0), (0, 0.0));
+    }
+
+    /// Found by the CLI's fuzz harness: control points near `f32::MAX` make
+    /// a spiral's arc length infinite, and with dash entries long enough
+    /// to pass the dash-count bound, the walk along the spiral never ended
+    /// (and grew its dash without bound). Now an overflow error.
+    #[test]
+    fn an_infinite_arc_length_is_an_overflow_not_a_hang() {
+        use crate::builder::{black_draw, EncodingBuilder};
+        use strokex_encode::{Join, Stroke, Transform};
+        let style = Style::Stroke(Stroke {
+            width: 1.0,
+            join: Join::Miter,
+            start_cap: Cap::Butt,
+            end_cap: Cap::Butt,
+            miter_limit: 4.0,
+            dash_array: vec![1e38, 15.24, 26.62],
+            dash_offset: 0.0,
+        });
+        let mut b = EncodingBuilder::new(64, 64);
+        b.path(
+            Transform::IDENTITY,
+            &style,
+            black_draw(""),
+            &[Subpath {
+                start: [0.0, 1e38],
+                segs: vec![Seg::Cubic([0.0, 1e38], [3.4e38, 0.0], [48.0, 54.5])],
+                closed: false,
+            }],
+        );
+        let r = dash_encoding(&b.finish(), 0.25);
+        assert!(
+            matches!(r, Err(StrokeError::Overflow { path: 0 })),
+            "{:?}",
+            r.map(|e| e.map(|e| e.path_tags.len()))
+        );
     }
 }

@@ -3,6 +3,8 @@
 //! supersampled nonzero coverage).
 #![allow(dead_code)]
 
+pub mod degenerate;
+
 use std::collections::HashMap;
 
 use strokex_encode::{Cap, Encoding, FillRule, Join, Stroke, Style, Transform};
