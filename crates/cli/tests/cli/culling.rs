@@ -33,11 +33,12 @@ pub struct Map {
     pub items: Vec<Item>,
 }
 
-/// SplitMix64, so the map is the same on every run and machine.
-struct Rng(u64);
+/// SplitMix64, so the map is the same on every run and machine (the
+/// byte-mutation fuzzer in `fuzz.rs` uses it too).
+pub struct Rng(pub u64);
 
 impl Rng {
-    fn next(&mut self) -> u64 {
+    pub fn next(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);

@@ -41,7 +41,7 @@
 //! Output is capped at [`MAX_SIDE`] pixels a side (by a root scale, as the
 //! CLI's `--width` does), so that every case rasterizes quickly.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, FileFailurePersistence, TestRunner};
@@ -591,18 +591,10 @@ fn generated_svgs_never_break_the_pipeline() {
 // ---------------------------------------------------------------------------
 // The byte-mutation fuzzer.
 
-/// SplitMix64: a seeded, dependency-free RNG.
-struct Rng(u64);
+use crate::culling::Rng;
 
+// The map generator's SplitMix64 (`culling.rs`), with what the mutator needs.
 impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
     fn below(&mut self, n: usize) -> usize {
         (self.next() % n.max(1) as u64) as usize
     }
@@ -667,27 +659,12 @@ fn mutate_once(b: &mut Vec<u8>, rng: &mut Rng) {
     }
 }
 
-fn testdata_svgs(dir: &Path, out: &mut Vec<PathBuf>) {
-    let mut entries: Vec<_> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    entries.sort();
-    for p in entries {
-        if p.is_dir() {
-            testdata_svgs(&p, out);
-        } else if p.extension().is_some_and(|e| e == "svg") {
-            out.push(p);
-        }
-    }
-}
-
 #[test]
 fn mutated_testdata_never_breaks_the_pipeline() {
     let start = std::time::Instant::now();
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testdata");
     let mut files = Vec::new();
-    testdata_svgs(&root, &mut files);
+    crate::util::svgs(&root, &mut files);
     assert!(files.len() >= 20, "only {} testdata SVGs", files.len());
     let mut tally = Tally::default();
     let mut rng = Rng(0x5712_0ce5);

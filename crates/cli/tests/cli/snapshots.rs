@@ -4,24 +4,9 @@
 //! Files with `<text>` are left out: their outlines depend on the system
 //! fonts of the machine.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use crate::util::strokex_in;
-
-fn svgs(dir: &Path, out: &mut Vec<PathBuf>) {
-    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    entries.sort();
-    for p in entries {
-        if p.is_dir() {
-            svgs(&p, out);
-        } else if p.extension().is_some_and(|x| x == "svg") {
-            out.push(p);
-        }
-    }
-}
+use crate::util::{strokex_in, svgs};
 
 #[test]
 fn info_of_every_testdata_svg() {

@@ -85,6 +85,22 @@ impl Run {
     }
 }
 
+/// Every `.svg` below `dir`, sorted by path.
+pub fn svgs(dir: &Path, out: &mut Vec<PathBuf>) {
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    entries.sort();
+    for p in entries {
+        if p.is_dir() {
+            svgs(&p, out);
+        } else if p.extension().is_some_and(|x| x == "svg") {
+            out.push(p);
+        }
+    }
+}
+
 /// Run `strokex` with `args` in `cwd`.
 pub fn strokex_in(cwd: &Path, args: &[&str]) -> Run {
     strokex_env(cwd, args, &[])

@@ -83,10 +83,10 @@ pub struct Diff {
     pub interior16: usize,
 }
 
-/// Parse `svg` (empty font database: text renders nothing in either
-/// renderer, so the figures do not depend on this machine's fonts) and
-/// render it with both renderers at the same size.
-pub fn render_pair(svg: &Path, sizing: Sizing) -> Result<Pair, String> {
+/// Parse `svg` with an empty font database (text renders nothing in either
+/// renderer, so the figures do not depend on this machine's fonts); relative
+/// references resolve against its folder.
+pub fn parse_svg(svg: &Path) -> Result<usvg::Tree, String> {
     let data = std::fs::read(svg).map_err(|e| format!("read: {e}"))?;
     let opt = usvg::Options {
         resources_dir: std::fs::canonicalize(svg)
@@ -95,6 +95,13 @@ pub fn render_pair(svg: &Path, sizing: Sizing) -> Result<Pair, String> {
         ..usvg::Options::default()
     };
     let tree = usvg::Tree::from_data(&data, &opt).map_err(|e| format!("usvg: {e}"))?;
+    Ok(tree)
+}
+
+/// Parse `svg` ([`parse_svg`]) and render it with both renderers at the
+/// same size.
+pub fn render_pair(svg: &Path, sizing: Sizing) -> Result<Pair, String> {
+    let tree = parse_svg(svg)?;
     let size = tree.size();
     let (w, h) = match sizing {
         Sizing::Own => {

@@ -62,14 +62,7 @@ fn sizing(tree: &usvg::Tree, width: u32) -> Result<(u32, u32, f32, f32), String>
 /// with the same options (empty font database), and box-filter it back
 /// down.
 pub fn truth(svg: &Path, width: u32) -> Result<Truth, String> {
-    let data = std::fs::read(svg).map_err(|e| format!("read: {e}"))?;
-    let opt = usvg::Options {
-        resources_dir: std::fs::canonicalize(svg)
-            .ok()
-            .and_then(|p| p.parent().map(Path::to_path_buf)),
-        ..usvg::Options::default()
-    };
-    let tree = usvg::Tree::from_data(&data, &opt).map_err(|e| format!("usvg: {e}"))?;
+    let tree = crate::compare_util::parse_svg(svg)?;
     let (w, h, sx, sy) = sizing(&tree, width)?;
     let f = FACTOR as f32;
     let (big_w, big_h) = (w * FACTOR, h * FACTOR);

@@ -28,7 +28,7 @@ use strokex_gpu::Gpu;
 use strokex_gpu::timer::PassTimer;
 
 use super::flatten::{soup_from_lines, FlattenKernel, Variant};
-use super::pathtag_scan::{max_chunk_tags, read_monoid_at, upload_tags, PathtagScan};
+use super::pathtag_scan::{max_chunk_tags, PathtagScan};
 use super::streams::GpuStreams;
 use crate::soup::{Line, LineSoup};
 use crate::{ExpandOptions, StrokeError, MIN_TOLERANCE};
@@ -224,32 +224,27 @@ impl GpuStroker {
         flatten.set_timing(timed);
         let streams = GpuStreams::shared(gpu, enc)?;
         let tags = &enc.path_tags;
+        let binding_chunk = max_chunk_tags(gpu);
         let max_chunk = self
             .chunk_tags
-            .unwrap_or_else(|| max_chunk_tags(gpu))
-            .min(max_chunk_tags(gpu));
+            .map_or(binding_chunk, |c| c.min(binding_chunk));
+        let max_dim = gpu.limits().max_compute_workgroups_per_dimension;
         let mut lines: Vec<Line> = Vec::new();
         let mut base = TagMonoid::IDENTITY;
         let mut start = 0;
         let mut chunk = max_chunk;
         while start < tags.len() {
             let end = (start + chunk).min(tags.len());
-            // One tag of lookahead: the segment after the chunk's last,
-            // whose start a join needs, and whose prefix starts the next
-            // chunk.
-            let with_next = &tags[start..(end + 1).min(tags.len())];
-            let n_scan = with_next.len() as u32;
-            let tag_buf = upload_tags(&gpu.device, with_next);
-            let mut timer = timed.then(|| PassTimer::new(gpu, 8)).flatten();
-            let monoids = scan
-                .run_timed(gpu, &tag_buf, n_scan, base, timer.as_mut())
+            let mut timer = timed.then(|| PassTimer::new(gpu, 1)).flatten();
+            let c = scan
+                .scan_chunk(gpu, tags, start, end, base, max_dim, timer.as_mut())
                 .map_err(gpu_err)?;
             let budget = opts.max_lines.saturating_sub(lines.len());
             // The chunk's view of the streams: its own tags, the shared
             // path data, transforms and styles (buffers are shared handles).
             let view = GpuStreams {
-                tags: tag_buf.clone(),
-                n_tags: (end - start) as u32,
+                tags: c.tags.clone(),
+                n_tags: c.n_tags,
                 path_data: streams.path_data.clone(),
                 transforms: streams.transforms.clone(),
                 styles: streams.styles.clone(),
@@ -257,7 +252,7 @@ impl GpuStroker {
                 has_curves: streams.has_curves,
             };
             let t0 = std::time::Instant::now();
-            let out = flatten.run(gpu, &view, &monoids, tol, budget);
+            let out = flatten.run(gpu, &view, &c.monoids, tol, budget);
             timings.flatten_s += t0.elapsed().as_secs_f64();
             if let Some(t) = &timer {
                 let s = t.read_seconds(gpu).map_err(gpu_err)?;
@@ -267,8 +262,8 @@ impl GpuStroker {
                 Ok(l) => {
                     timings.chunks += 1;
                     lines.extend_from_slice(&l);
-                    if end < tags.len() {
-                        base = read_monoid_at(gpu, &monoids, end - start).map_err(gpu_err)?;
+                    if let Some(next) = c.next_base(gpu).map_err(gpu_err)? {
+                        base = next;
                     }
                     start = end;
                     chunk = max_chunk;

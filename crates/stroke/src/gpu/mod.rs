@@ -6,7 +6,7 @@
 //!   scan (§8.2), as many levels as the input needs;
 //! * [`flatten`]: `shaders/flatten.wgsl`, one thread per path tag (§8.1),
 //!   writing the line soup through an atomic bump counter;
-//! * [`expand`]: the whole stroke stage, [`expand::expand_gpu`], the GPU
+//! * [`expand`]: the whole stroke stage, [`expand::GpuStroker`], the GPU
 //!   counterpart of [`crate::expand_cpu_with`].
 //!
 //! Dashing stays on the CPU ([`crate::cpu::dash`]); its output goes through

@@ -30,6 +30,30 @@ pub const WG: u32 = 256;
 /// Bytes of one [`TagMonoid`] on the GPU.
 pub const MONOID_BYTES: u64 = 20;
 
+/// One scanned chunk of a tag stream ([`PathtagScan::scan_chunk`]).
+#[derive(Debug)]
+pub struct ScannedChunk {
+    /// The chunk's tags and its lookahead tag, one `u32` each.
+    pub tags: wgpu::Buffer,
+    /// Their exclusive monoids.
+    pub monoids: wgpu::Buffer,
+    /// Tags in the chunk, the lookahead not counted.
+    pub n_tags: u32,
+    /// Whether a lookahead tag follows (the chunk is not the stream's last).
+    pub has_next: bool,
+}
+
+impl ScannedChunk {
+    /// The next chunk's base: the lookahead tag's exclusive monoid (20
+    /// bytes read back), or `None` after the last chunk.
+    pub fn next_base(&self, gpu: &Gpu) -> Result<Option<TagMonoid>, GpuError> {
+        if !self.has_next {
+            return Ok(None);
+        }
+        read_monoid_at(gpu, &self.monoids, self.n_tags as usize).map(Some)
+    }
+}
+
 /// The four pipelines of the scan, created once per device.
 #[derive(Debug)]
 pub struct PathtagScan {
@@ -99,45 +123,41 @@ impl PathtagScan {
         })
     }
 
-    /// Scan `n_tags` tags of `tags` (one `u32` each), starting from the
-    /// monoid `base` (the combined value of every tag before this chunk;
-    /// [`TagMonoid::IDENTITY`] for a whole stream). Returns a buffer of
-    /// `n_tags` exclusive [`TagMonoid`]s (at least 20 bytes).
-    pub fn run(
+    /// Upload and scan the chunk `tags[start..end]` of a tag stream, plus
+    /// one tag of lookahead (the tag after `end`, if any: the next segment,
+    /// whose start the chunk's last join needs, and whose exclusive prefix
+    /// is the next chunk's base), starting from `base`, the combined value
+    /// of `tags[..start]` ([`TagMonoid::IDENTITY`] for the first chunk).
+    /// Workgroup grids keep each dimension at most `max_dim`; `timer`, if
+    /// given, times the scan's one compute pass.
+    #[allow(clippy::too_many_arguments)]
+    pub fn scan_chunk(
         &self,
         gpu: &Gpu,
-        tags: &wgpu::Buffer,
-        n_tags: u32,
-        base: TagMonoid,
-    ) -> Result<wgpu::Buffer, GpuError> {
-        let max_dim = gpu.limits().max_compute_workgroups_per_dimension;
-        self.run_with_max_dim(gpu, tags, n_tags, base, max_dim)
-    }
-
-    /// [`Self::run`] with an explicit per-dimension workgroup limit, so tests
-    /// can exercise the 2-D grid on small inputs.
-    pub fn run_with_max_dim(
-        &self,
-        gpu: &Gpu,
-        tags: &wgpu::Buffer,
-        n_tags: u32,
+        tags: &[PathTag],
+        start: usize,
+        end: usize,
         base: TagMonoid,
         max_dim: u32,
-    ) -> Result<wgpu::Buffer, GpuError> {
-        self.run_inner(gpu, tags, n_tags, base, max_dim, None)
-    }
-
-    /// [`Self::run`], timing its one compute pass on `timer` if given.
-    pub fn run_timed(
-        &self,
-        gpu: &Gpu,
-        tags: &wgpu::Buffer,
-        n_tags: u32,
-        base: TagMonoid,
         timer: Option<&mut PassTimer>,
-    ) -> Result<wgpu::Buffer, GpuError> {
-        let max_dim = gpu.limits().max_compute_workgroups_per_dimension;
-        self.run_inner(gpu, tags, n_tags, base, max_dim, timer)
+    ) -> Result<ScannedChunk, GpuError> {
+        let with_next = &tags[start..(end + 1).min(tags.len())];
+        let too_large = |what: &str, size: usize| GpuError::TooLarge {
+            what: what.into(),
+            size: size as u64,
+            limit: u32::MAX.into(),
+        };
+        let n_scan = u32::try_from(with_next.len())
+            .map_err(|_| too_large("path tag chunk", with_next.len()))?;
+        gpu.check_storage_size("path tags", u64::from(n_scan) * 4)?;
+        let tag_buf = upload_tags(&gpu.device, with_next);
+        let monoids = self.run_inner(gpu, &tag_buf, n_scan, base, max_dim, timer)?;
+        Ok(ScannedChunk {
+            tags: tag_buf,
+            monoids,
+            n_tags: (end - start) as u32,
+            has_next: end < tags.len(),
+        })
     }
 
     fn run_inner(
@@ -330,21 +350,12 @@ pub fn scan_on_gpu(
     let mut start = 0;
     while start < tags.len() {
         let end = (start + chunk).min(tags.len());
-        let with_next = &tags[start..(end + 1).min(tags.len())];
-        let n = u32::try_from(with_next.len()).map_err(|_| GpuError::TooLarge {
-            what: "path tag chunk".into(),
-            size: with_next.len() as u64,
-            limit: u32::MAX.into(),
-        })?;
-        gpu.check_storage_size("path tags", u64::from(n) * 4)?;
-        let buf = upload_tags(&gpu.device, with_next);
-        let monoids = scan.run_with_max_dim(gpu, &buf, n, base, max_dim)?;
-        let got = read_monoids(gpu, &monoids, with_next.len())?;
-        out.extend_from_slice(&got[..end - start]);
-        base = match got.get(end - start) {
-            Some(&next) => next,
+        let c = scan.scan_chunk(gpu, tags, start, end, base, max_dim, None)?;
+        out.extend(read_monoids(gpu, &c.monoids, end - start)?);
+        match c.next_base(gpu)? {
+            Some(next) => base = next,
             None => break,
-        };
+        }
         start = end;
     }
     Ok(out)
