@@ -38,7 +38,7 @@ pub struct GlobalArgs {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Render an SVG to a PNG, or many SVGs into a folder with `-o DIR`
-    /// (strokes expanded on the GPU or the CPU twin, rasterized on the CPU).
+    /// (strokes expanded and rasterized on the GPU or by the CPU twins).
     Render(RenderArgs),
     /// Compare two PNGs pixel by pixel; exit 1 when they differ beyond the
     /// thresholds (and write a diff image).
@@ -67,9 +67,9 @@ pub struct SizeArgs {
     pub max_pixels: Option<u64>,
 }
 
-/// Which implementation expands strokes (rasterizing is on the CPU for
-/// both: the GPU rasterizer is not written yet). `-v` prints the choice
-/// and the adapter.
+/// Which implementation expands strokes and rasterizes: the GPU kernels
+/// or their CPU twins (a scene expanded on the GPU is rasterized there
+/// too). `-v` prints the choice and the adapter.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum, Default)]
 pub enum Backend {
     /// A hardware GPU when there is one, else the CPU twin (a software
@@ -176,7 +176,8 @@ pub struct RenderOptions {
     pub tolerance: f32,
     /// Where strokes are expanded: `gpu` (any adapter, lavapipe included;
     /// an error without one), `cpu` (the CPU twin) or `auto` (a hardware GPU
-    /// if there is one, else the CPU twin). Rasterizing runs on the CPU.
+    /// if there is one, else the CPU twin). Rasterizing follows: on the GPU
+    /// for scenes expanded there, unless a scene is too large for it.
     #[arg(long, value_enum, default_value_t = Backend::Auto)]
     pub backend: Backend,
     /// Background colour under the scene: `#rgb`, `#rgba`, `#rrggbb`,

@@ -8,8 +8,11 @@
 //! encoding, rasterizing) runs in parallel while their stroke expansion
 //! takes turns on the one device.
 //!
-//! Rasterizing stays on the CPU with either backend: the GPU rasterizer is
-//! not written yet, and `-v` says so.
+//! Rasterizing follows expansion: a scene expanded on the GPU is also
+//! rasterized there ([`strokex_raster::gpu::GpuRasterizer`], created on first
+//! use and shared like the stroker), except a scene that does not fit the
+//! GPU rasterizer (`RasterError::DeviceLimit`: a binding limit, more nested
+//! layers than it holds), which the CPU twin draws, and `-v` says so.
 //!
 //! `auto` is lazy: creating a device costs about 50 ms and 58 MiB even where
 //! the only adapter is a software one (measured on the development machine:
@@ -22,8 +25,12 @@
 //! depends only on that file (and the machine), so a file renders to the
 //! same bytes alone or in a batch.
 
+use std::sync::Mutex;
+
 use anyhow::{anyhow, Result};
 use strokex_encode::Encoding;
+use strokex_raster::gpu::GpuRasterizer;
+use strokex_raster::{RasterError, Rendered};
 use strokex_stroke::gpu::expand::GpuStroker;
 use strokex_stroke::{ExpandOptions, LineSoup, StrokeError, MAX_LINES};
 
@@ -40,13 +47,38 @@ pub const AUTO_GPU_MIN_SEGMENTS: usize = 10_000;
 #[derive(Debug)]
 pub enum Expander {
     Cpu,
-    Gpu(Box<GpuStroker>),
+    Gpu(Box<GpuStroker>, GpuRaster),
     /// `--backend auto`: the hardware GPU, probed on first need (`None`
     /// when there is none, with the reason already noted).
     Auto {
         gpu: std::sync::OnceLock<Option<Box<GpuStroker>>>,
+        raster: GpuRaster,
         ctx: Context,
     },
+}
+
+/// The GPU rasterizer of this process, created on first use. Renders take
+/// turns on it (the device's error scopes are not per thread).
+#[derive(Debug, Default)]
+pub struct GpuRaster(Mutex<Option<GpuRasterizer>>);
+
+/// Which rasterizer drew a scene, for `-v`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum RasterBackend {
+    Cpu,
+    Gpu,
+    /// The GPU was asked for, but the scene did not fit it.
+    CpuFallback(String),
+}
+
+impl std::fmt::Display for RasterBackend {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RasterBackend::Cpu => write!(f, "cpu"),
+            RasterBackend::Gpu => write!(f, "gpu"),
+            RasterBackend::CpuFallback(why) => write!(f, "cpu: {why}"),
+        }
+    }
 }
 
 impl Expander {
@@ -56,22 +88,25 @@ impl Expander {
         if backend == Backend::Auto {
             ctx.note(format_args!(
                 "backend: auto: the CPU twin for scenes under {AUTO_GPU_MIN_SEGMENTS} segments, \
-                 a hardware GPU (probed when first needed) for larger ones; \
-                 rasterizing on the CPU"
+                 a hardware GPU (probed when first needed) for larger ones, \
+                 which also rasterizes them"
             ));
             return Ok(Expander::Auto {
                 gpu: std::sync::OnceLock::new(),
+                raster: GpuRaster::default(),
                 ctx: *ctx,
             });
         }
         match strokex_gpu::select_backend(backend.into()) {
             Ok(strokex_gpu::Selection::Gpu(gpu)) => {
                 ctx.note(format_args!(
-                    "backend: GPU stroke expansion on {}; rasterizing on the CPU \
-                     (the GPU rasterizer is not written yet)",
+                    "backend: GPU stroke expansion and rasterizing on {}",
                     gpu.summary()
                 ));
-                Ok(Expander::Gpu(Box::new(GpuStroker::new(*gpu))))
+                Ok(Expander::Gpu(
+                    Box::new(GpuStroker::new(*gpu)),
+                    GpuRaster::default(),
+                ))
             }
             Ok(strokex_gpu::Selection::Cpu { reason }) => {
                 ctx.note(format_args!("backend: CPU twin ({reason})"));
@@ -85,15 +120,15 @@ impl Expander {
     fn stroker_for(&self, enc: &Encoding) -> Option<&GpuStroker> {
         match self {
             Expander::Cpu => None,
-            Expander::Gpu(g) => Some(g),
-            Expander::Auto { gpu, ctx } => {
+            Expander::Gpu(g, _) => Some(g),
+            Expander::Auto { gpu, ctx, .. } => {
                 if enc.path_tags.len() < AUTO_GPU_MIN_SEGMENTS {
                     return None;
                 }
                 gpu.get_or_init(|| match strokex_gpu::select_backend(Backend::Auto.into()) {
                     Ok(strokex_gpu::Selection::Gpu(g)) => {
                         ctx.note(format_args!(
-                            "backend: auto: GPU stroke expansion on {} for scenes of \
+                            "backend: auto: GPU stroke expansion and rasterizing on {} for scenes of \
                              {AUTO_GPU_MIN_SEGMENTS} segments or more",
                             g.summary()
                         ));
@@ -130,6 +165,47 @@ impl Expander {
                     max_lines: MAX_LINES,
                 },
             ),
+        }
+    }
+
+    /// Rasterize `enc` from its soup: on the GPU where `enc` was expanded
+    /// there, unless the scene does not fit the GPU rasterizer; clips are
+    /// expanded by [`Expander::expand`].
+    pub fn rasterize(
+        &self,
+        enc: &Encoding,
+        soup: &LineSoup,
+        tol: f32,
+        background: Option<[u8; 4]>,
+    ) -> Result<(Rendered, RasterBackend), RasterError> {
+        let clip = |e: &Encoding| self.expand(e, tol);
+        let (Some(stroker), Some(raster)) = (self.stroker_for(enc), self.raster()) else {
+            return strokex_raster::render(enc, soup, clip, background)
+                .map(|r| (r, RasterBackend::Cpu));
+        };
+        let mut slot = raster.0.lock().unwrap_or_else(|e| e.into_inner());
+        if slot.is_none() {
+            *slot = Some(GpuRasterizer::new(stroker.gpu())?);
+        }
+        let Some(r) = slot.as_ref() else {
+            unreachable!("created above")
+        };
+        match r.render(stroker.gpu(), enc, soup, clip, background) {
+            Ok((rendered, _)) => Ok((rendered, RasterBackend::Gpu)),
+            Err(RasterError::DeviceLimit(why)) => {
+                drop(slot);
+                strokex_raster::render(enc, soup, clip, background)
+                    .map(|r| (r, RasterBackend::CpuFallback(why)))
+            }
+            Err(e) => Err(e),
+        }
+    }
+
+    fn raster(&self) -> Option<&GpuRaster> {
+        match self {
+            Expander::Cpu => None,
+            Expander::Gpu(_, r) => Some(r),
+            Expander::Auto { raster, .. } => Some(raster),
         }
     }
 

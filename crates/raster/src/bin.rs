@@ -62,6 +62,7 @@
 //! `backdrop_rule_matches_ray_casting` recomputes the rule against direct
 //! ray casting.
 
+use crate::fine::floor_i32;
 use crate::line::{AsLine, LineSeg};
 use crate::RasterError;
 
@@ -175,17 +176,19 @@ impl PathTiles {
 }
 
 /// The point of segment `a`–`b` whose coordinate `axis` is `v`. The caller
-/// guarantees `v` lies strictly between the end points' coordinates. The
-/// other coordinate is computed in f64 (huge finite inputs must not
-/// overflow) and clamped to the segment's range.
-fn point_at(a: [f32; 2], b: [f32; 2], axis: usize, v: f32) -> [f32; 2] {
+/// guarantees `v` lies strictly between the end points' coordinates. f32,
+/// as in `shaders/bin.wgsl`: the differences are taken of halved values, so
+/// end points anywhere in the finite f32 range cannot overflow (halving is
+/// exact, so the result is rounded exactly as `a + t (b − a)` would be), and
+/// the other coordinate is clamped to the segment's range.
+pub fn point_at(a: [f32; 2], b: [f32; 2], axis: usize, v: f32) -> [f32; 2] {
     let o = 1 - axis;
-    let t = (f64::from(v) - f64::from(a[axis])) / (f64::from(b[axis]) - f64::from(a[axis]));
-    let other = f64::from(a[o]) + t * (f64::from(b[o]) - f64::from(a[o]));
+    let t = (v * 0.5 - a[axis] * 0.5) / (b[axis] * 0.5 - a[axis] * 0.5);
+    let other = a[o] + (t * (b[o] * 0.5 - a[o] * 0.5)) * 2.0;
     let (lo, hi) = (a[o].min(b[o]), a[o].max(b[o]));
     let mut p = [0.0; 2];
     p[axis] = v;
-    p[o] = (other as f32).clamp(lo, hi);
+    p[o] = other.max(lo).min(hi);
     p
 }
 
@@ -222,25 +225,25 @@ pub fn clip_x(l: LineSeg, w: f32, out: &mut Vec<LineSeg>) {
     }
 }
 
-fn floor_i(v: f32) -> i64 {
-    (f64::from(v) / f64::from(TILE_F)).floor() as i64
-}
-
-fn ceil_i(v: f32) -> i64 {
-    (f64::from(v) / f64::from(TILE_F)).ceil() as i64
-}
-
 /// Index range of tiles (rows or columns) a coordinate range touches: the
 /// tiles whose open interior meets `(lo, hi)`, or for `lo == hi` the tile
 /// holding `lo` (half-open tiles). Clamped to `0..n`; `None` when empty.
-fn tile_range(lo: f32, hi: f32, n: u32) -> Option<(u32, u32)> {
+/// The coordinates are first clamped to two tiles beyond the grid, which
+/// changes no result and keeps the tile indices small integers (the WGSL
+/// twin works in `i32`).
+pub fn tile_range(lo: f32, hi: f32, n: u32) -> Option<(u32, u32)> {
+    let lim = TILE_F * n as f32 + 2.0 * TILE_F;
+    let (lo, hi) = (
+        lo.max(-2.0 * TILE_F).min(lim),
+        hi.max(-2.0 * TILE_F).min(lim),
+    );
     let (k0, k1) = if lo == hi {
-        let k = floor_i(lo);
+        let k = floor_i32(lo / TILE_F);
         (k, k)
     } else {
-        (floor_i(lo), ceil_i(hi).saturating_sub(1))
+        (floor_i32(lo / TILE_F), -floor_i32(-hi / TILE_F) - 1)
     };
-    let last = i64::from(n) - 1;
+    let last = n as i32 - 1;
     let (k0, k1) = (k0.max(0), k1.min(last));
     (k0 <= k1).then_some((k0 as u32, k1 as u32))
 }

@@ -3,7 +3,7 @@
 //! compares its coverage against it (within 1/255 per pixel).
 
 use crate::bin::{bin_path, BinStats, Grid, PathTiles, TILE};
-use crate::fine::{tile_coverage, TILE_PIXELS};
+use crate::fine::{tile_coverage_spans, RowSpans, TILE_PIXELS};
 use crate::line::AsLine;
 use crate::RasterError;
 use strokex_encode::FillRule;
@@ -45,13 +45,27 @@ pub fn tile_of(
     rule: FillRule,
     out: &mut [f32; TILE_PIXELS],
 ) -> bool {
+    let mut spans = [(0, 0); TILE as usize];
+    tile_of_spans(tiles, tx, ty, rule, out, &mut spans)
+}
+
+/// [`tile_of`], also giving the span of each pixel row outside which the
+/// coverage is zero.
+pub fn tile_of_spans(
+    tiles: &PathTiles,
+    tx: u32,
+    ty: u32,
+    rule: FillRule,
+    out: &mut [f32; TILE_PIXELS],
+    spans: &mut RowSpans,
+) -> bool {
     let Some(t) = tiles.tile(tx, ty) else {
         return false;
     };
     if t.count == 0 && crate::fine::fold(t.backdrop as f32, rule) == 0.0 {
         return false;
     }
-    tile_coverage(tiles.tile_pieces(t), t.backdrop, rule, out);
+    tile_coverage_spans(tiles.tile_pieces(t), t.backdrop, rule, out, spans);
     true
 }
 

@@ -23,6 +23,21 @@
 //! trapezoid areas are stored as differences along the row, and a prefix sum
 //! along the row yields `A`. Coverage then folds `A` by the fill rule
 //! ([`fold`]). No supersampling.
+//!
+//! # Fixed point
+//!
+//! Every area term is rounded to an integer number of 2⁻²⁰ px units
+//! ([`quantize`]) before it is summed, and the sums are wrapping `i32`
+//! additions, which are associative and commutative. So the result does not
+//! depend on the order in which a tile's pieces are visited: the GPU twin
+//! (`shaders/fine.wgsl`) gets its pieces in the order threads won an atomic,
+//! and still produces the same bytes on every run. The backdrop (an integer
+//! winding) is kept apart and added at the end ([`area_of`]), so only the
+//! area that a tile's own pieces add must stay below 2048 px-windings; the
+//! rounding costs at most 2⁻²¹ per term. Each cell of a piece row stores
+//! the difference of two rounded areas, so the row prefix sum telescopes to
+//! exactly the rounded area of that cell, the value the GPU computes per
+//! pixel ([`piece_pixel_area`]).
 
 use crate::bin::{Piece, TILE};
 use strokex_encode::FillRule;
@@ -53,87 +68,339 @@ pub fn fold(a: f32, rule: FillRule) -> f32 {
     }
 }
 
-fn ramp_mean(t: f32, lo: f32, hi: f32) -> f32 {
+/// `H(t)` of the module docs; `inv2w = 1 / (2 (hi − lo))`, computed once per
+/// piece row (it is only used when `lo < t < hi`, so never infinite there).
+fn ramp_mean(t: f32, lo: f32, hi: f32, inv2w: f32) -> f32 {
     if t <= lo {
         0.0
     } else if t >= hi {
         t - 0.5 * (lo + hi)
     } else {
         let d = t - lo;
-        d * d / (2.0 * (hi - lo))
+        d * d * inv2w
     }
 }
 
-/// Adds `s` × (fraction of each pixel row below `y`) to the row starts: the
-/// left-edge term of a piece end on the tile's left edge.
-fn add_edge(row_start: &mut [f32; T], s: f32, y: f32) {
-    for (r, v) in row_start.iter_mut().enumerate() {
-        *v += s * ((r + 1) as f32 - y).clamp(0.0, 1.0);
-    }
+/// Fixed-point units per unit of area: accumulated area is an `i32` in
+/// units of 2⁻²⁰ pixel (module docs, "Fixed point").
+pub const AREA_ONE: f32 = 1_048_576.0;
+
+/// `⌊y⌋` for `|y| < 2³¹`, with neither a libm call (the x86-64 baseline has
+/// no rounding instruction, so `f64::floor` is a function call there) nor
+/// a saturating float-to-int conversion (Rust's `as`, which costs compares
+/// and branches): adding `1.5 · 2⁵²` rounds `y` to the nearest integer
+/// (ties to even) and leaves it in the low bits of the sum, and one compare
+/// steps down where that rounded up.
+#[inline]
+fn floor_f64(y: f64) -> i32 {
+    const MAGIC: f64 = 6_755_399_441_055_744.0; // 1.5 · 2⁵²
+    let t = y + MAGIC;
+    let nearest = t.to_bits() as u32 as i32;
+    nearest - i32::from(t - MAGIC > y)
 }
 
-/// Area differences of one piece into `acc` (row-major, 16 × 16).
-fn accumulate(p: &Piece, acc: &mut [f32; TILE_PIXELS]) {
+/// `⌊v⌋` for `|v| < 2³¹`: equal to WGSL's `floor` for those values.
+#[inline]
+pub fn floor_i32(v: f32) -> i32 {
+    floor_f64(f64::from(v))
+}
+
+/// An area in fixed point: `⌊v · 2²⁰ + ½⌋`, the expression of `fine.wgsl`
+/// (the sum is rounded to f32 first, as there). Areas here lie in
+/// `[−2, 2]`.
+#[inline]
+pub fn quantize(v: f32) -> i32 {
+    floor_i32(v * AREA_ONE + 0.5)
+}
+
+/// Left-edge term of a piece end at height `y` on the tile's left edge,
+/// for pixel row `r`: `s ×` the fraction of the row below `y`.
+#[inline]
+pub fn edge_term(s: f32, y: f32, r: usize) -> i32 {
+    quantize(s * ((r + 1) as f32 - y).clamp(0.0, 1.0))
+}
+
+/// One row of one piece, as [`piece_row`] finds it.
+#[derive(Clone, Copy)]
+struct PieceRow {
+    /// Signed height (+ for a piece going down).
+    dy: f32,
+    lo: f32,
+    hi: f32,
+    /// `1 / (2 (hi − lo))`.
+    inv2w: f32,
+    /// First and last cell whose area the row changes.
+    c0: usize,
+    c1: usize,
+}
+
+/// A piece's direction, top and bottom end points, and `dx/dy`: computed
+/// once per piece (one division), shared by all its rows.
+#[inline]
+fn piece_frame(p: &Piece) -> (f32, [f32; 2], [f32; 2], f32) {
     let (sign, top, bot) = if p.p1[1] > p.p0[1] {
         (1.0, p.p0, p.p1)
     } else {
         (-1.0, p.p1, p.p0)
     };
+    (sign, top, bot, (bot[0] - top[0]) / (bot[1] - top[1]))
+}
+
+/// The part of a piece in pixel row `r`, if any. Shared by the CPU
+/// accumulation and its WGSL twin's per-pixel form (`piece_pixel_area` in
+/// `fine.wgsl`), which evaluate the same expressions.
+#[inline]
+fn piece_row(frame: &(f32, [f32; 2], [f32; 2], f32), r: usize) -> Option<PieceRow> {
+    let &(sign, top, bot, slope) = frame;
     let x_at = |y: f32| {
         if y <= top[1] {
             top[0]
         } else if y >= bot[1] {
             bot[0]
         } else {
-            let x = top[0] + (y - top[1]) * (bot[0] - top[0]) / (bot[1] - top[1]);
+            let x = top[0] + (y - top[1]) * slope;
             x.clamp(top[0].min(bot[0]), top[0].max(bot[0]))
         }
     };
-    let r0 = (top[1].floor().max(0.0) as usize).min(T - 1);
-    let r1 = ((bot[1].ceil() as usize).saturating_sub(1)).min(T - 1);
+    let ya = top[1].max(r as f32);
+    let yb = bot[1].min((r + 1) as f32);
+    if yb <= ya {
+        return None;
+    }
+    let (xa, xb) = (x_at(ya), x_at(yb));
+    let dy = sign * (yb - ya);
+    let (lo, hi) = (xa.min(xb), xa.max(xb));
+    let c0 = floor_i32(lo).max(0) as usize;
+    let c1 = ((floor_i32(hi) + 1).max(0) as usize).min(T - 1);
+    Some(PieceRow {
+        dy,
+        lo,
+        hi,
+        inv2w: 1.0 / (2.0 * (hi - lo)),
+        c0,
+        c1,
+    })
+}
+
+/// The area a piece row adds to cell `c` (for `c0 ≤ c ≤ c1`; cells right of
+/// `c1` get the value at `c1`, cells left of `c0` nothing), in fixed point.
+#[inline]
+fn cell_area(w: &PieceRow, c: usize) -> i32 {
+    quantize(
+        w.dy * (ramp_mean((c + 1) as f32, w.lo, w.hi, w.inv2w)
+            - ramp_mean(c as f32, w.lo, w.hi, w.inv2w)),
+    )
+}
+
+/// Pixel rows a piece can touch: `⌊top⌋ ..= ⌈bottom⌉ − 1`, within the tile.
+#[inline]
+fn piece_rows(p: &Piece) -> (usize, usize) {
+    let (top, bot) = (p.p0[1].min(p.p1[1]), p.p0[1].max(p.p1[1]));
+    let r0 = (floor_i32(top).max(0) as usize).min(T - 1);
+    let r1 = ((-floor_i32(-bot)).max(1) as usize - 1).min(T - 1);
+    (r0, r1)
+}
+
+/// Area differences of one piece into `acc` (row-major, 16 × 16): cell `c0`
+/// gets its area, each later cell up to `c1` the change from its left
+/// neighbour, so the row prefix sum gives every cell its area (telescoping,
+/// exact in integers). `touched[r]` widens to the cells written in row `r`.
+fn accumulate(p: &Piece, acc: &mut [i32; TILE_PIXELS], touched: &mut [(u8, u8); T]) {
+    let (r0, r1) = piece_rows(p);
+    let frame = piece_frame(p);
     for r in r0..=r1 {
-        let ya = top[1].max(r as f32);
-        let yb = bot[1].min((r + 1) as f32);
-        if yb <= ya {
+        let Some(w) = piece_row(&frame, r) else {
+            continue;
+        };
+        let (c0, c1) = (w.c0, w.c1);
+        if c0 > c1 {
             continue;
         }
-        let (xa, xb) = (x_at(ya), x_at(yb));
-        let dy = sign * (yb - ya);
-        let (lo, hi) = (xa.min(xb), xa.max(xb));
-        let c0 = lo.floor().max(0.0) as usize;
-        let c1 = ((hi.floor() as usize) + 1).min(T - 1);
+        let t = &mut touched[r];
+        *t = (t.0.min(c0 as u8), t.1.max(c1 as u8 + 1));
         let row = &mut acc[r * T..(r + 1) * T];
-        let mut prev = 0.0;
+        let mut prev = 0i32;
+        // `ramp_mean(c + 1)` of one cell is `ramp_mean(c)` of the next: the
+        // same value `cell_area` would compute again.
+        let mut left = ramp_mean(c0 as f32, w.lo, w.hi, w.inv2w);
         for (c, cell) in row.iter_mut().enumerate().take(c1 + 1).skip(c0) {
-            let f = dy * (ramp_mean((c + 1) as f32, lo, hi) - ramp_mean(c as f32, lo, hi));
-            *cell += f - prev;
+            let right = ramp_mean((c + 1) as f32, w.lo, w.hi, w.inv2w);
+            let f = quantize(w.dy * (right - left));
+            left = right;
+            *cell = cell.wrapping_add(f.wrapping_sub(prev));
             prev = f;
         }
     }
 }
 
+/// The fixed-point area one piece adds to pixel `(c, r)`: what
+/// [`accumulate`] adds to that pixel after the row prefix sum, computed for
+/// the one pixel (the form `fine.wgsl` uses, one thread per pixel).
+/// Test `per_pixel_form_matches_accumulation` checks the two agree.
+pub fn piece_pixel_area(p: &Piece, c: usize, r: usize) -> i32 {
+    let mut a = 0i32;
+    if p.p0[0] == 0.0 {
+        a = a.wrapping_add(edge_term(-1.0, p.p0[1], r));
+    }
+    if p.p1[0] == 0.0 {
+        a = a.wrapping_add(edge_term(1.0, p.p1[1], r));
+    }
+    if p.p0[1] != p.p1[1] {
+        let (r0, r1) = piece_rows(p);
+        if r >= r0 && r <= r1 {
+            if let Some(w) = piece_row(&piece_frame(p), r) {
+                if c >= w.c0 && w.c0 <= w.c1 {
+                    a = a.wrapping_add(cell_area(&w, c.min(w.c1)));
+                }
+            }
+        }
+    }
+    a
+}
+
+/// Folds a tile pixel's integer backdrop and fixed-point area into the
+/// signed area (winding integrated over the pixel).
+#[inline]
+pub fn area_of(backdrop: i32, fixed: i32) -> f32 {
+    backdrop as f32 + fixed as f32 * (1.0 / AREA_ONE)
+}
+
+/// The integer sums of a tile before the row prefix: per-cell area
+/// differences, the left-edge terms of each row, and per row the cells
+/// `[lo, hi)` that pieces wrote. Cells left of `lo` all have the row start's
+/// value and cells from `hi` on the row's last value (they add nothing), so
+/// they are filled as runs with the same bits the cell-by-cell prefix sum
+/// gives.
+struct TileSums {
+    acc: [i32; TILE_PIXELS],
+    row_start: [i32; T],
+    touched: [(u8, u8); T],
+}
+
+fn tile_sums(pieces: &[Piece]) -> TileSums {
+    let mut s = TileSums {
+        acc: [0i32; TILE_PIXELS],
+        row_start: [0i32; T],
+        touched: [(T as u8, 0u8); T],
+    };
+    // Left-edge terms: `edge_term(s, y, r)` is 0 for rows with `r + 1 ≤ y`,
+    // the quantized fraction in row `⌊y⌋` (y is tile-local, in [0, 16]),
+    // and exactly the quantized `±1` in every row after it (f32
+    // subtraction is monotone, so `(r + 1) − y ≥ 1` there). Those full rows
+    // are added as one step into `tail`, summed down once: the same
+    // integers as adding `edge_term` row by row (test
+    // `edge_steps_match_edge_terms`).
+    let mut tail = [0i32; T + 1];
+    for p in pieces {
+        for (q, sign) in [(p.p0, -1.0f32), (p.p1, 1.0f32)] {
+            if q[0] == 0.0 {
+                let y = q[1];
+                let r = (floor_i32(y).max(0) as usize).min(T);
+                if r < T {
+                    if (r + 1) as f32 - y >= 1.0 {
+                        tail[r] = tail[r].wrapping_add(quantize(sign));
+                    } else {
+                        s.row_start[r] = s.row_start[r].wrapping_add(edge_term(sign, y, r));
+                        tail[r + 1] = tail[r + 1].wrapping_add(quantize(sign));
+                    }
+                }
+            }
+        }
+        if p.p0[1] != p.p1[1] {
+            accumulate(p, &mut s.acc, &mut s.touched);
+        }
+    }
+    let mut run = 0i32;
+    for (v, t) in s.row_start.iter_mut().zip(&tail) {
+        run = run.wrapping_add(*t);
+        *v = v.wrapping_add(run);
+    }
+    s
+}
+
 /// Accumulated signed area (winding integrated over each pixel) of a tile,
 /// row-major 16 × 16, before folding.
 pub fn tile_area(pieces: &[Piece], backdrop: i32, out: &mut [f32; TILE_PIXELS]) {
-    let mut acc = [0.0f32; TILE_PIXELS];
-    let mut row_start = [backdrop as f32; T];
-    for p in pieces {
-        if p.p0[0] == 0.0 {
-            add_edge(&mut row_start, -1.0, p.p0[1]);
-        }
-        if p.p1[0] == 0.0 {
-            add_edge(&mut row_start, 1.0, p.p1[1]);
-        }
-        if p.p0[1] != p.p1[1] {
-            accumulate(p, &mut acc);
-        }
-    }
+    let s = tile_sums(pieces);
     for r in 0..T {
-        let mut a = row_start[r];
-        for c in 0..T {
-            a += acc[r * T + c];
-            out[r * T + c] = a;
+        let mut a = s.row_start[r];
+        let (lo, hi) = (s.touched[r].0 as usize, s.touched[r].1 as usize);
+        let row = &mut out[r * T..(r + 1) * T];
+        if lo >= hi {
+            row.fill(area_of(backdrop, a));
+            continue;
         }
+        row[..lo].fill(area_of(backdrop, a));
+        for (cell, d) in row[lo..hi].iter_mut().zip(&s.acc[r * T + lo..r * T + hi]) {
+            a = a.wrapping_add(*d);
+            *cell = area_of(backdrop, a);
+        }
+        row[hi..].fill(area_of(backdrop, a));
+    }
+}
+
+/// Per pixel row, the columns `[start, end)` outside which a tile's
+/// coverage is zero, so compositing can skip them.
+pub type RowSpans = [(u8, u8); T];
+
+/// Coverage in `0..=1` of a tile, row-major 16 × 16, and the span of each
+/// row outside which it is zero. A tile without pieces is filled with
+/// `fold(backdrop)` without touching any line.
+pub fn tile_coverage_spans(
+    pieces: &[Piece],
+    backdrop: i32,
+    rule: FillRule,
+    out: &mut [f32; TILE_PIXELS],
+    spans: &mut RowSpans,
+) {
+    if pieces.is_empty() {
+        let k = fold(backdrop as f32, rule);
+        out.fill(k);
+        *spans = [if k > 0.0 { (0, T as u8) } else { (0, 0) }; T];
+        return;
+    }
+    let s = tile_sums(pieces);
+    for r in 0..T {
+        let mut a = s.row_start[r];
+        let (lo, hi) = (s.touched[r].0 as usize, s.touched[r].1 as usize);
+        let row = &mut out[r * T..(r + 1) * T];
+        let k_left = fold(area_of(backdrop, a), rule);
+        if lo >= hi {
+            row.fill(k_left);
+            spans[r] = if k_left > 0.0 { (0, T as u8) } else { (0, 0) };
+            continue;
+        }
+        row[..lo].fill(k_left);
+        let (mut first, mut last) = (if k_left > 0.0 { 0 } else { T }, 0);
+        for (c, (cell, d)) in row
+            .iter_mut()
+            .zip(&s.acc[r * T..(r + 1) * T])
+            .enumerate()
+            .take(hi)
+            .skip(lo)
+        {
+            a = a.wrapping_add(*d);
+            let k = fold(area_of(backdrop, a), rule);
+            *cell = k;
+            if k > 0.0 {
+                first = first.min(c);
+                last = c + 1;
+            }
+        }
+        let k_right = fold(area_of(backdrop, a), rule);
+        row[hi..].fill(k_right);
+        if k_left > 0.0 {
+            last = last.max(lo);
+        }
+        if k_right > 0.0 && hi < T {
+            first = first.min(hi);
+            last = T;
+        }
+        spans[r] = if first < last {
+            (first as u8, last as u8)
+        } else {
+            (0, 0)
+        };
     }
 }
 
@@ -145,14 +412,8 @@ pub fn tile_coverage(
     rule: FillRule,
     out: &mut [f32; TILE_PIXELS],
 ) {
-    if pieces.is_empty() {
-        out.fill(fold(backdrop as f32, rule));
-        return;
-    }
-    tile_area(pieces, backdrop, out);
-    for v in out.iter_mut() {
-        *v = fold(*v, rule);
-    }
+    let mut spans = [(0, 0); T];
+    tile_coverage_spans(pieces, backdrop, rule, out, &mut spans);
 }
 
 #[cfg(test)]
@@ -184,7 +445,9 @@ mod tests {
     fn ramp_mean_difference_is_the_pixel_overlap() {
         for (lo, hi) in [(0.2f32, 0.9f32), (0.3, 3.7), (2.0, 2.0), (1.5, 9.25)] {
             for c in 0..12 {
-                let got = ramp_mean((c + 1) as f32, lo, hi) - ramp_mean(c as f32, lo, hi);
+                let inv2w = 1.0 / (2.0 * (hi - lo));
+                let got =
+                    ramp_mean((c + 1) as f32, lo, hi, inv2w) - ramp_mean(c as f32, lo, hi, inv2w);
                 let n = 20000;
                 let mut s = 0.0f64;
                 for i in 0..n {
@@ -197,6 +460,185 @@ mod tests {
                     (f64::from(got) - want).abs() < 1e-4,
                     "lo {lo} hi {hi} c {c}: {got} vs {want}"
                 );
+            }
+        }
+    }
+
+    fn random_pieces(seed: u64, n: usize) -> Vec<Piece> {
+        let mut x = seed;
+        let mut next = || {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let v = ((x >> 40) as f32) / (1u64 << 24) as f32;
+            // A third of the coordinates on tile edges, as the binner makes.
+            match (x >> 20) % 6 {
+                0 => 0.0,
+                1 => 16.0,
+                _ => v * 16.0,
+            }
+        };
+        (0..n)
+            .map(|_| Piece {
+                p0: [next(), next()],
+                p1: [next(), next()],
+            })
+            .collect()
+    }
+
+    /// The GPU's per-pixel form (`piece_pixel_area`, summed over pieces)
+    /// gives exactly the integers of the CPU's difference-and-prefix form,
+    /// and the CPU's result does not depend on the piece order.
+    #[test]
+    fn per_pixel_form_matches_accumulation() {
+        for seed in 0..200u64 {
+            let pieces = random_pieces(seed, 1 + (seed as usize % 23));
+            let backdrop = (seed % 5) as i32 - 2;
+            let mut cpu = [0.0f32; TILE_PIXELS];
+            tile_area(&pieces, backdrop, &mut cpu);
+            for r in 0..T {
+                for c in 0..T {
+                    let mut a = 0i32;
+                    for p in pieces.iter().rev() {
+                        a = a.wrapping_add(piece_pixel_area(p, c, r));
+                    }
+                    let got = area_of(backdrop, a);
+                    assert_eq!(
+                        got.to_bits(),
+                        cpu[r * T + c].to_bits(),
+                        "seed {seed} pixel ({c},{r})"
+                    );
+                }
+            }
+            let mut shuffled = pieces.clone();
+            shuffled.rotate_left(pieces.len() / 2);
+            shuffled.reverse();
+            let mut again = [0.0f32; TILE_PIXELS];
+            tile_area(&shuffled, backdrop, &mut again);
+            assert_eq!(
+                cpu.map(f32::to_bits),
+                again.map(f32::to_bits),
+                "seed {seed}: order changed the area"
+            );
+        }
+    }
+
+    /// Fixed point against plain f64 accumulation: a closed square's area
+    /// is exact to the rounding bound (2⁻²¹ per term).
+    #[test]
+    fn fixed_point_area_is_close_to_exact() {
+        // Square (2.3, 1.7)–(9.6, 12.2) as four pieces, clockwise (y down).
+        let (x0, y0, x1, y1) = (2.3f32, 1.7f32, 9.6f32, 12.2f32);
+        let pieces = [
+            Piece {
+                p0: [x0, y0],
+                p1: [x1, y0],
+            },
+            Piece {
+                p0: [x1, y0],
+                p1: [x1, y1],
+            },
+            Piece {
+                p0: [x1, y1],
+                p1: [x0, y1],
+            },
+            Piece {
+                p0: [x0, y1],
+                p1: [x0, y0],
+            },
+        ];
+        let mut out = [0.0f32; TILE_PIXELS];
+        tile_area(&pieces, 0, &mut out);
+        let total: f64 = out.iter().map(|&v| f64::from(v)).sum();
+        let want = f64::from(x1 - x0) * f64::from(y1 - y0);
+        assert!((total.abs() - want).abs() < 1e-4, "{total} vs {want}");
+    }
+
+    /// The step form of the left-edge terms in `tile_sums` gives exactly
+    /// the row-by-row `edge_term` integers.
+    #[test]
+    fn edge_steps_match_edge_terms() {
+        let ys = [
+            0.0f32, 0.1, 0.5, 0.9999999, 1.0, 3.0000002, 7.25, 15.5, 15.999999, 16.0,
+        ];
+        for &y in &ys {
+            for sign in [-1.0f32, 1.0] {
+                let p = if sign > 0.0 {
+                    Piece {
+                        p0: [5.0, 3.0],
+                        p1: [0.0, y],
+                    }
+                } else {
+                    Piece {
+                        p0: [0.0, y],
+                        p1: [5.0, 3.0],
+                    }
+                };
+                let got = tile_sums(&[p]).row_start;
+                for (r, &g) in got.iter().enumerate() {
+                    assert_eq!(g, edge_term(sign, y, r), "y {y} sign {sign} row {r}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn quantize_is_the_floor_of_the_f32_sum() {
+        let mut x = 0x1234_5678u32;
+        for _ in 0..100_000 {
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            let v = (x as f32 / u32::MAX as f32) * 4.0 - 2.0;
+            let want = (v * AREA_ONE + 0.5).floor() as i32;
+            assert_eq!(quantize(v), want, "{v}");
+        }
+        for v in [
+            -2.0f32,
+            -1.0,
+            -0.5 / AREA_ONE,
+            -0.0,
+            0.0,
+            0.5 / AREA_ONE,
+            1.0,
+            2.0,
+        ] {
+            assert_eq!(quantize(v), (v * AREA_ONE + 0.5).floor() as i32, "{v}");
+        }
+    }
+
+    #[test]
+    fn floor_matches_libm() {
+        for v in [
+            -3.5f32,
+            -3.0,
+            -2.5,
+            -0.5,
+            -0.25,
+            -0.0,
+            0.0,
+            0.25,
+            0.5,
+            1.0,
+            1.5,
+            2.5,
+            15.999,
+            16.0,
+            1e9,
+            -1e9,
+            2147483520.0,
+            -2147483648.0,
+        ] {
+            assert_eq!(floor_i32(v), v.floor() as i32, "{v}");
+        }
+        let mut x = 0x9e37_79b9u32;
+        for _ in 0..100_000 {
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            let v = f32::from_bits(x & 0x4fff_ffff) * if x & 1 == 0 { 1.0 } else { -1.0 };
+            if v.abs() < 2.0e9 {
+                assert_eq!(floor_i32(v), v.floor() as i32, "{v}");
             }
         }
     }

@@ -76,7 +76,7 @@ pub fn stop_color(stops: &[Stop], t: f32) -> [f32; 4] {
     lerp(a.color, b.color, u)
 }
 
-fn premultiply(c: [f32; 4], opacity: f32) -> [f32; 4] {
+pub(crate) fn premultiply(c: [f32; 4], opacity: f32) -> [f32; 4] {
     let a = (c[3] * opacity).clamp(0.0, 1.0);
     [
         c[0].clamp(0.0, 1.0) * a,
@@ -87,7 +87,7 @@ fn premultiply(c: [f32; 4], opacity: f32) -> [f32; 4] {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-enum Shape {
+pub(crate) enum Shape {
     Linear {
         p1: [f64; 2],
         d: [f64; 2],
@@ -99,6 +99,9 @@ enum Shape {
         cd: [f64; 2],
         dr: f64,
         a: f64,
+        /// `a ≈ 0` (the focal circle touches the end circle from inside):
+        /// the equation in `t` is linear.
+        linear: bool,
     },
     /// Coincident equal circles (pad): first colour inside, last outside.
     Ring {
@@ -112,11 +115,11 @@ enum Shape {
 #[derive(Clone, Debug, PartialEq)]
 pub struct GradientPaint {
     /// Output pixels to gradient space.
-    inv: [f64; 6],
-    shape: Shape,
-    spread: Spread,
-    stops: Vec<Stop>,
-    opacity: f32,
+    pub(crate) inv: [f64; 6],
+    pub(crate) shape: Shape,
+    pub(crate) spread: Spread,
+    pub(crate) stops: Vec<Stop>,
+    pub(crate) opacity: f32,
 }
 
 fn invert(m: [f32; 6]) -> Option<[f64; 6]> {
@@ -209,12 +212,15 @@ impl GradientPaint {
                             return None;
                         }
                     } else {
+                        let a = cd[0] * cd[0] + cd[1] * cd[1] - dr * dr;
+                        let scale = cd[0] * cd[0] + cd[1] * cd[1] + dr * dr;
                         Shape::Radial {
                             f: [fx, fy],
                             fr,
                             cd,
                             dr,
-                            a: cd[0] * cd[0] + cd[1] * cd[1] - dr * dr,
+                            a,
+                            linear: a.abs() <= 1e-9 * scale,
                         }
                     }
                 }
@@ -245,15 +251,21 @@ impl GradientPaint {
                 let dist = ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2)).sqrt();
                 Some(if dist < *r { 0.0 } else { 1.0 })
             }
-            Shape::Radial { f, fr, cd, dr, a } => {
+            Shape::Radial {
+                f,
+                fr,
+                cd,
+                dr,
+                a,
+                linear,
+            } => {
                 let pd = [p[0] - f[0], p[1] - f[1]];
                 let b = pd[0] * cd[0] + pd[1] * cd[1] + fr * dr;
                 let c = pd[0] * pd[0] + pd[1] * pd[1] - fr * fr;
                 let ok = |t: f64| fr + t * dr >= 0.0;
                 // a = 0: the focal circle touches the end circle from inside
                 // (a linear equation in t).
-                let scale = cd[0] * cd[0] + cd[1] * cd[1] + dr * dr;
-                if a.abs() <= 1e-9 * scale {
+                if *linear {
                     if b == 0.0 {
                         return None;
                     }

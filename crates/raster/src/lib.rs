@@ -1,31 +1,43 @@
-//! strokex-raster: the CPU twin of the binning rasterizer and the
-//! compositor.
+//! strokex-raster: the binning rasterizer and the compositor, on the GPU
+//! ([`gpu`]: `shaders/bin.wgsl`, `shaders/fine.wgsl`) and as their CPU twin.
 //!
 //! Line soup (paper §8.1: unordered directed lines in device pixels, closed
 //! loops per path) is binned into 16 × 16 tiles ([`bin`]), rasterized per
-//! tile by exact signed-area accumulation ([`fine`]) and composited in draw
-//! order, source-over on premultiplied RGBA, with group layers and clip
-//! masks ([`composite`]). Every stage works on flat buffers in a fixed
-//! order, so a compute-shader port can follow it stage by stage, and the
-//! output is byte-identical from run to run (tile rows run in parallel, but
-//! each pixel's arithmetic is done by one job in one order).
+//! tile by exact signed-area accumulation in fixed point ([`fine`]) and
+//! composited in draw order, source-over on premultiplied RGBA, with group
+//! layers and clip masks ([`composite`]), all driven by one flat scene
+//! ([`scene`]: every path numbered once, paints as flat records
+//! ([`paint`]), the draw list as a linear command stream). Every stage
+//! works on flat buffers in a fixed order, so the compute shaders follow
+//! the CPU code expression for expression, and the output is byte-identical
+//! from run to run on either (tile rows run in parallel on the CPU, pieces
+//! reach their tiles in atomic order on the GPU, and the fixed-point sums
+//! make neither matter).
 //!
-//! Entry points: [`render`] / [`render_cpu`] for a whole encoding,
-//! [`coverage`] for one path's coverage mask.
+//! Entry points: [`render`] / [`render_cpu`] for a whole encoding on the
+//! CPU, [`gpu::GpuRasterizer::render`] on the GPU, [`coverage`] for one
+//! path's coverage mask.
 
 pub mod bin;
 pub mod composite;
 pub mod coverage;
 pub mod fine;
+pub mod gpu;
 pub mod gradient;
 pub mod line;
+pub mod paint;
 mod render;
+pub mod scene;
 mod validate;
 
 pub use bin::{BinStats, Grid, PathTiles, Piece, TileEntry, TILE};
 pub use coverage::{coverage, PathCoverage};
 pub use line::{group_by_path, polygon, AsLine, LineSeg, LineSource};
-pub use render::{render, render_cpu, to_rgba8, Image, Rendered};
+pub use render::{
+    background_premul, check_size, render, render_cpu, to_rgba8, warnings, Image, Rendered,
+    MAX_PIXELS,
+};
+pub use scene::{flatten_scene, FlatScene};
 pub use validate::path_rules;
 
 /// Why a scene could not be rasterized.
@@ -53,4 +65,10 @@ pub enum RasterError {
     Malformed(String),
     #[error("image of {width} x {height} pixels is too large")]
     TooLarge { width: u32, height: u32 },
+    /// The scene does not fit the GPU rasterizer (a binding limit, the
+    /// layer stack); the CPU twin can draw it.
+    #[error("too large for the GPU rasterizer: {0}")]
+    DeviceLimit(String),
+    #[error("GPU rasterizer: {0}")]
+    Gpu(String),
 }

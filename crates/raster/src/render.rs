@@ -10,17 +10,13 @@ use std::collections::BTreeSet;
 use std::fmt::Display;
 
 use rayon::prelude::*;
-use strokex_encode::{Encoding, Paint};
+use strokex_encode::Encoding;
 
-use crate::bin::{bin_path, Grid, TILE};
-use crate::composite::{
-    build_cmds, run_tile, GroupInfo, GroupMode, PaintEval, PreparedClip, PreparedPath,
-    PreparedScene, TileRgba,
-};
+use crate::bin::{bin_path, Grid, PathTiles, TILE};
+use crate::composite::{run_tile, TileRgba};
 use crate::fine::TILE_PIXELS;
-use crate::gradient::{solid, GradientPaint};
-use crate::line::LineSource;
-use crate::validate::{check, path_rules};
+use crate::line::{AsLine, LineSource};
+use crate::scene::{flatten_scene, group_bboxes, FlatScene, PathLines};
 use crate::RasterError;
 
 /// An un-premultiplied RGBA8 image, row-major, 4 bytes per pixel.
@@ -52,122 +48,96 @@ pub struct Rendered {
 }
 
 /// Largest image accepted, in pixels (1 GiB of RGBA8).
-const MAX_PIXELS: u64 = 1 << 28;
+pub const MAX_PIXELS: u64 = 1 << 28;
 
-/// Clip encodings nest (clip paths inside clip paths); deeper than this is
-/// treated as malformed.
-const MAX_CLIP_DEPTH: usize = 64;
-
-/// Premultiplied f32 to un-premultiplied RGBA8 (module docs).
+/// Premultiplied f32 to un-premultiplied RGBA8 (module docs; `pack` in
+/// `shaders/fine.wgsl` is the same expression). The colour is divided by
+/// alpha through one reciprocal, which is exact for opaque pixels. Written
+/// without early returns so a loop over a tile can be vectorized: for
+/// `a8 = 0` the colour lanes are computed from an infinite reciprocal and
+/// then discarded.
+#[inline]
 pub fn to_rgba8(p: [f32; 4]) -> [u8; 4] {
-    let q = |v: f32| (v.clamp(0.0, 1.0) * 255.0 + 0.5).floor() as u8;
+    let q = |v: f32| (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8;
     let a = q(p[3]);
+    let inv = 1.0 / p[3];
+    let un = |c: f32| q((c * inv).min(1.0));
+    let rgba = [un(p[0]), un(p[1]), un(p[2]), a];
     if a == 0 {
-        return [0; 4];
-    }
-    let un = |c: f32| q((c / p[3]).min(1.0));
-    [un(p[0]), un(p[1]), un(p[2]), a]
-}
-
-fn paint_eval(p: &Paint, opacity: f32) -> PaintEval {
-    match p {
-        Paint::Solid(c) => PaintEval::Solid(solid(*c, opacity)),
-        Paint::Gradient(g) => match GradientPaint::new(g, opacity) {
-            Some(gp) => PaintEval::Gradient(Box::new(gp)),
-            None => PaintEval::Nothing,
-        },
-        Paint::Unsupported(_) => PaintEval::Nothing,
+        [0; 4]
+    } else {
+        rgba
     }
 }
 
-fn collect_warnings(enc: &Encoding, out: &mut BTreeSet<&'static str>) {
-    out.extend(enc.unsupported.iter().copied());
-    for g in &enc.groups {
-        out.extend(g.unsupported.iter().copied());
-    }
-    for d in &enc.draws {
-        if let Paint::Unsupported(what) = d.paint {
-            out.insert(what);
+/// The unsupported features of an encoding and its clips, each once.
+pub fn warnings(enc: &Encoding) -> Vec<&'static str> {
+    fn collect(enc: &Encoding, out: &mut BTreeSet<&'static str>) {
+        out.extend(enc.unsupported.iter().copied());
+        for g in &enc.groups {
+            out.extend(g.unsupported.iter().copied());
+        }
+        for d in &enc.draws {
+            if let strokex_encode::Paint::Unsupported(what) = d.paint {
+                out.insert(what);
+            }
+        }
+        for c in &enc.clips {
+            collect(&c.encoding, out);
         }
     }
-    for c in &enc.clips {
-        collect_warnings(&c.encoding, out);
-    }
+    let mut set = BTreeSet::new();
+    collect(enc, &mut set);
+    set.into_iter().collect()
 }
 
-fn prepare<S, F, C, E>(
-    enc: &Encoding,
-    lines: &S,
-    flatten: &F,
-    grid: Grid,
-    depth: usize,
-) -> Result<PreparedScene, RasterError>
-where
-    S: LineSource + ?Sized,
-    F: Fn(&Encoding) -> Result<C, E>,
-    C: LineSource,
-    E: Display,
-{
-    if depth > MAX_CLIP_DEPTH {
-        return Err(RasterError::Malformed(format!(
-            "clip paths nested deeper than {MAX_CLIP_DEPTH}"
-        )));
-    }
-    check(enc)?;
-    let rules = path_rules(enc)?;
-    let mut paths = Vec::with_capacity(enc.draws.len());
-    for (i, (d, rule)) in enc.draws.iter().zip(rules).enumerate() {
-        let tiles = bin_path(lines.path_lines(i), grid).map_err(|e| RasterError::Path {
-            path_ix: i,
-            source: Box::new(e),
-        })?;
-        paths.push(PreparedPath {
-            tiles,
-            rule,
-            paint: paint_eval(&d.paint, d.opacity),
+/// Straight RGBA8 background to premultiplied f32 (transparent for `None`).
+pub fn background_premul(background: Option<[u8; 4]>) -> [f32; 4] {
+    background.map_or([0.0; 4], |b| {
+        let a = f32::from(b[3]) / 255.0;
+        [
+            f32::from(b[0]) / 255.0 * a,
+            f32::from(b[1]) / 255.0 * a,
+            f32::from(b[2]) / 255.0 * a,
+            a,
+        ]
+    })
+}
+
+/// Checks the image size against [`MAX_PIXELS`].
+pub fn check_size(w: u32, h: u32) -> Result<(), RasterError> {
+    if u64::from(w) * u64::from(h) > MAX_PIXELS {
+        return Err(RasterError::TooLarge {
+            width: w,
+            height: h,
         });
     }
-    let groups = enc
-        .groups
-        .iter()
-        .map(|g| GroupInfo {
-            opacity: g.opacity,
-            clip: g.clip,
-            mode: if g.unsupported.iter().any(|u| *u == "mask" || *u == "filter") {
-                GroupMode::Skip
-            } else {
-                GroupMode::Draw
-            },
+    Ok(())
+}
+
+fn bin_one<L: AsLine>(lines: &[L], grid: Grid) -> Result<PathTiles, RasterError> {
+    bin_path(lines, grid)
+}
+
+/// Bins every path of a flat scene (paths in parallel; the first failing
+/// path in order is reported, so the error does not depend on timing).
+fn bin_all<S>(scene: &FlatScene, lines: &S, grid: Grid) -> Result<Vec<PathTiles>, RasterError>
+where
+    S: LineSource + Sync + ?Sized,
+    S::Line: Sync,
+{
+    let results: Vec<Result<PathTiles, RasterError>> = (0..scene.paths.len())
+        .into_par_iter()
+        .with_min_len(16)
+        .map(|g| match scene.path_lines(lines, g) {
+            PathLines::Main(l) => bin_one(l, grid).map_err(|e| RasterError::Path {
+                path_ix: g,
+                source: Box::new(e),
+            }),
+            PathLines::Clip(l) => bin_one(l, grid),
         })
         .collect();
-    let parents: Vec<u32> = enc.groups.iter().map(|g| g.parent).collect();
-    let draw_groups: Vec<u32> = enc.draws.iter().map(|d| d.group).collect();
-    let bboxes: Vec<[u32; 4]> = paths.iter().map(|p| p.tiles.bbox).collect();
-    let cmds = build_cmds(&parents, &draw_groups, &bboxes);
-    let mut clips = Vec::with_capacity(enc.clips.len());
-    for (ci, c) in enc.clips.iter().enumerate() {
-        let ci = ci as u32;
-        let clines = flatten(&c.encoding).map_err(|e| RasterError::ClipFlatten {
-            clip: ci,
-            message: e.to_string(),
-        })?;
-        let scene = prepare(&c.encoding, &clines, flatten, grid, depth + 1).map_err(|e| {
-            RasterError::Clip {
-                clip: ci,
-                source: Box::new(e),
-            }
-        })?;
-        clips.push(PreparedClip {
-            scene,
-            clip: c.clip,
-        });
-    }
-    Ok(PreparedScene {
-        paths,
-        groups,
-        cmds,
-        clips,
-    })
+    results.into_iter().collect()
 }
 
 /// Renders an encoding. `lines` holds the line soup of every drawn path
@@ -182,32 +152,20 @@ pub fn render<S, F, C, E>(
     background: Option<[u8; 4]>,
 ) -> Result<Rendered, RasterError>
 where
-    S: LineSource + ?Sized,
+    S: LineSource + Sync + ?Sized,
+    S::Line: Sync,
     F: Fn(&Encoding) -> Result<C, E>,
     C: LineSource,
     E: Display,
 {
     let (w, h) = (enc.width, enc.height);
-    if u64::from(w) * u64::from(h) > MAX_PIXELS {
-        return Err(RasterError::TooLarge {
-            width: w,
-            height: h,
-        });
-    }
+    check_size(w, h)?;
     let grid = Grid::new(w, h);
-    let scene = prepare(enc, lines, &flatten_clip, grid, 0)?;
-    let mut warnings = BTreeSet::new();
-    collect_warnings(enc, &mut warnings);
-
-    let bg = background.map_or([0.0; 4], |b| {
-        let a = f32::from(b[3]) / 255.0;
-        [
-            f32::from(b[0]) / 255.0 * a,
-            f32::from(b[1]) / 255.0 * a,
-            f32::from(b[2]) / 255.0 * a,
-            a,
-        ]
-    });
+    let mut scene = flatten_scene(enc, &flatten_clip)?;
+    let tiles = bin_all(&scene, lines, grid)?;
+    let bboxes: Vec<[u32; 4]> = tiles.iter().map(|t| t.bbox).collect();
+    group_bboxes(&mut scene.cmds, &bboxes);
+    let bg = background_premul(background);
     let mut rgba = vec![0u8; (w as usize) * (h as usize) * 4];
     let row_bytes = (w as usize) * 4 * TILE as usize;
     if row_bytes > 0 {
@@ -218,20 +176,28 @@ where
             .for_each(|(ty, chunk)| {
                 let ty = ty as u32;
                 let rows = (chunk.len() / (w as usize * 4)) as u32;
+                // `tile` holds the background between tiles: only the spans
+                // a tile wrote are converted, and then reset.
                 let mut tile: TileRgba = [bg; TILE_PIXELS];
+                let mut bytes = [[0u8; 4]; TILE_PIXELS];
+                let bg8 = to_rgba8(bg);
+                let t = TILE as usize;
                 for tx in 0..grid.tiles_x {
-                    tile.fill(bg);
-                    run_tile(&scene, tx, ty, &mut tile);
-                    for r in 0..rows {
-                        for c in 0..TILE {
-                            let x = tx * TILE + c;
-                            if x >= w {
-                                break;
-                            }
-                            let o = ((r * w + x) * 4) as usize;
-                            chunk[o..o + 4]
-                                .copy_from_slice(&to_rgba8(tile[(r * TILE + c) as usize]));
+                    let dirty = run_tile(&scene, &tiles, tx, ty, &mut tile);
+                    bytes.fill(bg8);
+                    for (r, &(c0, c1)) in dirty.iter().enumerate() {
+                        let span = r * t + c0 as usize..r * t + c1 as usize;
+                        for (b, p) in bytes[span.clone()].iter_mut().zip(&tile[span.clone()]) {
+                            *b = to_rgba8(*p);
                         }
+                        tile[span].fill(bg);
+                    }
+                    let x0 = (tx * TILE) as usize;
+                    let cols = (TILE as usize).min(w as usize - x0);
+                    for r in 0..rows as usize {
+                        let o = (r * w as usize + x0) * 4;
+                        let src = &bytes[r * TILE as usize..r * TILE as usize + cols];
+                        chunk[o..o + 4 * cols].copy_from_slice(src.as_flattened());
                     }
                 }
             });
@@ -242,7 +208,7 @@ where
             height: h,
             rgba,
         },
-        warnings: warnings.into_iter().collect(),
+        warnings: warnings(enc),
     })
 }
 
@@ -254,7 +220,8 @@ pub fn render_cpu<S, F, C, E>(
     background: Option<[u8; 4]>,
 ) -> Result<Image, RasterError>
 where
-    S: LineSource + ?Sized,
+    S: LineSource + Sync + ?Sized,
+    S::Line: Sync,
     F: Fn(&Encoding) -> Result<C, E>,
     C: LineSource,
     E: Display,

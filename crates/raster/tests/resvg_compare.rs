@@ -18,6 +18,15 @@
 //! A failed file (see [`FAIL_SHARE`]) is written as expected | diff | actual
 //! to `test-failures/` (gitignored) and its path printed.
 //!
+//! The GPU backend (`GpuStroker` and `GpuRasterizer`, what `strokex render
+//! --backend gpu` runs) is compared the same way by `*_gpu_against_resvg`,
+//! with its own snapshots under `snapshots/compare_gpu/` and the same
+//! failure rule. They run on any wgpu adapter (lavapipe in CI, which made
+//! the snapshots); without one they say they skipped (a failure under
+//! `STROKEX_REQUIRE_GPU=1`). Another adapter may move a figure by a pixel
+//! where its f32 division or square root rounds differently, which the
+//! snapshot then shows.
+//!
 //! With `RESVG_COMPARE_REF=1` the corpus test also prints, per file, how
 //! our resvg render differs from the corpus' reference PNG (`REF file over1
 //! over16 compared`): a check of the setup.
@@ -32,7 +41,10 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use compare_util::{diff, render_pair, side_by_side, svgs, workspace, Diff, Sizing};
+use compare_util::{diff, render_pair_with, side_by_side, svgs, workspace, Backend, Diff, Sizing};
+use strokex_gpu::test_support::gpu_or_skip;
+use strokex_raster::gpu::GpuRasterizer;
+use strokex_stroke::gpu::expand::GpuStroker;
 
 /// A file fails when more than this share of its compared pixels differ by
 /// more than 16 in some channel *outside the anti-aliasing band*, i.e. at a
@@ -152,6 +164,7 @@ fn compare_all(
     root: &Path,
     prefix: &str,
     sizing: Sizing,
+    backend: Backend,
     group: impl Fn(&Path) -> (String, String),
 ) -> BTreeMap<String, Vec<Row>> {
     let mut files = Vec::new();
@@ -164,7 +177,7 @@ fn compare_all(
         let rel_path = f.strip_prefix(root).unwrap();
         let (folder, file) = group(rel_path);
         let rel = rel_path.to_string_lossy().into_owned();
-        let row = match render_pair(f, sizing) {
+        let row = match render_pair_with(f, sizing, backend) {
             Err(e) => Row {
                 file,
                 rel,
@@ -239,7 +252,11 @@ fn compare_all(
 
 /// Print the per-folder summary and check the snapshots. Returns the
 /// failed files per folder.
-fn report(prefix: &str, folders: &BTreeMap<String, Vec<Row>>) -> BTreeMap<String, Vec<String>> {
+fn report(
+    prefix: &str,
+    snapshots: &str,
+    folders: &BTreeMap<String, Vec<Row>>,
+) -> BTreeMap<String, Vec<String>> {
     println!(
         "{prefix}: folder  files  failures  excused(unsupported)  warned  \
          over16>1%(not a failure criterion)  mean-of-means"
@@ -276,7 +293,7 @@ fn report(prefix: &str, folders: &BTreeMap<String, Vec<Row>>) -> BTreeMap<String
         failed.insert(folder.clone(), f);
     }
     let mut settings = insta::Settings::clone_current();
-    settings.set_snapshot_path(workspace().join("snapshots/compare"));
+    settings.set_snapshot_path(workspace().join(snapshots));
     settings.set_prepend_module_to_snapshot(false);
     settings.bind(|| {
         for (folder, rows) in folders {
@@ -287,10 +304,9 @@ fn report(prefix: &str, folders: &BTreeMap<String, Vec<Row>>) -> BTreeMap<String
     failed
 }
 
-#[test]
-fn testdata_against_resvg() {
+fn testdata_on(backend: Backend, prefix: &str, snapshots: &str) {
     let root = workspace().join("testdata");
-    let folders = compare_all(&root, "testdata", Sizing::Own, |rel| {
+    let folders = compare_all(&root, prefix, Sizing::Own, backend, |rel| {
         let mut c = rel.components();
         let folder = c.next().unwrap().as_os_str().to_string_lossy().into_owned();
         let rest = c.as_path().to_string_lossy().into_owned();
@@ -298,7 +314,7 @@ fn testdata_against_resvg() {
     });
     let n: usize = folders.values().map(Vec::len).sum();
     assert!(n >= 40, "testdata/ has only {n} SVGs");
-    let failed: Vec<String> = report("testdata", &folders)
+    let failed: Vec<String> = report(prefix, snapshots, &folders)
         .into_values()
         .flatten()
         .collect();
@@ -309,15 +325,14 @@ fn testdata_against_resvg() {
     );
 }
 
-#[test]
-fn corpus_against_resvg() {
+fn corpus_on(backend: Backend, prefix: &str, snapshots: &str) {
     let root = workspace().join("../shared/corpus/resvg");
     if !root.is_dir() {
         println!("SKIPPED: ../shared/corpus/resvg not found");
         return;
     }
     let root = root.canonicalize().unwrap();
-    let folders = compare_all(&root, "resvg", Sizing::Width(CORPUS_WIDTH), |rel| {
+    let folders = compare_all(&root, prefix, Sizing::Width(CORPUS_WIDTH), backend, |rel| {
         let folder = rel
             .parent()
             .map(|p| p.to_string_lossy().into_owned())
@@ -327,9 +342,9 @@ fn corpus_against_resvg() {
     });
     let n: usize = folders.values().map(Vec::len).sum();
     assert!(n >= 400, "the corpus has only {n} SVGs");
-    let failed = report("resvg", &folders);
+    let failed = report(prefix, snapshots, &folders);
     let all: Vec<&String> = failed.values().flatten().collect();
-    println!("resvg: {} failing file(s) of {n}: {all:?}", all.len());
+    println!("{prefix}: {} failing file(s) of {n}: {all:?}", all.len());
     let strict: Vec<&String> = failed
         .iter()
         .filter(|(folder, _)| {
@@ -343,5 +358,47 @@ fn corpus_against_resvg() {
         strict.is_empty(),
         "{} file(s) of {CORPUS_STRICT:?} differ from resvg beyond the threshold: {strict:?}",
         strict.len()
+    );
+}
+
+#[test]
+fn testdata_against_resvg() {
+    testdata_on(Backend::Cpu, "testdata", "snapshots/compare");
+}
+
+#[test]
+fn corpus_against_resvg() {
+    corpus_on(Backend::Cpu, "resvg", "snapshots/compare");
+}
+
+/// The GPU backend's stroker and rasterizer, or `None` after saying why
+/// the test skipped.
+fn gpu_backend() -> Option<(GpuStroker, GpuRasterizer)> {
+    let gpu = gpu_or_skip()?;
+    let raster = GpuRasterizer::new(&gpu).expect("GPU rasterizer pipelines");
+    Some((GpuStroker::new(gpu), raster))
+}
+
+#[test]
+fn testdata_gpu_against_resvg() {
+    let Some((stroker, raster)) = gpu_backend() else {
+        return;
+    };
+    testdata_on(
+        Backend::Gpu(&stroker, &raster),
+        "gpu__testdata",
+        "snapshots/compare_gpu",
+    );
+}
+
+#[test]
+fn corpus_gpu_against_resvg() {
+    let Some((stroker, raster)) = gpu_backend() else {
+        return;
+    };
+    corpus_on(
+        Backend::Gpu(&stroker, &raster),
+        "gpu__resvg",
+        "snapshots/compare_gpu",
     );
 }

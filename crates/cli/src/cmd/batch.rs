@@ -5,9 +5,9 @@
 //! OUTDIR (`dir/a/b.svg` → `OUTDIR/a/b.png`); a file given directly goes to
 //! `OUTDIR/<stem>.png`. Files render in parallel on a local rayon pool
 //! (`--jobs N`, default every core). With the GPU backend one device serves
-//! the whole batch: each file's stroke expansion takes its turn on it while
-//! the other files parse, encode and rasterize on the CPU threads (a
-//! pipeline through one device). Each file goes through the same
+//! the whole batch: each file's stroke expansion and rasterizing take their
+//! turns on it while the other files parse, encode and write PNGs on the
+//! CPU threads (a pipeline through one device). Each file goes through the same
 //! [`render_file`](super::render::render_file) as single-file rendering, so
 //! the PNGs are byte-identical to it. One failed file never stops the
 //! others: each failure is listed at the end with its reason, followed by

@@ -146,15 +146,15 @@ pub fn to_text(scene: &Scene, st: &SceneStats) -> String {
 /// The GPU pipelines `--backend gpu` builds for this scene: the flatten
 /// kernel's variant is chosen by the same function the stroker uses, so a
 /// fill-only scene names no stroke code and a lines-only scene no Euler
-/// spiral conversion.
+/// spiral conversion; the rasterizer's `bin` and `fine` follow.
 fn gpu_pipelines(scene: &Scene) -> String {
     let enc = &scene.encoding;
     if enc.path_tags.is_empty() {
-        return "none (nothing to expand)".into();
+        return "bin, fine (nothing to expand)".into();
     }
     let (strokes, curves) = strokex_stroke::gpu::streams::scene_features(enc);
     format!(
-        "pathtag_scan, flatten (strokes: {}, euler: {})",
+        "pathtag_scan, flatten (strokes: {}, euler: {}), bin, fine",
         if strokes { "built" } else { "skipped" },
         if curves { "built" } else { "skipped" }
     )

@@ -2,8 +2,8 @@
 //!
 //! Checks the output path, loads and encodes the SVG, expands strokes with
 //! the backend's stroke kernels ([`Expander`]: the GPU kernels or their CPU
-//! twin), then rasterizes with the CPU rasterizer (`strokex_raster::render`)
-//! and writes an un-premultiplied RGBA8 PNG atomically
+//! twin), rasterizes where it expanded (the GPU rasterizer or its CPU twin,
+//! `Expander::rasterize`) and writes an un-premultiplied RGBA8 PNG atomically
 //! (`output::write_atomic`): the same input and backend give the same bytes
 //! on every run.
 //!
@@ -80,16 +80,12 @@ pub fn render_file(
     ));
 
     let t = std::time::Instant::now();
-    let rendered = strokex_raster::render(
-        enc,
-        &soup,
-        |e: &strokex_encode::Encoding| expander.expand(e, tol),
-        opts.background,
-    )
-    .map_err(|e| anyhow!("rasterizing: {e}"))
-    .with_context(|| shown.clone())?;
+    let (rendered, raster) = expander
+        .rasterize(enc, &soup, tol, opts.background)
+        .map_err(|e| anyhow!("rasterizing: {e}"))
+        .with_context(|| shown.clone())?;
     ctx.note(format_args!(
-        "rasterized {}x{} px in {:.1?}",
+        "rasterized {}x{} px in {:.1?} ({raster})",
         rendered.image.width,
         rendered.image.height,
         t.elapsed()

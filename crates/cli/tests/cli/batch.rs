@@ -347,7 +347,8 @@ fn gpu_batch_matches_single_gpu_renders() {
     );
     r.expect_code(0);
     assert!(
-        r.stderr.contains("backend: GPU stroke expansion on "),
+        r.stderr
+            .contains("backend: GPU stroke expansion and rasterizing on "),
         "{}",
         r.stderr
     );

@@ -274,7 +274,8 @@ fn backend_gpu_writes_the_cpu_json_format() {
         r.expect_code(0);
         if backend == "gpu" {
             assert!(
-                r.stderr.contains("backend: GPU stroke expansion on "),
+                r.stderr
+                    .contains("backend: GPU stroke expansion and rasterizing on "),
                 "{}",
                 r.stderr
             );
@@ -339,7 +340,8 @@ fn auto_probes_for_a_gpu_only_for_large_scenes() {
     assert!(
         r.stderr
             .contains("backend: auto: CPU twin for every scene (")
-            || r.stderr.contains("backend: auto: GPU stroke expansion on "),
+            || r.stderr
+                .contains("backend: auto: GPU stroke expansion and rasterizing on "),
         "{}",
         r.stderr
     );

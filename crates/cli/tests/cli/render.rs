@@ -1,6 +1,8 @@
 //! `strokex render` with the CPU twin: PNG output of the right size and
 //! content, byte-identical across runs, written atomically; `--backend gpu`
-//! is an error (no GPU rasterizer yet), never a silent CPU fallback.
+//! expands and rasterizes on the GPU like the CPU twin, is an error without
+//! an adapter (never a silent CPU fallback), and draws a scene too deep for
+//! the GPU rasterizer with the CPU twin, saying so under `-v`.
 
 use crate::util::{
     dir_entries, hello_svg, pixels_differing, resvg_png, strokex_in, Png, TempDir, SCENE,
@@ -243,7 +245,18 @@ fn backend_gpu_renders_like_the_cpu_twin() {
     let t = TempDir::new();
     t.write("a.svg", SCENE);
     for (backend, out) in [("cpu", "cpu.png"), ("gpu", "gpu.png"), ("gpu", "gpu2.png")] {
-        strokex_in(t.path(), &["render", "a.svg", out, "--backend", backend]).expect_code(0);
+        let r = strokex_in(
+            t.path(),
+            &["-v", "render", "a.svg", out, "--backend", backend],
+        );
+        r.expect_code(0);
+        // "strokex: rasterized WxH px in T (backend)"
+        let line = r
+            .stderr
+            .lines()
+            .find(|l| l.contains("rasterized") && l.contains("px in"))
+            .unwrap_or_else(|| panic!("no rasterized note: {}", r.stderr));
+        assert!(line.ends_with(&format!("({backend})")), "{line}");
     }
     let cpu = crate::util::Png::read(&t.path().join("cpu.png"));
     let gpu = crate::util::Png::read(&t.path().join("gpu.png"));
@@ -252,6 +265,43 @@ fn backend_gpu_renders_like_the_cpu_twin() {
         std::fs::read(t.path().join("gpu.png")).unwrap(),
         std::fs::read(t.path().join("gpu2.png")).unwrap()
     );
+}
+
+/// A scene nesting more layers than the GPU rasterizer holds (9 groups with
+/// opacity): `--backend gpu` draws it with the CPU twin, says why under
+/// `-v`, and matches the CPU backend.
+#[test]
+fn backend_gpu_falls_back_to_the_cpu_rasterizer_for_deep_scenes() {
+    if !crate::util::have_gpu() {
+        return;
+    }
+    let t = TempDir::new();
+    let mut svg =
+        String::from(r#"<svg xmlns="http://www.w3.org/2000/svg" width="40" height="40">"#);
+    svg.push_str(&r#"<g opacity="0.9">"#.repeat(9));
+    svg.push_str(r#"<rect x="5" y="5" width="20" height="20" fill="red"/>"#);
+    svg.push_str(&"</g>".repeat(9));
+    svg.push_str("</svg>");
+    t.write("deep.svg", &svg);
+    let r = strokex_in(
+        t.path(),
+        &["-v", "render", "deep.svg", "gpu.png", "--backend", "gpu"],
+    );
+    r.expect_code(0);
+    assert!(
+        r.stderr
+            .contains("(cpu: groups and clips nest 9 layers deep"),
+        "{}",
+        r.stderr
+    );
+    strokex_in(
+        t.path(),
+        &["render", "deep.svg", "cpu.png", "--backend", "cpu"],
+    )
+    .expect_code(0);
+    let cpu = crate::util::Png::read(&t.path().join("cpu.png"));
+    let gpu = crate::util::Png::read(&t.path().join("gpu.png"));
+    assert_eq!(crate::util::pixels_differing(&cpu, &gpu, 1), 0);
 }
 
 #[test]

@@ -98,9 +98,25 @@ pub fn parse_svg(svg: &Path) -> Result<usvg::Tree, String> {
     Ok(tree)
 }
 
+/// The strokex side of a comparison: the CPU twins, or the GPU stroker and
+/// rasterizer (what `strokex render --backend gpu` runs).
+#[derive(Clone, Copy, Debug)]
+pub enum Backend<'a> {
+    Cpu,
+    Gpu(
+        &'a strokex_stroke::gpu::expand::GpuStroker,
+        &'a strokex_raster::gpu::GpuRasterizer,
+    ),
+}
+
 /// Parse `svg` ([`parse_svg`]) and render it with both renderers at the
-/// same size.
+/// same size, strokex with its CPU twins.
 pub fn render_pair(svg: &Path, sizing: Sizing) -> Result<Pair, String> {
+    render_pair_with(svg, sizing, Backend::Cpu)
+}
+
+/// [`render_pair`] with strokex on `backend`.
+pub fn render_pair_with(svg: &Path, sizing: Sizing, backend: Backend) -> Result<Pair, String> {
     let tree = parse_svg(svg)?;
     let size = tree.size();
     let (w, h) = match sizing {
@@ -140,9 +156,25 @@ pub fn render_pair(svg: &Path, sizing: Sizing) -> Result<Pair, String> {
         root_transform: Transform([sx, 0.0, 0.0, sy, 0.0, 0.0]),
     };
     let enc = encode(&tree, &opts).map_err(|e| format!("strokex encode: {e}"))?;
-    let soup = expand_cpu(&enc, TOL).map_err(|e| format!("strokex stroke: {e}"))?;
-    let r = render(&enc, &soup, |e: &Encoding| expand_cpu(e, TOL), None)
-        .map_err(|e| format!("strokex raster: {e}"))?;
+    let r = match backend {
+        Backend::Cpu => {
+            let soup = expand_cpu(&enc, TOL).map_err(|e| format!("strokex stroke: {e}"))?;
+            render(&enc, &soup, |e: &Encoding| expand_cpu(e, TOL), None)
+                .map_err(|e| format!("strokex raster: {e}"))?
+        }
+        Backend::Gpu(stroker, raster) => {
+            let opts = strokex_stroke::ExpandOptions {
+                tol: TOL,
+                max_lines: strokex_stroke::MAX_LINES,
+            };
+            let expand = |e: &Encoding| stroker.expand(e, &opts);
+            let soup = expand(&enc).map_err(|e| format!("strokex GPU stroke: {e}"))?;
+            raster
+                .render(stroker.gpu(), &enc, &soup, expand, None)
+                .map_err(|e| format!("strokex GPU raster: {e}"))?
+                .0
+        }
+    };
     if (r.image.width, r.image.height) != (w, h) {
         return Err(format!(
             "strokex rendered {}x{}, expected {w}x{h}",

@@ -224,8 +224,13 @@ fn dash_subpath(
     let es_tol = tol_local * DASH_TOL_FRACTION;
     let mut overflow = false;
     for seg in &sp.segments {
-        let pts: Vec<Vec2> = seg.points().iter().map(|&p| Vec2::from_array(p)).collect();
-        for_each_euler(&pts, es_tol, &mut |es: &EulerSeg| {
+        // The segment's 2 to 4 points, without a heap allocation per segment.
+        let mut buf = [Vec2::ZERO; 4];
+        let n = seg.points().len().min(4);
+        for (b, &p) in buf.iter_mut().zip(seg.points()) {
+            *b = Vec2::from_array(p);
+        }
+        for_each_euler(&buf[..n], es_tol, &mut |es: &EulerSeg| {
             let len = es.arc_length() as f64;
             // An infinite or NaN length never satisfies `left > avail`
             // below: the loop would not end.

@@ -1,0 +1,635 @@
+//! The GPU rasterizer: `shaders/bin.wgsl` (binning) and `shaders/fine.wgsl`
+//! (coverage and compositing), the twins of [`crate::bin`],
+//! [`crate::fine`], [`crate::composite`] and [`crate::paint`].
+//!
+//! # Passes
+//!
+//! 1. Upload the flat scene ([`crate::scene`]): every path's lines (the
+//!    encoding's draws, then the clip paths), path records, paints, stops.
+//! 2. `bbox_main` (a thread per line) and `alloc_main` (one workgroup): each
+//!    path's tile box and first tile, and the totals, which the host reads
+//!    back with the boxes. The tile and piece buffers are then made to
+//!    exactly the size needed, or the scene is refused with
+//!    [`RasterError::DeviceLimit`] when they exceed one storage binding.
+//! 3. `count_main`, `starts_main`, `scatter_main`, `backdrop_main`: pieces
+//!    into their tiles, backdrops summed along each box row.
+//! 4. The group boxes of the command stream come from the path boxes read
+//!    back in 2 ([`crate::scene::group_bboxes`], as on the CPU); `fine.wgsl`
+//!    runs one workgroup per tile and writes RGBA8, which is read back.
+//!
+//! # Buffers shared with WGSL
+//!
+//! [`BinConfig`], [`FineConfig`], [`GpuLine`] and [`GpuPath`] mirror the
+//! structs of the same role documented at the top of each shader;
+//! [`crate::scene::Cmd`], [`crate::paint::PaintRecord`], [`crate::Piece`]
+//! and the tile record (`TileEntry` plus a fill counter) are shared too.
+//!
+//! # Determinism
+//!
+//! The only atomics are integer counters and min/max; piece order within a
+//! tile varies with timing, and the fine stage's fixed-point sums make
+//! that order irrelevant. The same scene on the same device gives the same
+//! bytes on every run.
+//!
+//! # Against the CPU twin
+//!
+//! The arithmetic is the same expressions in the same order; what differs
+//! is the device's f32 division and square root (not correctly rounded on
+//! every GPU), so a piece cut point or a gradient parameter can differ in
+//! its last bit and a channel by one step of rounding. Tests
+//! (`crates/raster/tests/gpu_raster.rs`) compare with the CPU twin.
+
+use std::fmt::Display;
+
+use strokex_encode::{Encoding, FillRule};
+use strokex_gpu::{Gpu, GpuError};
+use wgpu::util::DeviceExt;
+
+use crate::line::{AsLine, LineSource};
+use crate::render::{background_premul, check_size, warnings};
+use crate::scene::{flatten_scene, group_bboxes, FlatScene, PathLines};
+use crate::{Image, RasterError, Rendered, TILE};
+
+/// Layers one pixel can stack on the GPU (`MAX_LAYERS` in `fine.wgsl`).
+/// A scene that needs more is [`RasterError::DeviceLimit`].
+pub const MAX_LAYERS: u32 = 8;
+
+/// `Config` of `bin.wgsl`, 32 bytes.
+#[derive(Clone, Copy, Debug, PartialEq, Default, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C)]
+pub struct BinConfig {
+    pub n_lines: u32,
+    pub n_paths: u32,
+    pub width: u32,
+    pub height: u32,
+    pub tiles_x: u32,
+    pub tiles_y: u32,
+    pub n_tiles: u32,
+    /// Workgroups along x of the 2-D grid of the per-line and per-tile
+    /// passes.
+    pub groups_x: u32,
+}
+
+/// `Config` of `fine.wgsl`, 48 bytes.
+#[derive(Clone, Copy, Debug, PartialEq, Default, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C)]
+pub struct FineConfig {
+    pub width: u32,
+    pub height: u32,
+    pub tiles_x: u32,
+    pub tiles_y: u32,
+    pub n_cmds: u32,
+    pub groups_x: u32,
+    pub _pad: [u32; 2],
+    /// Premultiplied background.
+    pub bg: [f32; 4],
+}
+
+/// `Line` of `bin.wgsl`, 24 bytes: device pixels, and the flat path index.
+#[derive(Clone, Copy, Debug, PartialEq, Default, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C)]
+pub struct GpuLine {
+    pub p0: [f32; 2],
+    pub p1: [f32; 2],
+    pub path: u32,
+    pub _pad: u32,
+}
+
+/// `PathBin` of `bin.wgsl` / `Path` of `fine.wgsl`, 32 bytes. `bbox` is
+/// `[x0, y0, x1, y1)` in tiles, uploaded as `[MAX, MAX, 0, 0]` (empty) for
+/// the atomic min/max; `rule` 0 is nonzero, 1 even-odd.
+#[derive(Clone, Copy, Debug, PartialEq, Default, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C)]
+pub struct GpuPath {
+    pub bbox: [u32; 4],
+    pub tile_offset: u32,
+    pub rule: u32,
+    pub paint: u32,
+    pub _pad: u32,
+}
+
+/// Bytes of one tile record (`TileBin` / `Tile`).
+const TILE_BYTES: u64 = 16;
+/// Bytes of one piece.
+const PIECE_BYTES: u64 = 16;
+
+/// What one GPU render measured, for `-v` and benchmarks.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GpuRasterStats {
+    pub lines: u64,
+    pub tiles: u64,
+    pub pieces: u64,
+}
+
+fn gpu_err(e: GpuError) -> RasterError {
+    match e {
+        GpuError::TooLarge { .. } => RasterError::DeviceLimit(e.to_string()),
+        other => RasterError::Gpu(other.to_string()),
+    }
+}
+
+fn entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Buffer {
+            ty,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
+fn storage(read_only: bool) -> wgpu::BindGroupLayoutEntry {
+    entry(0, wgpu::BufferBindingType::Storage { read_only })
+}
+
+fn layout(
+    device: &wgpu::Device,
+    label: &str,
+    kinds: &[wgpu::BindGroupLayoutEntry],
+) -> wgpu::BindGroupLayout {
+    let entries: Vec<wgpu::BindGroupLayoutEntry> = kinds
+        .iter()
+        .enumerate()
+        .map(|(i, e)| wgpu::BindGroupLayoutEntry {
+            binding: i as u32,
+            ..*e
+        })
+        .collect();
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some(label),
+        entries: &entries,
+    })
+}
+
+fn pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    entry: &str,
+) -> wgpu::ComputePipeline {
+    device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some(entry),
+        layout: Some(layout),
+        module,
+        entry_point: Some(entry),
+        compilation_options: wgpu::PipelineCompilationOptions::default(),
+        cache: None,
+    })
+}
+
+/// The rasterizer's pipelines on one device. Create once per device.
+#[derive(Debug)]
+pub struct GpuRasterizer {
+    bin_layout: wgpu::BindGroupLayout,
+    fine_layout: wgpu::BindGroupLayout,
+    bbox: wgpu::ComputePipeline,
+    alloc: wgpu::ComputePipeline,
+    count: wgpu::ComputePipeline,
+    starts: wgpu::ComputePipeline,
+    scatter: wgpu::ComputePipeline,
+    backdrop: wgpu::ComputePipeline,
+    fine: wgpu::ComputePipeline,
+}
+
+/// A storage buffer holding `data`, at least 16 bytes (wgpu binds no empty
+/// buffer).
+fn upload(
+    device: &wgpu::Device,
+    label: &str,
+    data: &[u8],
+    usage: wgpu::BufferUsages,
+) -> wgpu::Buffer {
+    let mut bytes = data.to_vec();
+    if bytes.len() < 16 {
+        bytes.resize(16, 0);
+    }
+    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some(label),
+        contents: &bytes,
+        usage,
+    })
+}
+
+fn zeroed(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: size.max(16),
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    })
+}
+
+fn bind(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    bufs: &[&wgpu::Buffer],
+) -> wgpu::BindGroup {
+    let entries: Vec<wgpu::BindGroupEntry> = bufs
+        .iter()
+        .enumerate()
+        .map(|(i, b)| wgpu::BindGroupEntry {
+            binding: i as u32,
+            resource: b.as_entire_binding(),
+        })
+        .collect();
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: None,
+        layout,
+        entries: &entries,
+    })
+}
+
+fn dispatch(
+    enc: &mut wgpu::CommandEncoder,
+    p: &wgpu::ComputePipeline,
+    bg: &wgpu::BindGroup,
+    groups: (u32, u32),
+) {
+    if groups.0 == 0 || groups.1 == 0 {
+        return;
+    }
+    let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+        label: None,
+        timestamp_writes: None,
+    });
+    pass.set_pipeline(p);
+    pass.set_bind_group(0, bg, &[]);
+    pass.dispatch_workgroups(groups.0, groups.1, 1);
+}
+
+/// Workgroups (x, y) for `items` threads in groups of 256 (or `items`
+/// workgroups when `per_group` is 1), at most `max_dim` per dimension.
+fn groups_for(items: u64, per_group: u64, max_dim: u32) -> Result<(u32, u32), RasterError> {
+    let total = items.div_ceil(per_group);
+    if total == 0 {
+        return Ok((0, 0));
+    }
+    let too_many = || RasterError::DeviceLimit(format!("{total} workgroups in one dispatch"));
+    let total = u32::try_from(total).map_err(|_| too_many())?;
+    strokex_stroke::gpu::flatten::grid(total, max_dim).ok_or_else(too_many)
+}
+
+impl GpuRasterizer {
+    /// Compile both shaders and create the pipelines on `gpu`'s device.
+    pub fn new(gpu: &Gpu) -> Result<GpuRasterizer, RasterError> {
+        gpu.scoped(
+            "compiling shaders/bin.wgsl and shaders/fine.wgsl",
+            |device| {
+                let bin_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some("bin.wgsl"),
+                    source: wgpu::ShaderSource::Wgsl(strokex_gpu::shaders::BIN.into()),
+                });
+                let fine_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some("fine.wgsl"),
+                    source: wgpu::ShaderSource::Wgsl(strokex_gpu::shaders::FINE.into()),
+                });
+                let uniform = entry(0, wgpu::BufferBindingType::Uniform);
+                let bin_layout = layout(
+                    device,
+                    "bin bindings",
+                    &[
+                        uniform,
+                        storage(true),
+                        storage(false),
+                        storage(false),
+                        storage(false),
+                        storage(false),
+                    ],
+                );
+                let fine_layout = layout(
+                    device,
+                    "fine bindings",
+                    &[
+                        uniform,
+                        storage(true),
+                        storage(true),
+                        storage(true),
+                        storage(true),
+                        storage(true),
+                        storage(true),
+                        storage(false),
+                    ],
+                );
+                let bin_pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                    label: Some("bin"),
+                    bind_group_layouts: &[&bin_layout],
+                    push_constant_ranges: &[],
+                });
+                let fine_pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                    label: Some("fine"),
+                    bind_group_layouts: &[&fine_layout],
+                    push_constant_ranges: &[],
+                });
+                GpuRasterizer {
+                    bbox: pipeline(device, &bin_pl, &bin_module, "bbox_main"),
+                    alloc: pipeline(device, &bin_pl, &bin_module, "alloc_main"),
+                    count: pipeline(device, &bin_pl, &bin_module, "count_main"),
+                    starts: pipeline(device, &bin_pl, &bin_module, "starts_main"),
+                    scatter: pipeline(device, &bin_pl, &bin_module, "scatter_main"),
+                    backdrop: pipeline(device, &bin_pl, &bin_module, "backdrop_main"),
+                    fine: pipeline(device, &fine_pl, &fine_module, "main"),
+                    bin_layout,
+                    fine_layout,
+                }
+            },
+        )
+        .map_err(gpu_err)
+    }
+
+    /// Renders an encoding on the GPU: the same contract as
+    /// [`crate::render`] (same validation and errors, same warnings), plus
+    /// [`RasterError::DeviceLimit`] where the scene does not fit the device
+    /// (the caller may then use the CPU twin) and [`RasterError::Gpu`] when
+    /// the device fails.
+    pub fn render<S, F, C, E>(
+        &self,
+        gpu: &Gpu,
+        enc: &Encoding,
+        lines: &S,
+        flatten_clip: F,
+        background: Option<[u8; 4]>,
+    ) -> Result<(Rendered, GpuRasterStats), RasterError>
+    where
+        S: LineSource + ?Sized,
+        F: Fn(&Encoding) -> Result<C, E>,
+        C: LineSource,
+        E: Display,
+    {
+        let (w, h) = (enc.width, enc.height);
+        check_size(w, h)?;
+        let mut scene = flatten_scene(enc, &flatten_clip)?;
+        if scene.max_depth > MAX_LAYERS {
+            return Err(RasterError::DeviceLimit(format!(
+                "groups and clips nest {} layers deep; the GPU rasterizer holds {MAX_LAYERS}",
+                scene.max_depth
+            )));
+        }
+        let flat = flat_lines(&scene, lines)?;
+        let (image, stats) =
+            self.run(gpu, &mut scene, &flat, w, h, background_premul(background))?;
+        Ok((
+            Rendered {
+                image,
+                warnings: warnings(enc),
+            },
+            stats,
+        ))
+    }
+
+    fn run(
+        &self,
+        gpu: &Gpu,
+        scene: &mut FlatScene,
+        lines: &[GpuLine],
+        w: u32,
+        h: u32,
+        bg: [f32; 4],
+    ) -> Result<(Image, GpuRasterStats), RasterError> {
+        let device = &gpu.device;
+        let max_dim = gpu.limits().max_compute_workgroups_per_dimension;
+        let grid = crate::Grid::new(w, h);
+        let n_paths = scene.paths.len() as u32;
+        let line_groups = groups_for(lines.len() as u64, 256, max_dim)?;
+        let tile_groups = groups_for(
+            u64::from(grid.tiles_x) * u64::from(grid.tiles_y),
+            1,
+            max_dim,
+        )?;
+        let out_bytes = u64::from(w) * u64::from(h) * 4;
+        for (what, size) in [
+            ("line buffer", lines.len() as u64 * 24),
+            ("path buffer", u64::from(n_paths) * 32),
+            ("command buffer", scene.cmds.len() as u64 * 32),
+            ("paint buffer", scene.paints.len() as u64 * 96),
+            ("stop buffer", scene.stops.len() as u64 * 16),
+            ("image buffer", out_bytes),
+        ] {
+            gpu.check_storage_size(what, size).map_err(gpu_err)?;
+        }
+        let paths: Vec<GpuPath> = scene
+            .paths
+            .iter()
+            .map(|p| GpuPath {
+                bbox: [u32::MAX, u32::MAX, 0, 0],
+                tile_offset: 0,
+                rule: u32::from(p.rule == FillRule::EvenOdd),
+                paint: p.paint,
+                _pad: 0,
+            })
+            .collect();
+        let mut config = BinConfig {
+            n_lines: lines.len() as u32,
+            n_paths,
+            width: w,
+            height: h,
+            tiles_x: grid.tiles_x,
+            tiles_y: grid.tiles_y,
+            n_tiles: 0,
+            groups_x: line_groups.0,
+        };
+        let storage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC;
+        let uniform = wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST;
+
+        // Pass 2: boxes and tile allocation.
+        let (path_buf, totals_buf, line_buf, config_buf) = gpu
+            .scoped("binning: boxes", |device| {
+                let line_buf = upload(device, "lines", bytemuck::cast_slice(lines), storage);
+                let path_buf = upload(device, "paths", bytemuck::cast_slice(&paths), storage);
+                let totals_buf = zeroed(device, "totals", 16);
+                let config_buf = upload(device, "bin config", bytemuck::bytes_of(&config), uniform);
+                let dummy = zeroed(device, "no tiles yet", 16);
+                let bg1 = bind(
+                    device,
+                    &self.bin_layout,
+                    &[
+                        &config_buf,
+                        &line_buf,
+                        &path_buf,
+                        &dummy,
+                        &dummy,
+                        &totals_buf,
+                    ],
+                );
+                let mut ce = device.create_command_encoder(&Default::default());
+                dispatch(&mut ce, &self.bbox, &bg1, line_groups);
+                dispatch(&mut ce, &self.alloc, &bg1, (1, 1));
+                gpu.queue.submit([ce.finish()]);
+                (path_buf, totals_buf, line_buf, config_buf)
+            })
+            .map_err(gpu_err)?;
+        let totals = gpu
+            .read_bytes(&totals_buf, 16, "binning totals")
+            .map_err(gpu_err)?;
+        let totals: &[u32] = bytemuck::cast_slice(&totals);
+        let (n_pieces, n_tiles) = (u64::from(totals[0]), u64::from(totals[1]));
+        let path_bytes = gpu
+            .read_bytes(&path_buf, u64::from(n_paths) * 32, "path boxes")
+            .map_err(gpu_err)?;
+        let gpu_paths: Vec<GpuPath> = bytemuck::cast_slice(&path_bytes).to_vec();
+        if n_tiles >= u64::from(u32::MAX) || n_pieces >= u64::from(u32::MAX) {
+            return Err(RasterError::DeviceLimit(format!(
+                "the scene needs {n_tiles} tiles and {n_pieces} pieces, more than 32-bit indices address"
+            )));
+        }
+        gpu.check_storage_size("tile buffer", n_tiles * TILE_BYTES)
+            .map_err(gpu_err)?;
+        gpu.check_storage_size("piece buffer", n_pieces * PIECE_BYTES)
+            .map_err(gpu_err)?;
+        let backdrop_groups = groups_for(n_tiles, 256, max_dim)?;
+
+        // Pass 3: pieces and backdrops. Pass 4: fine.
+        let mut cmds = scene.cmds.clone();
+        let path_boxes: Vec<[u32; 4]> = gpu_paths.iter().map(|p| p.bbox).collect();
+        group_bboxes(&mut cmds, &path_boxes);
+        let fine_config = FineConfig {
+            width: w,
+            height: h,
+            tiles_x: grid.tiles_x,
+            tiles_y: grid.tiles_y,
+            n_cmds: cmds.len() as u32,
+            groups_x: tile_groups.0,
+            _pad: [0; 2],
+            bg,
+        };
+        let out_buf = gpu
+            .scoped("binning: pieces, and fine", |device| {
+                let tile_buf = zeroed(device, "tiles", n_tiles * TILE_BYTES);
+                let piece_buf = zeroed(device, "pieces", n_pieces * PIECE_BYTES);
+                config.n_tiles = n_tiles as u32;
+                config.groups_x = line_groups.0;
+                gpu.queue
+                    .write_buffer(&config_buf, 0, bytemuck::bytes_of(&config));
+                let mut backdrop_config = config;
+                backdrop_config.groups_x = backdrop_groups.0;
+                let backdrop_config_buf = upload(
+                    device,
+                    "backdrop config",
+                    bytemuck::bytes_of(&backdrop_config),
+                    uniform,
+                );
+                let bg2 = bind(
+                    device,
+                    &self.bin_layout,
+                    &[
+                        &config_buf,
+                        &line_buf,
+                        &path_buf,
+                        &tile_buf,
+                        &piece_buf,
+                        &totals_buf,
+                    ],
+                );
+                let bg3 = bind(
+                    device,
+                    &self.bin_layout,
+                    &[
+                        &backdrop_config_buf,
+                        &line_buf,
+                        &path_buf,
+                        &tile_buf,
+                        &piece_buf,
+                        &totals_buf,
+                    ],
+                );
+                let cmd_buf = upload(device, "cmds", bytemuck::cast_slice(&cmds), storage);
+                let paint_buf = upload(
+                    device,
+                    "paints",
+                    bytemuck::cast_slice(&scene.paints),
+                    storage,
+                );
+                let stop_buf = upload(device, "stops", bytemuck::cast_slice(&scene.stops), storage);
+                let fine_config_buf = upload(
+                    device,
+                    "fine config",
+                    bytemuck::bytes_of(&fine_config),
+                    uniform,
+                );
+                let out_buf = zeroed(device, "image", out_bytes);
+                let bg4 = bind(
+                    device,
+                    &self.fine_layout,
+                    &[
+                        &fine_config_buf,
+                        &cmd_buf,
+                        &path_buf,
+                        &tile_buf,
+                        &piece_buf,
+                        &paint_buf,
+                        &stop_buf,
+                        &out_buf,
+                    ],
+                );
+                let mut ce = device.create_command_encoder(&Default::default());
+                dispatch(&mut ce, &self.count, &bg2, line_groups);
+                dispatch(&mut ce, &self.starts, &bg2, (1, 1));
+                dispatch(&mut ce, &self.scatter, &bg2, line_groups);
+                dispatch(&mut ce, &self.backdrop, &bg3, backdrop_groups);
+                dispatch(&mut ce, &self.fine, &bg4, tile_groups);
+                gpu.queue.submit([ce.finish()]);
+                out_buf
+            })
+            .map_err(gpu_err)?;
+        let _ = device;
+        let bytes = gpu
+            .read_bytes(&out_buf, out_bytes, "image")
+            .map_err(gpu_err)?;
+        Ok((
+            Image {
+                width: w,
+                height: h,
+                rgba: bytes,
+            },
+            GpuRasterStats {
+                lines: lines.len() as u64,
+                tiles: n_tiles,
+                pieces: n_pieces,
+            },
+        ))
+    }
+}
+
+/// Every path's lines in one buffer, tagged with the flat path index; a
+/// non-finite coordinate is the CPU twin's error for that path.
+fn flat_lines<S>(scene: &FlatScene, lines: &S) -> Result<Vec<GpuLine>, RasterError>
+where
+    S: LineSource + ?Sized,
+{
+    let mut out = Vec::new();
+    for g in 0..scene.paths.len() {
+        let mut push = |i: usize, p0: [f32; 2], p1: [f32; 2]| {
+            if !(p0.iter().chain(&p1).all(|v| v.is_finite())) {
+                return Err(RasterError::Path {
+                    path_ix: g,
+                    source: Box::new(RasterError::NonFinite { line: i }),
+                });
+            }
+            out.push(GpuLine {
+                p0,
+                p1,
+                path: g as u32,
+                _pad: 0,
+            });
+            Ok(())
+        };
+        match scene.path_lines(lines, g) {
+            PathLines::Main(ls) => {
+                for (i, l) in ls.iter().enumerate() {
+                    push(i, l.p0(), l.p1())?;
+                }
+            }
+            PathLines::Clip(ls) => {
+                for (i, l) in ls.iter().enumerate() {
+                    push(i, l.p0, l.p1)?;
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Tile edge, for the shader's constants (checked equal in tests).
+pub const SHADER_TILE: u32 = TILE;

@@ -1,0 +1,231 @@
+//! The GPU rasterizer (`shaders/bin.wgsl`, `shaders/fine.wgsl`) against its
+//! CPU twin, from the same line soup, on every SVG of `testdata/` and of
+//! the shared corpus (resvg's suite, the Nehab files, the tiger), clips and
+//! gradients included.
+//!
+//! What must hold, per file:
+//!
+//! * the two images have the same size and the same warnings;
+//! * every channel of every pixel within 1 of the CPU's, except for at most
+//!   0.1 % of the pixels (testdata: none at all). The two run the same
+//!   expressions in the same order; the device's division and square root
+//!   are not correctly rounded (WGSL allows 2.5 ulp), so a cut point or a
+//!   gradient parameter may differ in its last bit, and where that value
+//!   sits on a rounding boundary (an 8-bit step, a repeat seam, the edge
+//!   of a radial cone) the pixel flips. The test prints the worst files.
+//!
+//! And: the GPU output is byte-identical from run to run (pieces reach
+//! their tiles in atomic order; the fixed-point sums make that order
+//! irrelevant), errors are the CPU's, and a scene deeper than the GPU's
+//! layer stack is refused with `DeviceLimit` rather than drawn wrong.
+//!
+//! Runs on lavapipe in CI; without any wgpu adapter it says it skipped
+//! (a failure under `STROKEX_REQUIRE_GPU=1`).
+
+mod compare_util;
+
+use std::path::{Path, PathBuf};
+
+use compare_util::{parse_svg, svgs, workspace, TOL};
+use strokex_encode::{encode, EncodeOptions, Encoding};
+use strokex_gpu::test_support::gpu_or_skip;
+use strokex_raster::gpu::GpuRasterizer;
+use strokex_raster::{render, LineSeg, RasterError};
+use strokex_stroke::expand_cpu;
+
+#[derive(Debug, Default)]
+struct Tally {
+    files: usize,
+    pixels: u64,
+    /// Pixels with some channel more than 1 apart.
+    over_1: u64,
+    /// Pixels not bit-identical.
+    differ: u64,
+    worst: Vec<(f64, String)>,
+    failures: Vec<String>,
+}
+
+fn compare_file(gpu: &strokex_gpu::Gpu, r: &GpuRasterizer, f: &Path, strict: bool, t: &mut Tally) {
+    let Ok(tree) = parse_svg(f) else {
+        return; // the corpus holds files usvg rejects on purpose
+    };
+    let Ok(enc) = encode(&tree, &EncodeOptions::for_tree(&tree)) else {
+        return;
+    };
+    let Ok(soup) = expand_cpu(&enc, TOL) else {
+        return;
+    };
+    let clip = |e: &Encoding| expand_cpu(e, TOL);
+    let what = f.display().to_string();
+    let cpu = render(&enc, &soup, clip, Some([255, 255, 255, 255]));
+    let gpu_r = r.render(gpu, &enc, &soup, clip, Some([255, 255, 255, 255]));
+    let (cpu, gpu_img) = match (cpu, gpu_r) {
+        (Ok(c), Ok((g, _))) => (c, g),
+        (Err(c), Err(g)) if c == g => return,
+        (c, g) => {
+            t.failures
+                .push(format!("{what}: CPU {:?} but GPU {:?}", c.err(), g.err()));
+            return;
+        }
+    };
+    t.files += 1;
+    if cpu.warnings != gpu_img.warnings
+        || (cpu.image.width, cpu.image.height) != (gpu_img.image.width, gpu_img.image.height)
+    {
+        t.failures.push(format!("{what}: size or warnings differ"));
+        return;
+    }
+    let n = u64::from(cpu.image.width) * u64::from(cpu.image.height);
+    let mut over = 0u64;
+    let mut max = 0u8;
+    for (a, b) in cpu.image.rgba.chunks(4).zip(gpu_img.image.rgba.chunks(4)) {
+        let d = a
+            .iter()
+            .zip(b)
+            .map(|(x, y)| x.abs_diff(*y))
+            .max()
+            .unwrap_or(0);
+        max = max.max(d);
+        if d > 0 {
+            t.differ += 1;
+        }
+        if d > 1 {
+            over += 1;
+        }
+    }
+    t.pixels += n;
+    t.over_1 += over;
+    let share = if n == 0 { 0.0 } else { over as f64 / n as f64 };
+    if over > 0 {
+        t.worst.push((
+            share,
+            format!("{what}: {over} of {n} pixels > 1 (max {max})"),
+        ));
+    }
+    let allowed = if strict { 0 } else { n / 1000 };
+    if over > allowed {
+        t.failures.push(format!(
+            "{what}: {over} of {n} pixels differ by more than 1 (max {max}), allowed {allowed}"
+        ));
+    }
+}
+
+fn run(files: &[PathBuf], strict: bool, name: &str) {
+    let Some(gpu) = gpu_or_skip() else {
+        return;
+    };
+    let r = GpuRasterizer::new(&gpu).expect("GPU rasterizer pipelines");
+    let mut t = Tally::default();
+    for f in files {
+        compare_file(&gpu, &r, f, strict, &mut t);
+    }
+    t.worst.sort_by(|a, b| b.0.total_cmp(&a.0));
+    eprintln!(
+        "{name}: {} files, {} pixels, {} differ at all, {} by more than 1",
+        t.files, t.pixels, t.differ, t.over_1
+    );
+    for (_, w) in t.worst.iter().take(10) {
+        eprintln!("  {w}");
+    }
+    assert!(t.files > 0, "{name}: no file rendered");
+    assert!(t.failures.is_empty(), "{name}:\n{}", t.failures.join("\n"));
+}
+
+#[test]
+fn gpu_raster_matches_cpu_on_testdata() {
+    let mut files = Vec::new();
+    svgs(&workspace().join("testdata"), &mut files);
+    assert!(files.len() > 20, "testdata has {} SVGs", files.len());
+    run(&files, true, "testdata");
+}
+
+#[test]
+fn gpu_raster_matches_cpu_on_the_shared_corpus() {
+    let corpus = workspace().join("../shared/corpus");
+    if !corpus.is_dir() {
+        eprintln!(
+            "SKIPPED: {} is absent; the corpus comparison did not run",
+            corpus.display()
+        );
+        return;
+    }
+    let mut files = Vec::new();
+    svgs(&corpus, &mut files);
+    run(&files, false, "corpus");
+}
+
+fn square(x0: f32, y0: f32, x1: f32, y1: f32) -> Vec<LineSeg> {
+    strokex_raster::polygon(&[[x0, y0], [x1, y0], [x1, y1], [x0, y1]])
+}
+
+fn scene(svg: &str) -> Encoding {
+    let tree = usvg::Tree::from_str(svg, &usvg::Options::default()).unwrap();
+    encode(&tree, &EncodeOptions::for_tree(&tree)).unwrap()
+}
+
+#[test]
+fn gpu_output_is_byte_identical_run_to_run() {
+    let Some(gpu) = gpu_or_skip() else {
+        return;
+    };
+    let r = GpuRasterizer::new(&gpu).unwrap();
+    let mut files = vec![workspace().join("../shared/corpus/tiger.svg")];
+    files.retain(|f| f.is_file());
+    let mut dir = Vec::new();
+    svgs(&workspace().join("testdata/stroke"), &mut dir);
+    files.extend(dir.into_iter().take(6));
+    for f in files {
+        let tree = parse_svg(&f).unwrap();
+        let enc = encode(&tree, &EncodeOptions::for_tree(&tree)).unwrap();
+        let soup = expand_cpu(&enc, TOL).unwrap();
+        let clip = |e: &Encoding| expand_cpu(e, TOL);
+        let first = r.render(&gpu, &enc, &soup, clip, None).unwrap().0.image;
+        for _ in 0..3 {
+            let again = r.render(&gpu, &enc, &soup, clip, None).unwrap().0.image;
+            assert!(
+                again == first,
+                "{}: GPU output changed between runs",
+                f.display()
+            );
+        }
+    }
+}
+
+#[test]
+fn gpu_errors_are_the_cpus_and_deep_scenes_are_refused() {
+    let Some(gpu) = gpu_or_skip() else {
+        return;
+    };
+    let r = GpuRasterizer::new(&gpu).unwrap();
+    let enc = scene(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="40" height="40">
+           <rect x="5" y="5" width="20" height="20" fill="red"/></svg>"#,
+    );
+    let no_clip = |_: &Encoding| -> Result<Vec<Vec<LineSeg>>, String> { Ok(Vec::new()) };
+    let mut bad = vec![square(5.0, 5.0, 25.0, 25.0)];
+    bad[0][2].p1[0] = f32::NAN;
+    let c = render(&enc, &bad, no_clip, None).unwrap_err();
+    let g = r.render(&gpu, &enc, &bad, no_clip, None).unwrap_err();
+    assert_eq!(c, g);
+
+    // Nine nested half-transparent groups: nine layers.
+    let mut svg =
+        String::from(r#"<svg xmlns="http://www.w3.org/2000/svg" width="40" height="40">"#);
+    for _ in 0..9 {
+        svg.push_str(r#"<g opacity="0.9">"#);
+    }
+    svg.push_str(r#"<rect x="5" y="5" width="20" height="20" fill="red"/>"#);
+    for _ in 0..9 {
+        svg.push_str("</g>");
+    }
+    svg.push_str("</svg>");
+    let enc = scene(&svg);
+    let soup = expand_cpu(&enc, TOL).unwrap();
+    let clip = |e: &Encoding| expand_cpu(e, TOL);
+    match r.render(&gpu, &enc, &soup, clip, None) {
+        Err(RasterError::DeviceLimit(msg)) => assert!(msg.contains("layers"), "{msg}"),
+        other => panic!("expected DeviceLimit, got {:?}", other.map(|_| ())),
+    }
+    let cpu = render(&enc, &soup, clip, None).unwrap();
+    assert!(cpu.image.pixel(15, 15)[3] > 0, "the CPU twin draws it");
+}
