@@ -1,12 +1,14 @@
 // Fine rasterization and compositing: one workgroup per 16 x 16 tile, one
-// invocation per pixel, each running the scene's whole command stream.
+// invocation per pixel, each running the scene's command stream less the
+// DRAWs whose path box misses the tile (culled 256 commands at a time by
+// the workgroup together).
 //
 // The GPU twin of crates/raster/src/composite.rs (`run_tile`, the command
 // interpreter), crates/raster/src/fine.rs (`piece_pixel_area`, exact area
 // coverage in fixed point) and crates/raster/src/paint.rs (`color_at`).
-// No invocation shares data with another, so there are no barriers; the
-// fixed-point sums make the result independent of the order of a tile's
-// pieces, which bin.wgsl leaves to thread timing.
+// The invocations share only the culled command list; the fixed-point sums
+// make the result independent of the order of a tile's pieces, which
+// bin.wgsl leaves to thread timing.
 //
 // Shared structs (Rust side in crates/raster/src/gpu/mod.rs and scene.rs):
 //   Config  { width, height, tiles_x, tiles_y, n_cmds, groups_x, _pad x2: u32,
@@ -328,6 +330,12 @@ fn pack(p: vec4<f32>) -> u32 {
     return r | (g << 8u) | (b << 16u) | (a << 24u);
 }
 
+// The commands of one chunk that this tile needs (every command but the
+// DRAWs whose box misses the tile), in stream order.
+var<workgroup> wg_list: array<u32, 256>;
+var<workgroup> wg_scan: array<u32, 256>;
+var<workgroup> wg_total: u32;
+
 @compute @workgroup_size(256)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) lid: u32) {
     let tile_ix = wg.y * config.groups_x + wg.x;
@@ -345,27 +353,96 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) l
     var base = config.bg;
     var layers: array<vec4<f32>, MAX_LAYERS>;
     var depth = 0u;
-    var i = 0u;
-    loop {
-        if i >= config.n_cmds {
-            break;
+    // Nesting depth inside a group this tile skips (0: not skipping). The
+    // CPU twin jumps over such a group (`i += skip`); counting BEGINs and
+    // ENDs reaches the same command, and works on the culled list.
+    var skipping = 0u;
+    for (var chunk = 0u; chunk < config.n_cmds; chunk += 256u) {
+        // Cull: each invocation tests one command of the chunk; an ordered
+        // compaction (exclusive scan of the keep flags) lists the kept ones,
+        // so a DRAW whose path misses this tile costs its pixels nothing.
+        let ci = chunk + lid;
+        var keep = 0u;
+        if ci < config.n_cmds {
+            let t = cmds[ci];
+            let b = t.bbox;
+            if t.tag != CMD_DRAW || (tx >= b.x && tx < b.z && ty >= b.y && ty < b.w) {
+                keep = 1u;
+            }
         }
-        let cmd = cmds[i];
-        switch cmd.tag {
-            case CMD_DRAW: {
-                let b = cmd.bbox;
-                if tx >= b.x && tx < b.z && ty >= b.y && ty < b.w
-                    && paints[paths[cmd.arg].paint].head.x != PAINT_NOTHING {
-                    let path = paths[cmd.arg];
-                    let k = coverage(cmd.arg, tx, ty, c, r);
-                    if k > 0.0 {
-                        let s = paint_at(path.paint, pos.x, pos.y);
+        wg_scan[lid] = keep;
+        workgroupBarrier();
+        for (var o = 1u; o < 256u; o <<= 1u) {
+            var x = wg_scan[lid];
+            if lid >= o {
+                x += wg_scan[lid - o];
+            }
+            workgroupBarrier();
+            wg_scan[lid] = x;
+            workgroupBarrier();
+        }
+        if keep == 1u {
+            wg_list[wg_scan[lid] - 1u] = ci;
+        }
+        if lid == 255u {
+            wg_total = wg_scan[255];
+        }
+        let total = workgroupUniformLoad(&wg_total);
+        for (var j = 0u; j < total; j += 1u) {
+            // A uniform load: every invocation then reads the same command,
+            // path and tile, which the compiler can keep scalar.
+            let cmd = cmds[workgroupUniformLoad(&wg_list[j])];
+            switch cmd.tag {
+                case CMD_DRAW: {
+                    if skipping == 0u && paints[paths[cmd.arg].paint].head.x != PAINT_NOTHING {
+                        let path = paths[cmd.arg];
+                        let k = coverage(cmd.arg, tx, ty, c, r);
+                        if k > 0.0 {
+                            let s = paint_at(path.paint, pos.x, pos.y);
+                            var d = base;
+                            if depth > 0u {
+                                d = layers[depth - 1u];
+                            }
+                            let inv = 1.0 - s.w * k;
+                            d = s * k + d * inv;
+                            if depth > 0u {
+                                layers[depth - 1u] = d;
+                            } else {
+                                base = d;
+                            }
+                        }
+                    }
+                }
+                case CMD_BEGIN: {
+                    let b = cmd.bbox;
+                    if skipping > 0u {
+                        skipping += 1u;
+                    } else if (cmd.flags & FLAG_NEVER) != 0u || tx < b.x || tx >= b.z || ty < b.y || ty >= b.w {
+                        skipping = 1u;
+                    } else if (cmd.flags & FLAG_LAYER) != 0u {
+                        layers[depth] = vec4<f32>(0.0);
+                        depth += 1u;
+                    }
+                }
+                case CMD_BEGIN_CLIP: {
+                    if skipping > 0u {
+                        skipping += 1u;
+                    } else {
+                        layers[depth] = vec4<f32>(0.0);
+                        depth += 1u;
+                    }
+                }
+                case CMD_END: {
+                    if skipping > 0u {
+                        skipping -= 1u;
+                    } else if (cmd.flags & FLAG_LAYER) != 0u {
+                        depth -= 1u;
+                        let l = layers[depth] * cmd.opacity;
                         var d = base;
                         if depth > 0u {
                             d = layers[depth - 1u];
                         }
-                        let inv = 1.0 - s.w * k;
-                        d = s * k + d * inv;
+                        d = l + d * (1.0 - l.w);
                         if depth > 0u {
                             layers[depth - 1u] = d;
                         } else {
@@ -373,48 +450,23 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) l
                         }
                     }
                 }
-            }
-            case CMD_BEGIN: {
-                let b = cmd.bbox;
-                if (cmd.flags & FLAG_NEVER) != 0u || tx < b.x || tx >= b.z || ty < b.y || ty >= b.w {
-                    i += cmd.arg;
-                } else if (cmd.flags & FLAG_LAYER) != 0u {
-                    layers[depth] = vec4<f32>(0.0);
-                    depth += 1u;
-                }
-            }
-            case CMD_BEGIN_CLIP: {
-                layers[depth] = vec4<f32>(0.0);
-                depth += 1u;
-            }
-            case CMD_END: {
-                if (cmd.flags & FLAG_LAYER) != 0u {
-                    depth -= 1u;
-                    let l = layers[depth] * cmd.opacity;
-                    var d = base;
-                    if depth > 0u {
-                        d = layers[depth - 1u];
-                    }
-                    d = l + d * (1.0 - l.w);
-                    if depth > 0u {
-                        layers[depth - 1u] = d;
+                case CMD_END_CLIP: {
+                    if skipping > 0u {
+                        skipping -= 1u;
                     } else {
-                        base = d;
+                        depth -= 1u;
+                        let m = layers[depth].w;
+                        if depth > 0u {
+                            layers[depth - 1u] = layers[depth - 1u] * m;
+                        } else {
+                            base = base * m;
+                        }
                     }
                 }
+                default: {}
             }
-            case CMD_END_CLIP: {
-                depth -= 1u;
-                let m = layers[depth].w;
-                if depth > 0u {
-                    layers[depth - 1u] = layers[depth - 1u] * m;
-                } else {
-                    base = base * m;
-                }
-            }
-            default: {}
         }
-        i += 1u;
+        workgroupBarrier();
     }
     if px < config.width && py < config.height {
         out[py * config.width + px] = pack(base);
