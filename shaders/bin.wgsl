@@ -173,6 +173,18 @@ fn emit(m: u32, k: u32, piece: vec4<f32>) {
     pieces[slot] = piece;
 }
 
+// End point p of segment a-b moved onto [lo, hi] along `axis` (the `cut`
+// closures of bin_line in bin.rs): unchanged inside, else the segment's
+// point at that boundary.
+fn cut_to(p: vec2<f32>, a: vec2<f32>, b: vec2<f32>, axis: u32, lo: f32, hi: f32) -> vec2<f32> {
+    if p[axis] < lo {
+        return point_at(a, b, axis, lo);
+    } else if p[axis] > hi {
+        return point_at(a, b, axis, hi);
+    }
+    return p;
+}
+
 // bin_line in bin.rs: the tile DDA for one clipped line (x in 0..=width).
 fn bin_line(a: vec2<f32>, b: vec2<f32>) {
     if config.tiles_x == 0u {
@@ -186,18 +198,8 @@ fn bin_line(a: vec2<f32>, b: vec2<f32>) {
     for (var k = u32(kr.x); k <= u32(kr.y); k += 1u) {
         let y0 = f32(k * 16u);
         let y1 = y0 + TILE;
-        var s = a;
-        if a.y < y0 {
-            s = point_at(a, b, 1u, y0);
-        } else if a.y > y1 {
-            s = point_at(a, b, 1u, y1);
-        }
-        var e = b;
-        if b.y < y0 {
-            e = point_at(a, b, 1u, y0);
-        } else if b.y > y1 {
-            e = point_at(a, b, 1u, y1);
-        }
+        let s = cut_to(a, a, b, 1u, y0, y1);
+        let e = cut_to(b, a, b, 1u, y0, y1);
         let mr = tile_range(min(s.x, e.x), max(s.x, e.x), config.tiles_x + 1u);
         if mr.x > mr.y {
             continue;
@@ -207,18 +209,8 @@ fn bin_line(a: vec2<f32>, b: vec2<f32>) {
         for (var m = m0; m <= m1; m += 1u) {
             let x0 = f32(m * 16u);
             let x1 = x0 + TILE;
-            var ps = s;
-            if s.x < x0 {
-                ps = point_at(s, e, 0u, x0);
-            } else if s.x > x1 {
-                ps = point_at(s, e, 0u, x1);
-            }
-            var pe = e;
-            if e.x < x0 {
-                pe = point_at(s, e, 0u, x0);
-            } else if e.x > x1 {
-                pe = point_at(s, e, 0u, x1);
-            }
+            let ps = cut_to(s, s, e, 0u, x0, x1);
+            let pe = cut_to(e, s, e, 0u, x0, x1);
             let origin = vec2<f32>(x0, y0);
             let l0 = clamp(ps - origin, vec2<f32>(0.0), vec2<f32>(TILE));
             let l1 = clamp(pe - origin, vec2<f32>(0.0), vec2<f32>(TILE));
@@ -305,28 +297,25 @@ fn bbox_main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
     }
 }
 
-@compute @workgroup_size(256)
-fn count_main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) lid: u32) {
-    let i = thread_index(wg, lid);
+// Modes 1 and 2: line `i` into the tiles of its path's box.
+fn bin_into_tiles(i: u32, m: u32) {
     if i >= config.n_lines {
         return;
     }
     let l = lines[i];
-    mode = MODE_COUNT;
+    mode = m;
     load_path(l.path);
     bin_clipped(l.p0, l.p1);
 }
 
 @compute @workgroup_size(256)
+fn count_main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) lid: u32) {
+    bin_into_tiles(thread_index(wg, lid), MODE_COUNT);
+}
+
+@compute @workgroup_size(256)
 fn scatter_main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) lid: u32) {
-    let i = thread_index(wg, lid);
-    if i >= config.n_lines {
-        return;
-    }
-    let l = lines[i];
-    mode = MODE_SCATTER;
-    load_path(l.path);
-    bin_clipped(l.p0, l.p1);
+    bin_into_tiles(thread_index(wg, lid), MODE_SCATTER);
 }
 
 // Saturating add: a total past 2^32 - 1 stays there, and the host rejects

@@ -25,15 +25,8 @@ use strokex_stroke::expand_cpu;
 const TOL: f32 = strokex_stroke::DEFAULT_TOLERANCE;
 const RUNS: usize = 5;
 
-const FILES: [&str; 7] = [
-    "nehab/nehab_blender.svg",
-    "nehab/nehab_lorenz.svg",
-    "nehab/nehab_roads.svg",
-    "nehab/nehab_spiral.svg",
-    "nehab/nehab_spirograph.svg",
-    "nehab/nehab_waves.svg",
-    "tiger.svg",
-];
+mod corpus_files;
+use corpus_files::FILES;
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);

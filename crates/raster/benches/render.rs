@@ -32,15 +32,8 @@ use strokex_stroke::expand_cpu;
 /// `resvg_compare`).
 const TOL: f32 = strokex_stroke::DEFAULT_TOLERANCE;
 
-const FILES: [&str; 7] = [
-    "nehab/nehab_blender.svg",
-    "nehab/nehab_lorenz.svg",
-    "nehab/nehab_roads.svg",
-    "nehab/nehab_spiral.svg",
-    "nehab/nehab_spirograph.svg",
-    "nehab/nehab_waves.svg",
-    "tiger.svg",
-];
+mod corpus_files;
+use corpus_files::FILES;
 
 fn corpus_dir() -> PathBuf {
     PathBuf::from(concat!(

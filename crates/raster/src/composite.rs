@@ -81,6 +81,28 @@ fn draw(
     }
 }
 
+/// Where drawing goes: the top layer, or `base` when no layer is open, in
+/// which case the rows `rows` of `base` are about to be written and widen
+/// `dirty`.
+fn target<'a>(
+    layers: &'a mut [Box<TileRgba>],
+    base: &'a mut TileRgba,
+    dirty: &mut RowSpans,
+    rows: &RowSpans,
+) -> &'a mut TileRgba {
+    match layers.last_mut() {
+        Some(l) => l,
+        None => {
+            for (d, s) in dirty.iter_mut().zip(rows) {
+                if s.0 < s.1 {
+                    *d = (d.0.min(s.0), d.1.max(s.1));
+                }
+            }
+            base
+        }
+    }
+}
+
 /// Runs the whole command stream of `scene` over tile `(tx, ty)`, drawing
 /// onto `base` (premultiplied; holds the background on entry). `tiles[p]`
 /// is path `p` binned. The CPU twin of `main` in `shaders/fine.wgsl`.
@@ -94,7 +116,7 @@ pub fn run_tile(
     base: &mut TileRgba,
 ) -> RowSpans {
     let mut dirty: RowSpans = [(TILE as u8, 0); TILE as usize];
-    let full = |dirty: &mut RowSpans| *dirty = [(0, TILE as u8); TILE as usize];
+    const FULL: RowSpans = [(0, TILE as u8); TILE as usize];
     let (x0, y0) = (tx * TILE, ty * TILE);
     let mut layers: Vec<Box<TileRgba>> = Vec::new();
     let mut cov = [0.0f32; TILE_PIXELS];
@@ -117,17 +139,7 @@ pub fn run_tile(
                         &mut spans,
                     )
                 {
-                    let dst: &mut TileRgba = match layers.last_mut() {
-                        Some(l) => l,
-                        None => {
-                            for (d, s) in dirty.iter_mut().zip(&spans) {
-                                if s.0 < s.1 {
-                                    *d = (d.0.min(s.0), d.1.max(s.1));
-                                }
-                            }
-                            base
-                        }
-                    };
+                    let dst = target(&mut layers, base, &mut dirty, &spans);
                     draw(dst, &cov, &spans, paint, &scene.stops, x0, y0);
                 }
             }
@@ -141,13 +153,7 @@ pub fn run_tile(
             CMD_BEGIN_CLIP => layers.push(Box::new([[0.0; 4]; TILE_PIXELS])),
             CMD_END if cmd.flags & FLAG_LAYER != 0 => {
                 let mut layer = layers.pop().expect("a layer per layered group");
-                let dst: &mut TileRgba = match layers.last_mut() {
-                    Some(l) => l,
-                    None => {
-                        full(&mut dirty);
-                        base
-                    }
-                };
+                let dst = target(&mut layers, base, &mut dirty, &FULL);
                 for (d, l) in dst.iter_mut().zip(layer.iter_mut()) {
                     for c in l.iter_mut() {
                         *c *= cmd.opacity;
@@ -160,13 +166,7 @@ pub fn run_tile(
             }
             CMD_END_CLIP => {
                 let mask = layers.pop().expect("a layer per clip");
-                let dst: &mut TileRgba = match layers.last_mut() {
-                    Some(l) => l,
-                    None => {
-                        full(&mut dirty);
-                        base
-                    }
-                };
+                let dst = target(&mut layers, base, &mut dirty, &FULL);
                 for (d, m) in dst.iter_mut().zip(mask.iter()) {
                     for c in d.iter_mut() {
                         *c *= m[3];
