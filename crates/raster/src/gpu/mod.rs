@@ -48,7 +48,7 @@ use wgpu::util::DeviceExt;
 use crate::line::{AsLine, LineSource};
 use crate::render::{background_premul, check_size, warnings};
 use crate::scene::{flatten_scene, group_bboxes, FlatScene, PathLines};
-use crate::{Image, RasterError, Rendered, TILE};
+use crate::{Image, RasterError, Rendered};
 
 /// Layers one pixel can stack on the GPU (`MAX_LAYERS` in `fine.wgsl`).
 /// A scene that needs more is [`RasterError::DeviceLimit`].
@@ -360,7 +360,7 @@ impl GpuRasterizer {
     {
         let (w, h) = (enc.width, enc.height);
         check_size(w, h)?;
-        let mut scene = flatten_scene(enc, &flatten_clip)?;
+        let scene = flatten_scene(enc, &flatten_clip)?;
         if scene.max_depth > MAX_LAYERS {
             return Err(RasterError::DeviceLimit(format!(
                 "groups and clips nest {} layers deep; the GPU rasterizer holds {MAX_LAYERS}",
@@ -368,8 +368,7 @@ impl GpuRasterizer {
             )));
         }
         let flat = flat_lines(&scene, lines)?;
-        let (image, stats) =
-            self.run(gpu, &mut scene, &flat, w, h, background_premul(background))?;
+        let (image, stats) = self.run(gpu, &scene, &flat, w, h, background_premul(background))?;
         Ok((
             Rendered {
                 image,
@@ -382,13 +381,12 @@ impl GpuRasterizer {
     fn run(
         &self,
         gpu: &Gpu,
-        scene: &mut FlatScene,
+        scene: &FlatScene,
         lines: &[GpuLine],
         w: u32,
         h: u32,
         bg: [f32; 4],
     ) -> Result<(Image, GpuRasterStats), RasterError> {
-        let device = &gpu.device;
         let max_dim = gpu.limits().max_compute_workgroups_per_dimension;
         let grid = crate::Grid::new(w, h);
         let n_paths = scene.paths.len() as u32;
@@ -573,7 +571,6 @@ impl GpuRasterizer {
                 out_buf
             })
             .map_err(gpu_err)?;
-        let _ = device;
         let bytes = gpu
             .read_bytes(&out_buf, out_bytes, "image")
             .map_err(gpu_err)?;
@@ -630,6 +627,3 @@ where
     }
     Ok(out)
 }
-
-/// Tile edge, for the shader's constants (checked equal in tests).
-pub const SHADER_TILE: u32 = TILE;
