@@ -4,7 +4,8 @@
 //!
 //! Output rounding is deterministic: `a8 = ⌊255 a + ½⌋`; a pixel with
 //! `a8 = 0` is `[0, 0, 0, 0]`; otherwise each colour channel is
-//! `⌊255 min(c / a, 1) + ½⌋`.
+//! `⌊255 min(c · (1 / a), 1) + ½⌋` (one reciprocal per pixel, as in
+//! `fine.wgsl`).
 
 use std::collections::BTreeSet;
 use std::fmt::Display;
