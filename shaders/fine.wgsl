@@ -181,10 +181,9 @@ fn x_at(top: vec2<f32>, bot: vec2<f32>, slope: f32, y: f32) -> f32 {
     return min(max(x, min(top.x, bot.x)), max(top.x, bot.x));
 }
 
-// Coverage of path `pi` at pixel (c, r) of tile (tx, ty); -1 where the path
+// Coverage of path `p` at pixel (c, r) of tile (tx, ty); -1 where the path
 // draws nothing in this tile (coverage.rs: tile_of returns false).
-fn coverage(pi: u32, tx: u32, ty: u32, c: u32, r: u32) -> f32 {
-    let p = paths[pi];
+fn coverage(p: Path, tx: u32, ty: u32, c: u32, r: u32) -> f32 {
     if tx < p.bbox.x || tx >= p.bbox.z || ty < p.bbox.y || ty >= p.bbox.w {
         return -1.0;
     }
@@ -299,8 +298,7 @@ fn t_at(p: Paint, x: f32, y: f32) -> vec2<f32> {
 }
 
 // paint.rs: color_at, premultiplied.
-fn paint_at(pi: u32, x: f32, y: f32) -> vec4<f32> {
-    let p = paints[pi];
+fn paint_at(p: Paint, x: f32, y: f32) -> vec4<f32> {
     let kind = p.head.x;
     if kind == PAINT_SOLID {
         return p.color;
@@ -394,11 +392,13 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) l
             let cmd = cmds[workgroupUniformLoad(&wg_list[j])];
             switch cmd.tag {
                 case CMD_DRAW: {
-                    if skipping == 0u && paints[paths[cmd.arg].paint].head.x != PAINT_NOTHING {
-                        let path = paths[cmd.arg];
-                        let k = coverage(cmd.arg, tx, ty, c, r);
+                    // Each of the path and its paint is loaded once.
+                    let path = paths[cmd.arg];
+                    let paint = paints[path.paint];
+                    if skipping == 0u && paint.head.x != PAINT_NOTHING {
+                        let k = coverage(path, tx, ty, c, r);
                         if k > 0.0 {
-                            let s = paint_at(path.paint, pos.x, pos.y);
+                            let s = paint_at(paint, pos.x, pos.y);
                             var d = base;
                             if depth > 0u {
                                 d = layers[depth - 1u];

@@ -11,6 +11,7 @@
 //!   [`test_support::gpu_or_skip`] is the skip-or-fail policy of GPU tests.
 
 pub mod backend;
+pub mod bind;
 pub mod device;
 pub mod error;
 pub mod readback;

@@ -16,7 +16,7 @@ use strokex_encode::Encoding;
 use crate::bin::{bin_path, Grid, PathTiles, TILE};
 use crate::composite::{run_tile, TileRgba};
 use crate::fine::TILE_PIXELS;
-use crate::line::{AsLine, LineSource};
+use crate::line::LineSource;
 use crate::scene::{flatten_scene, group_bboxes, FlatScene, PathLines};
 use crate::RasterError;
 
@@ -116,10 +116,6 @@ pub fn check_size(w: u32, h: u32) -> Result<(), RasterError> {
     Ok(())
 }
 
-fn bin_one<L: AsLine>(lines: &[L], grid: Grid) -> Result<PathTiles, RasterError> {
-    bin_path(lines, grid)
-}
-
 /// Bins every path of a flat scene (paths in parallel; the first failing
 /// path in order is reported, so the error does not depend on timing).
 fn bin_all<S>(scene: &FlatScene, lines: &S, grid: Grid) -> Result<Vec<PathTiles>, RasterError>
@@ -131,11 +127,11 @@ where
         .into_par_iter()
         .with_min_len(16)
         .map(|g| match scene.path_lines(lines, g) {
-            PathLines::Main(l) => bin_one(l, grid).map_err(|e| RasterError::Path {
+            PathLines::Main(l) => bin_path(l, grid).map_err(|e| RasterError::Path {
                 path_ix: g,
                 source: Box::new(e),
             }),
-            PathLines::Clip(l) => bin_one(l, grid),
+            PathLines::Clip(l) => bin_path(l, grid),
         })
         .collect();
     results.into_iter().collect()

@@ -42,6 +42,7 @@
 use std::fmt::Display;
 
 use strokex_encode::{Encoding, FillRule};
+use strokex_gpu::bind::{bind_in_order, storage_entry, uniform_entry};
 use strokex_gpu::{Gpu, GpuError};
 use wgpu::util::DeviceExt;
 
@@ -128,23 +129,6 @@ fn gpu_err(e: GpuError) -> RasterError {
     }
 }
 
-fn entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Buffer {
-            ty,
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    }
-}
-
-fn storage(read_only: bool) -> wgpu::BindGroupLayoutEntry {
-    entry(0, wgpu::BufferBindingType::Storage { read_only })
-}
-
 fn layout(
     device: &wgpu::Device,
     label: &str,
@@ -202,13 +186,17 @@ fn upload(
     data: &[u8],
     usage: wgpu::BufferUsages,
 ) -> wgpu::Buffer {
-    let mut bytes = data.to_vec();
-    if bytes.len() < 16 {
-        bytes.resize(16, 0);
-    }
+    // Only a short buffer is copied (to pad it); the others go as they are.
+    let padded;
+    let contents = if data.len() < 16 {
+        padded = [data, &[0u8; 16][data.len()..]].concat();
+        &padded[..]
+    } else {
+        data
+    };
     device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
         label: Some(label),
-        contents: &bytes,
+        contents,
         usage,
     })
 }
@@ -219,26 +207,6 @@ fn zeroed(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
         size: size.max(16),
         usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
         mapped_at_creation: false,
-    })
-}
-
-fn bind(
-    device: &wgpu::Device,
-    layout: &wgpu::BindGroupLayout,
-    bufs: &[&wgpu::Buffer],
-) -> wgpu::BindGroup {
-    let entries: Vec<wgpu::BindGroupEntry> = bufs
-        .iter()
-        .enumerate()
-        .map(|(i, b)| wgpu::BindGroupEntry {
-            binding: i as u32,
-            resource: b.as_entire_binding(),
-        })
-        .collect();
-    device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: None,
-        layout,
-        entries: &entries,
     })
 }
 
@@ -286,17 +254,17 @@ impl GpuRasterizer {
                     label: Some("fine.wgsl"),
                     source: wgpu::ShaderSource::Wgsl(strokex_gpu::shaders::FINE.into()),
                 });
-                let uniform = entry(0, wgpu::BufferBindingType::Uniform);
+                let uniform = uniform_entry(0);
                 let bin_layout = layout(
                     device,
                     "bin bindings",
                     &[
                         uniform,
-                        storage(true),
-                        storage(false),
-                        storage(false),
-                        storage(false),
-                        storage(false),
+                        storage_entry(0, true),
+                        storage_entry(0, false),
+                        storage_entry(0, false),
+                        storage_entry(0, false),
+                        storage_entry(0, false),
                     ],
                 );
                 let fine_layout = layout(
@@ -304,13 +272,13 @@ impl GpuRasterizer {
                     "fine bindings",
                     &[
                         uniform,
-                        storage(true),
-                        storage(true),
-                        storage(true),
-                        storage(true),
-                        storage(true),
-                        storage(true),
-                        storage(false),
+                        storage_entry(0, true),
+                        storage_entry(0, true),
+                        storage_entry(0, true),
+                        storage_entry(0, true),
+                        storage_entry(0, true),
+                        storage_entry(0, true),
+                        storage_entry(0, false),
                     ],
                 );
                 let bin_pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -439,8 +407,9 @@ impl GpuRasterizer {
                 let totals_buf = zeroed(device, "totals", 16);
                 let config_buf = upload(device, "bin config", bytemuck::bytes_of(&config), uniform);
                 let dummy = zeroed(device, "no tiles yet", 16);
-                let bg1 = bind(
+                let bg1 = bind_in_order(
                     device,
+                    "bin bindings",
                     &self.bin_layout,
                     &[
                         &config_buf,
@@ -508,8 +477,9 @@ impl GpuRasterizer {
                     bytemuck::bytes_of(&backdrop_config),
                     uniform,
                 );
-                let bg2 = bind(
+                let bg2 = bind_in_order(
                     device,
+                    "bin bindings",
                     &self.bin_layout,
                     &[
                         &config_buf,
@@ -520,8 +490,9 @@ impl GpuRasterizer {
                         &totals_buf,
                     ],
                 );
-                let bg3 = bind(
+                let bg3 = bind_in_order(
                     device,
+                    "bin bindings",
                     &self.bin_layout,
                     &[
                         &backdrop_config_buf,
@@ -547,8 +518,9 @@ impl GpuRasterizer {
                     uniform,
                 );
                 let out_buf = zeroed(device, "image", out_bytes);
-                let bg4 = bind(
+                let bg4 = bind_in_order(
                     device,
+                    "fine bindings",
                     &self.fine_layout,
                     &[
                         &fine_config_buf,

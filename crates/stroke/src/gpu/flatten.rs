@@ -46,6 +46,7 @@
 use std::collections::HashMap;
 use std::sync::Mutex;
 
+use strokex_gpu::bind::{bind_in_order, storage_entry, uniform_entry};
 use strokex_gpu::timer::PassTimer;
 use strokex_gpu::{Gpu, GpuError};
 use wgpu::util::DeviceExt;
@@ -116,19 +117,6 @@ pub struct FlattenKernel {
     timing: Mutex<Option<f64>>,
 }
 
-fn storage_entry(binding: u32, read_only: bool) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::COMPUTE,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Storage { read_only },
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    }
-}
-
 impl FlattenKernel {
     /// Compile `shaders/flatten.wgsl` on `gpu`'s device.
     pub fn new(gpu: &Gpu) -> Result<FlattenKernel, StrokeError> {
@@ -137,16 +125,7 @@ impl FlattenKernel {
                 label: Some("flatten.wgsl"),
                 source: wgpu::ShaderSource::Wgsl(strokex_gpu::shaders::FLATTEN.into()),
             });
-            let mut entries = vec![wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::COMPUTE,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }];
+            let mut entries = vec![uniform_entry(0)];
             entries.extend((1..=5).map(|b| storage_entry(b, true)));
             entries.extend((6..=7).map(|b| storage_entry(b, false)));
             let bind_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -403,19 +382,7 @@ impl FlattenKernel {
                     &line_buf,
                     &bump,
                 ];
-                let entries: Vec<wgpu::BindGroupEntry> = buffers
-                    .iter()
-                    .enumerate()
-                    .map(|(i, b)| wgpu::BindGroupEntry {
-                        binding: i as u32,
-                        resource: b.as_entire_binding(),
-                    })
-                    .collect();
-                let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some("flatten bindings"),
-                    layout: &self.bind_layout,
-                    entries: &entries,
-                });
+                let bind = bind_in_order(device, "flatten bindings", &self.bind_layout, &buffers);
                 let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                     label: Some("flatten"),
                 });
