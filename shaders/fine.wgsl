@@ -1,7 +1,7 @@
 // Fine rasterization and compositing: one workgroup per 16 x 16 tile, one
 // invocation per pixel, each running the scene's command stream less the
-// DRAWs whose path box misses the tile (culled 256 commands at a time by
-// the workgroup together).
+// commands whose box misses the tile: draws, and groups and clips whole
+// (culled 256 commands at a time by the workgroup together).
 //
 // The GPU twin of crates/raster/src/composite.rs (`run_tile`, the command
 // interpreter), crates/raster/src/fine.rs (`piece_pixel_area`, exact area
@@ -14,7 +14,9 @@
 //   Config  { width, height, tiles_x, tiles_y, n_cmds, groups_x, _pad x2: u32,
 //             bg: vec4<f32> }, 48 bytes                       = gpu::FineConfig
 //   Cmd     { tag, arg: u32, opacity: f32, flags: u32, bbox: vec4<u32> }, 32 bytes = scene::Cmd
-//           (a DRAW's bbox is its path's tile box, a BEGIN's its group's)
+//           (a DRAW's bbox is its path's tile box, a BEGIN's and its END's
+//           the group's, a BEGIN_CLIP's and its END_CLIP's the clipped
+//           group's; each cut to the clipped groups around it)
 //   Path    { bbox: vec4<u32>, tile_offset, rule (0 nonzero, 1 even-odd), paint, _pad: u32 },
 //           32 bytes, written by bin.wgsl as `PathBin`       = gpu::GpuPath
 //   Tile    { start, count: u32, backdrop: i32, fill: u32 }, 16 bytes
@@ -359,12 +361,15 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) l
         // Cull: each invocation tests one command of the chunk; an ordered
         // compaction (exclusive scan of the keep flags) lists the kept ones,
         // so a DRAW whose path misses this tile costs its pixels nothing.
+        // Every command has a box (scene::group_bboxes): a group's or clip's
+        // closing command has its opener's, and its content lies inside
+        // it, so a group that misses the tile goes whole.
         let ci = chunk + lid;
         var keep = 0u;
         if ci < config.n_cmds {
             let t = cmds[ci];
             let b = t.bbox;
-            if t.tag != CMD_DRAW || (tx >= b.x && tx < b.z && ty >= b.y && ty < b.w) {
+            if tx >= b.x && tx < b.z && ty >= b.y && ty < b.w {
                 keep = 1u;
             }
         }
@@ -387,9 +392,10 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) l
         }
         let total = workgroupUniformLoad(&wg_total);
         for (var j = 0u; j < total; j += 1u) {
-            // A uniform load: every invocation then reads the same command,
-            // path and tile, which the compiler can keep scalar.
-            let cmd = cmds[workgroupUniformLoad(&wg_list[j])];
+            // A plain load: the barrier in the uniform load of `wg_total`
+            // already orders it after the list was written. (A uniform load
+            // here cost a barrier per command.)
+            let cmd = cmds[wg_list[j]];
             switch cmd.tag {
                 case CMD_DRAW: {
                     // Each of the path and its paint is loaded once.

@@ -11,7 +11,9 @@
 //! warm-up compiles the pipelines).
 //!
 //! `cargo bench -p strokex-raster --bench gpu_render` (harness = false).
-//! Without an adapter it prints why and exits 0.
+//! Arguments that do not start with `-` pick files by substring
+//! (`... --bench gpu_render -- tiger`). Without an adapter it prints why and
+//! exits 0.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -56,7 +58,14 @@ fn main() {
     println!();
     println!("| file | size | paths | lines | tiles | pieces | GPU raster ms | CPU raster ms | CPU / GPU | images within 1 |");
     println!("| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |");
+    let picks: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-'))
+        .collect();
     for f in FILES {
+        if !picks.is_empty() && !picks.iter().any(|p| f.contains(p.as_str())) {
+            continue;
+        }
         let path = corpus.join(f);
         let data = std::fs::read(&path).expect("corpus file");
         let tree = usvg::Tree::from_data(&data, &usvg::Options::default()).expect("parse");

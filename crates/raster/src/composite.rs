@@ -23,7 +23,8 @@ use crate::coverage::tile_of_spans;
 use crate::fine::{RowSpans, TILE_PIXELS};
 use crate::paint::{PaintRecord, PAINT_NOTHING, PAINT_SOLID};
 use crate::scene::{
-    FlatScene, CMD_BEGIN, CMD_BEGIN_CLIP, CMD_DRAW, CMD_END, CMD_END_CLIP, FLAG_LAYER, FLAG_NEVER,
+    Cmd, FlatScene, CMD_BEGIN, CMD_BEGIN_CLIP, CMD_DRAW, CMD_END, CMD_END_CLIP, FLAG_LAYER,
+    FLAG_NEVER,
 };
 use crate::TILE;
 
@@ -103,13 +104,15 @@ fn target<'a>(
     }
 }
 
-/// Runs the whole command stream of `scene` over tile `(tx, ty)`, drawing
-/// onto `base` (premultiplied; holds the background on entry). `tiles[p]`
-/// is path `p` binned. The CPU twin of `main` in `shaders/fine.wgsl`.
-/// Returns, per pixel row, the columns `[start, end)` outside which `base`
-/// was not written (`(0, 0)`: the row is untouched).
+/// Runs the command stream `cmds` (the scene's, or the part of it
+/// [`crate::scene::cull_to_rows`] keeps for the tile's row) over tile
+/// `(tx, ty)`, drawing onto `base` (premultiplied; holds the background on
+/// entry). `tiles[p]` is path `p` binned. The CPU twin of `main` in
+/// `shaders/fine.wgsl`. Returns, per pixel row, the columns `[start, end)`
+/// outside which `base` was not written (`(0, 0)`: the row is untouched).
 pub fn run_tile(
     scene: &FlatScene,
+    cmds: &[Cmd],
     tiles: &[PathTiles],
     tx: u32,
     ty: u32,
@@ -121,7 +124,6 @@ pub fn run_tile(
     let mut layers: Vec<Box<TileRgba>> = Vec::new();
     let mut cov = [0.0f32; TILE_PIXELS];
     let mut spans: RowSpans = [(0, 0); TILE as usize];
-    let cmds = &scene.cmds;
     let mut i = 0;
     while i < cmds.len() {
         let cmd = cmds[i];

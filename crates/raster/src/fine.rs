@@ -318,27 +318,6 @@ fn tile_sums(pieces: &[Piece]) -> TileSums {
     s
 }
 
-/// Accumulated signed area (winding integrated over each pixel) of a tile,
-/// row-major 16 × 16, before folding.
-pub fn tile_area(pieces: &[Piece], backdrop: i32, out: &mut [f32; TILE_PIXELS]) {
-    let s = tile_sums(pieces);
-    for r in 0..T {
-        let mut a = s.row_start[r];
-        let (lo, hi) = (s.touched[r].0 as usize, s.touched[r].1 as usize);
-        let row = &mut out[r * T..(r + 1) * T];
-        if lo >= hi {
-            row.fill(area_of(backdrop, a));
-            continue;
-        }
-        row[..lo].fill(area_of(backdrop, a));
-        for (cell, d) in row[lo..hi].iter_mut().zip(&s.acc[r * T + lo..r * T + hi]) {
-            a = a.wrapping_add(*d);
-            *cell = area_of(backdrop, a);
-        }
-        row[hi..].fill(area_of(backdrop, a));
-    }
-}
-
 /// Per pixel row, the columns `[start, end)` outside which a tile's
 /// coverage is zero, so compositing can skip them.
 pub type RowSpans = [(u8, u8); T];
@@ -419,6 +398,28 @@ pub fn tile_coverage(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Accumulated signed area (winding integrated over each pixel) of a tile,
+    /// row-major 16 × 16, before folding: the row prefix of
+    /// [`tile_coverage_spans`] without the fold, which the tests compare.
+    fn tile_area(pieces: &[Piece], backdrop: i32, out: &mut [f32; TILE_PIXELS]) {
+        let s = tile_sums(pieces);
+        for r in 0..T {
+            let mut a = s.row_start[r];
+            let (lo, hi) = (s.touched[r].0 as usize, s.touched[r].1 as usize);
+            let row = &mut out[r * T..(r + 1) * T];
+            if lo >= hi {
+                row.fill(area_of(backdrop, a));
+                continue;
+            }
+            row[..lo].fill(area_of(backdrop, a));
+            for (cell, d) in row[lo..hi].iter_mut().zip(&s.acc[r * T + lo..r * T + hi]) {
+                a = a.wrapping_add(*d);
+                *cell = area_of(backdrop, a);
+            }
+            row[hi..].fill(area_of(backdrop, a));
+        }
+    }
 
     #[test]
     fn fold_rules() {

@@ -17,7 +17,7 @@ use crate::bin::{bin_path, Grid, PathTiles, TILE};
 use crate::composite::{run_tile, TileRgba};
 use crate::fine::TILE_PIXELS;
 use crate::line::LineSource;
-use crate::scene::{flatten_scene, group_bboxes, FlatScene, PathLines};
+use crate::scene::{cull_to_rows, flatten_scene, group_bboxes, FlatScene, PathLines};
 use crate::RasterError;
 
 /// An un-premultiplied RGBA8 image, row-major, 4 bytes per pixel.
@@ -53,22 +53,46 @@ pub const MAX_PIXELS: u64 = 1 << 28;
 
 /// Premultiplied f32 to un-premultiplied RGBA8 (module docs; `pack` in
 /// `shaders/fine.wgsl` is the same expression). The colour is divided by
-/// alpha through one reciprocal, which is exact for opaque pixels. Written
-/// without early returns so a loop over a tile can be vectorized: for
-/// `a8 = 0` the colour lanes are computed from an infinite reciprocal and
-/// then discarded.
+/// alpha through one reciprocal, which is exact for opaque pixels.
+///
+/// Written as one expression on all four lanes (alpha's scale is 1), with
+/// no early return and no float-to-integer conversion ([`round_byte`]), so
+/// the compiler keeps a pixel in one vector register: `clamp(c · (1 / a), 0,
+/// 1)` is the module docs' `min(c · (1 / a), 1)` clamped below, for every
+/// pixel whose `a8` is not 0, since `1 / a` is then finite. For `a8 = 0`
+/// the lanes may hold anything (an infinite reciprocal) and are discarded.
+/// Test `to_rgba8_matches_the_rule` checks it against the rule written out.
 #[inline]
 pub fn to_rgba8(p: [f32; 4]) -> [u8; 4] {
-    let q = |v: f32| (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8;
-    let a = q(p[3]);
     let inv = 1.0 / p[3];
-    let un = |c: f32| q((c * inv).min(1.0));
-    let rgba = [un(p[0]), un(p[1]), un(p[2]), a];
-    if a == 0 {
+    let scale = [inv, inv, inv, 1.0];
+    let mut q = [0u8; 4];
+    for ((q, &c), s) in q.iter_mut().zip(&p).zip(scale) {
+        *q = round_byte(c * s);
+    }
+    if q[3] == 0 {
         [0; 4]
     } else {
-        rgba
+        q
     }
+}
+
+/// `⌊255 v + ½⌋` of `v` clamped to `[0, 1]` (NaN to 0). Rust's `as u8`
+/// saturates, which costs compares per lane that the compiler does not
+/// vectorize; instead, adding 2²³ rounds `y = 255 v + ½` (in `[½, 255½]`)
+/// to the nearest integer in the low bits of the sum, and one compare steps
+/// down where that rounded up (the `floor` of `crate::fine`, in f32). At
+/// `y = 255½` the nearest integer is 256, whose low byte wraps to 0 and
+/// steps down to 255.
+#[inline]
+// `max` then `min` rather than `clamp`: NaN goes to 0 instead of through.
+#[allow(clippy::manual_clamp)]
+fn round_byte(v: f32) -> u8 {
+    const MAGIC: f32 = 8_388_608.0; // 2²³
+    let y = v.max(0.0).min(1.0) * 255.0 + 0.5;
+    let t = y + MAGIC;
+    let nearest = t.to_bits() as u8;
+    nearest.wrapping_sub(u8::from(t - MAGIC > y))
 }
 
 /// The unsupported features of an encoding and its clips, each once.
@@ -179,8 +203,11 @@ where
                 let mut bytes = [[0u8; 4]; TILE_PIXELS];
                 let bg8 = to_rgba8(bg);
                 let t = TILE as usize;
+                // The commands that can touch this tile row: each tile then
+                // walks only those.
+                let cmds = cull_to_rows(&scene.cmds, ty, ty + 1);
                 for tx in 0..grid.tiles_x {
-                    let dirty = run_tile(&scene, &tiles, tx, ty, &mut tile);
+                    let dirty = run_tile(&scene, &cmds, &tiles, tx, ty, &mut tile);
                     bytes.fill(bg8);
                     for (r, &(c0, c1)) in dirty.iter().enumerate() {
                         let span = r * t + c0 as usize..r * t + c1 as usize;
@@ -224,4 +251,65 @@ where
     E: Display,
 {
     render(enc, lines, flatten_clip, background).map(|r| r.image)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::to_rgba8;
+
+    /// The module docs' rule, written out step by step.
+    fn rule(p: [f32; 4]) -> [u8; 4] {
+        let q = |v: f32| (v.clamp(0.0, 1.0) * 255.0 + 0.5).floor() as u8;
+        let a = q(p[3]);
+        if a == 0 {
+            return [0; 4];
+        }
+        let inv = 1.0 / p[3];
+        [
+            q((p[0] * inv).min(1.0)),
+            q((p[1] * inv).min(1.0)),
+            q((p[2] * inv).min(1.0)),
+            a,
+        ]
+    }
+
+    #[test]
+    fn to_rgba8_matches_the_rule() {
+        // Edges: zero, the a8 rounding boundary, opaque, out of range, and
+        // colour above alpha; then a seeded sweep of premultiplied pixels.
+        let edges = [
+            0.0,
+            0.5 / 255.0,
+            0.501 / 255.0,
+            0.499 / 255.0,
+            1.0,
+            1.5,
+            -0.25,
+            0.3,
+            f32::MIN_POSITIVE,
+        ];
+        let mut n = 0;
+        for &a in &edges {
+            for &c in &edges {
+                let p = [c, c * 0.5, (c * 3.0).min(2.0), a];
+                assert_eq!(to_rgba8(p), rule(p), "{p:?}");
+                n += 1;
+            }
+        }
+        let mut x = 0x2545_f491u32;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            x as f32 / u32::MAX as f32
+        };
+        assert_eq!(to_rgba8([0.5, 0.5, 0.5, f32::NAN]), [0; 4]);
+        for _ in 0..200_000 {
+            let a = next() * 1.1 - 0.05;
+            let p = [next() * a, next() * a, next() * a * 1.02, a];
+            assert_eq!(to_rgba8(p), rule(p), "{p:?}");
+            n += 1;
+        }
+        assert!(n > 200_000);
+    }
 }

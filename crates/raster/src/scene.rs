@@ -9,9 +9,9 @@
 //! | --- | --- |
 //! | `DRAW path` | source-over the path's paint, by its coverage, onto the top layer |
 //! | `BEGIN skip flags bbox` | a group starts. With `NEVER` (mask or filter: not drawn) or outside `bbox` the tile jumps `skip` commands, to just past the group's `END`; else with `LAYER` it pushes a transparent layer |
-//! | `END opacity flags` | with `LAYER`: pop layer `l`, then `top ← l·opacity + top·(1 − l_a·opacity)` |
-//! | `BEGIN_CLIP` | push a transparent layer for a clip's own drawing |
-//! | `END_CLIP` | pop layer `m`, then `top ← top · m_a` (every channel) |
+//! | `END opacity flags bbox` | with `LAYER`: pop layer `l`, then `top ← l·opacity + top·(1 − l_a·opacity)`; `bbox` is its `BEGIN`'s |
+//! | `BEGIN_CLIP bbox` | push a transparent layer for a clip's own drawing |
+//! | `END_CLIP bbox` | pop layer `m`, then `top ← top · m_a` (every channel) |
 //!
 //! A group with a clip becomes `BEGIN(LAYER) content BEGIN_CLIP clip-content
 //! END_CLIP END`. The clip's content is its own encoding's stream (whose
@@ -24,8 +24,11 @@
 //!
 //! `bbox` is the tile box of the group's own content (not of its clip):
 //! outside it the group draws nothing, so skipping it there changes no
-//! pixel; a `DRAW`'s is its path's box. Both are filled after binning
-//! ([`group_bboxes`]).
+//! pixel; a `DRAW`'s is its path's box. Every command has a box, filled
+//! after binning ([`group_bboxes`]), such that a tile outside it may drop
+//! the command, and with an opening command its whole stream: the GPU twin
+//! drops every command whose box misses its tile before any pixel runs the
+//! stream, which gives the pixels of the CPU's jump.
 
 use std::fmt::Display;
 
@@ -335,11 +338,33 @@ pub fn max_depth(cmds: &[Cmd]) -> u32 {
     m
 }
 
-/// Fills each `BEGIN`'s `bbox` with the union of the tile boxes of the
-/// paths drawn inside it, not counting those of its clip streams (module
-/// docs), and each `DRAW`'s with its path's box, so a tile skips a draw
-/// that misses it on the command alone. `path_bbox[p]` is `[x0, y0, x1,
-/// y1)`, empty when `x1 <= x0`.
+/// The part of box `a` inside box `b` (boxes are `[x0, y0, x1, y1)`; the
+/// result may be empty, `x1 <= x0` or `y1 <= y0`).
+fn meet(a: [u32; 4], b: [u32; 4]) -> [u32; 4] {
+    [
+        a[0].max(b[0]),
+        a[1].max(b[1]),
+        a[2].min(b[2]),
+        a[3].min(b[3]),
+    ]
+}
+
+/// Fills every command's `bbox`, so a tile that lies outside a command's
+/// box can drop it, and with a `BEGIN` or `BEGIN_CLIP` everything up to its
+/// `END` or `END_CLIP`, without changing a pixel:
+///
+/// * a `DRAW`: its path's box (`path_bbox[p]`, `[x0, y0, x1, y1)`, empty
+///   when `x1 <= x0`);
+/// * a `BEGIN` and its `END`: the union of the boxes of the paths drawn
+///   inside the group, not counting those of its clip streams (module docs);
+/// * a `BEGIN_CLIP` and its `END_CLIP`: the box of the group the clip
+///   belongs to (outside it the group draws nothing, so its mask is never
+///   used).
+///
+/// Every box is then cut down to the boxes of the clipped groups around it,
+/// so the content of a clip stream lies in its `BEGIN_CLIP`'s box, as the
+/// content of a group lies in its `BEGIN`'s: dropping the opening command
+/// where it misses the tile drops the whole stream there.
 pub fn group_bboxes(cmds: &mut [Cmd], path_bbox: &[[u32; 4]]) {
     // Open BEGINs, with `None` marking a clip stream: a draw widens the
     // BEGINs above the nearest clip marker only.
@@ -377,6 +402,65 @@ pub fn group_bboxes(cmds: &mut [Cmd], path_bbox: &[[u32; 4]]) {
             _ => {}
         }
     }
+    // Second pass: the group boxes are complete; cut every box to the
+    // clipped groups around it, and give each closing command its opener's.
+    const ALL: [u32; 4] = [0, 0, u32::MAX, u32::MAX];
+    let mut limit = ALL;
+    let mut openers: Vec<usize> = Vec::new();
+    let mut limits: Vec<[u32; 4]> = Vec::new();
+    for i in 0..cmds.len() {
+        match cmds[i].tag {
+            CMD_BEGIN => {
+                cmds[i].bbox = meet(cmds[i].bbox, limit);
+                openers.push(i);
+            }
+            CMD_BEGIN_CLIP => {
+                limits.push(limit);
+                if let Some(&g) = openers.last() {
+                    limit = meet(limit, cmds[g].bbox);
+                }
+                cmds[i].bbox = limit;
+                openers.push(i);
+            }
+            CMD_END | CMD_END_CLIP => {
+                if let Some(at) = openers.pop() {
+                    cmds[i].bbox = cmds[at].bbox;
+                    if cmds[at].tag == CMD_BEGIN_CLIP {
+                        limit = limits.pop().unwrap_or(ALL);
+                    }
+                }
+            }
+            _ => cmds[i].bbox = meet(cmds[i].bbox, limit),
+        }
+    }
+}
+
+/// The commands of `cmds` (boxes filled by [`group_bboxes`]) whose box
+/// meets tile rows `y0..y1`, with each kept `BEGIN`'s skip recomputed for
+/// the shorter stream. Since a closing command has its opener's box and a
+/// stream's content lies in its opener's box, the result is balanced, and
+/// every tile of those rows runs it to the same pixels as the whole stream
+/// (the per-tile form of this is the cull in `fine.wgsl`).
+pub fn cull_to_rows(cmds: &[Cmd], y0: u32, y1: u32) -> Vec<Cmd> {
+    let mut out: Vec<Cmd> = Vec::new();
+    let mut open: Vec<usize> = Vec::new();
+    for c in cmds {
+        let b = c.bbox;
+        if !(b[0] < b[2] && b[1] < y1 && b[3] > y0 && b[1] < b[3]) {
+            continue;
+        }
+        match c.tag {
+            CMD_BEGIN => open.push(out.len()),
+            CMD_END => {
+                if let Some(at) = open.pop() {
+                    out[at].arg = (out.len() - at) as u32;
+                }
+            }
+            _ => {}
+        }
+        out.push(*c);
+    }
+    out
 }
 
 #[cfg(test)]
@@ -406,5 +490,116 @@ mod tests {
         group_bboxes(&mut cmds, &[[2, 2, 4, 5], [0, 0, 9, 9]]);
         assert_eq!(cmds[0].bbox, [2, 2, 4, 5]);
         assert_eq!(max_depth(&cmds), 2);
+        // Closers carry their opener's box; the clip stream is cut to the
+        // clipped group's box, so a tile outside it drops the clip whole.
+        assert_eq!(cmds[5].bbox, [2, 2, 4, 5]);
+        for (at, c) in cmds.iter().enumerate().take(5).skip(2) {
+            assert_eq!(c.bbox, [2, 2, 4, 5], "command {at}");
+        }
+    }
+
+    #[test]
+    fn row_culling_recomputes_skips() {
+        // BEGIN DRAW 0 END, BEGIN DRAW 1 BEGIN DRAW 2 END END
+        let mut cmds = vec![
+            cmd(CMD_BEGIN, 2, 0),
+            cmd(CMD_DRAW, 0, 0),
+            cmd(CMD_END, 0, 0),
+            cmd(CMD_BEGIN, 5, 0),
+            cmd(CMD_DRAW, 1, 0),
+            cmd(CMD_BEGIN, 2, 0),
+            cmd(CMD_DRAW, 2, 0),
+            cmd(CMD_END, 0, 0),
+            cmd(CMD_END, 0, 0),
+        ];
+        group_bboxes(&mut cmds, &[[0, 0, 4, 2], [0, 3, 4, 6], [0, 0, 4, 1]]);
+        // Rows 0..2: the first group whole, the second without DRAW 1 and
+        // with its inner group: skips 2 and 3.
+        let top = cull_to_rows(&cmds, 0, 2);
+        let tags: Vec<(u32, u32)> = top.iter().map(|c| (c.tag, c.arg)).collect();
+        assert_eq!(
+            tags,
+            [
+                (CMD_BEGIN, 2),
+                (CMD_DRAW, 0),
+                (CMD_END, 0),
+                (CMD_BEGIN, 4),
+                (CMD_BEGIN, 2),
+                (CMD_DRAW, 2),
+                (CMD_END, 0),
+                (CMD_END, 0),
+            ]
+        );
+        // Rows 3..6: only the second group and DRAW 1.
+        let low = cull_to_rows(&cmds, 3, 6);
+        let tags: Vec<(u32, u32)> = low.iter().map(|c| (c.tag, c.arg)).collect();
+        assert_eq!(tags, [(CMD_BEGIN, 2), (CMD_DRAW, 1), (CMD_END, 0)]);
+        assert!(cull_to_rows(&cmds, 6, 9).is_empty());
+    }
+
+    /// Culling by box alone (what `fine.wgsl` does) leaves, at every tile,
+    /// a stream that the CPU's interpreter runs to the same effect as the
+    /// whole stream: balanced, and with the same draws reaching the same
+    /// layers.
+    #[test]
+    fn culling_by_box_keeps_streams_balanced() {
+        // BEGIN(layer) DRAW 0 BEGIN DRAW 1 END BEGIN_CLIP DRAW 2 BEGIN_CLIP
+        // DRAW 3 END_CLIP END_CLIP END, DRAW 4
+        let mut cmds = vec![
+            cmd(CMD_BEGIN, 0, FLAG_LAYER),
+            cmd(CMD_DRAW, 0, 0),
+            cmd(CMD_BEGIN, 0, 0),
+            cmd(CMD_DRAW, 1, 0),
+            cmd(CMD_END, 0, 0),
+            cmd(CMD_BEGIN_CLIP, 0, 0),
+            cmd(CMD_DRAW, 2, 0),
+            cmd(CMD_BEGIN_CLIP, 0, 0),
+            cmd(CMD_DRAW, 3, 0),
+            cmd(CMD_END_CLIP, 0, 0),
+            cmd(CMD_END_CLIP, 0, 0),
+            cmd(CMD_END, 0, FLAG_LAYER),
+            cmd(CMD_DRAW, 4, 0),
+        ];
+        let boxes = [
+            [0, 0, 2, 2],
+            [3, 3, 4, 4],
+            [0, 0, 8, 8],
+            [1, 1, 6, 6],
+            [5, 0, 8, 2],
+        ];
+        group_bboxes(&mut cmds, &boxes);
+        let inside = |b: [u32; 4], x: u32, y: u32| x >= b[0] && x < b[2] && y >= b[1] && y < b[3];
+        for y in 0..8 {
+            for x in 0..8 {
+                let kept: Vec<&Cmd> = cmds.iter().filter(|c| inside(c.bbox, x, y)).collect();
+                let (mut depth, mut clip) = (0i32, 0i32);
+                for c in &kept {
+                    match c.tag {
+                        CMD_BEGIN => depth += 1,
+                        CMD_END => depth -= 1,
+                        CMD_BEGIN_CLIP => clip += 1,
+                        CMD_END_CLIP => clip -= 1,
+                        _ => {}
+                    }
+                    assert!(depth >= 0 && clip >= 0, "tile {x},{y}: unbalanced");
+                }
+                assert_eq!((depth, clip), (0, 0), "tile {x},{y}: unbalanced");
+                let group_in = inside([0, 0, 4, 4], x, y);
+                // The group's clip is kept exactly where the group is.
+                let clip_kept = kept.iter().any(|c| c.tag == CMD_BEGIN_CLIP);
+                assert_eq!(clip_kept, group_in, "tile {x},{y}");
+                // A clip path is drawn only inside the clipped group's box
+                // and its own.
+                let draws: Vec<u32> = kept
+                    .iter()
+                    .filter(|c| c.tag == CMD_DRAW)
+                    .map(|c| c.arg)
+                    .collect();
+                for p in 0..5u32 {
+                    let want = inside(boxes[p as usize], x, y) && (p == 4 || group_in);
+                    assert_eq!(draws.contains(&p), want, "tile {x},{y}, path {p}");
+                }
+            }
+        }
     }
 }
