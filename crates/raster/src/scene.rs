@@ -538,9 +538,9 @@ mod tests {
     }
 
     /// Culling by box alone (what `fine.wgsl` does) leaves, at every tile,
-    /// a stream that the CPU's interpreter runs to the same effect as the
-    /// whole stream: balanced, and with the same draws reaching the same
-    /// layers.
+    /// a balanced stream that keeps a group's clip exactly where it keeps
+    /// the group, and each draw exactly where both its own box and the
+    /// box of any group it clips contain the tile.
     #[test]
     fn culling_by_box_keeps_streams_balanced() {
         // BEGIN(layer) DRAW 0 BEGIN DRAW 1 END BEGIN_CLIP DRAW 2 BEGIN_CLIP
