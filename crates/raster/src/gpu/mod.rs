@@ -42,7 +42,7 @@
 use std::fmt::Display;
 
 use strokex_encode::{Encoding, FillRule};
-use strokex_gpu::bind::{bind_in_order, storage_entry, uniform_entry};
+use strokex_gpu::bind::{bind_in_order, layout_in_order, READ_ONLY, READ_WRITE, UNIFORM};
 use strokex_gpu::{Gpu, GpuError};
 use wgpu::util::DeviceExt;
 
@@ -127,25 +127,6 @@ fn gpu_err(e: GpuError) -> RasterError {
         GpuError::TooLarge { .. } => RasterError::DeviceLimit(e.to_string()),
         other => RasterError::Gpu(other.to_string()),
     }
-}
-
-fn layout(
-    device: &wgpu::Device,
-    label: &str,
-    kinds: &[wgpu::BindGroupLayoutEntry],
-) -> wgpu::BindGroupLayout {
-    let entries: Vec<wgpu::BindGroupLayoutEntry> = kinds
-        .iter()
-        .enumerate()
-        .map(|(i, e)| wgpu::BindGroupLayoutEntry {
-            binding: i as u32,
-            ..*e
-        })
-        .collect();
-    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some(label),
-        entries: &entries,
-    })
 }
 
 fn pipeline(
@@ -254,31 +235,19 @@ impl GpuRasterizer {
                     label: Some("fine.wgsl"),
                     source: wgpu::ShaderSource::Wgsl(strokex_gpu::shaders::FINE.into()),
                 });
-                let uniform = uniform_entry(0);
-                let bin_layout = layout(
+                let bin_layout = layout_in_order(
                     device,
                     "bin bindings",
                     &[
-                        uniform,
-                        storage_entry(0, true),
-                        storage_entry(0, false),
-                        storage_entry(0, false),
-                        storage_entry(0, false),
-                        storage_entry(0, false),
+                        UNIFORM, READ_ONLY, READ_WRITE, READ_WRITE, READ_WRITE, READ_WRITE,
                     ],
                 );
-                let fine_layout = layout(
+                let fine_layout = layout_in_order(
                     device,
                     "fine bindings",
                     &[
-                        uniform,
-                        storage_entry(0, true),
-                        storage_entry(0, true),
-                        storage_entry(0, true),
-                        storage_entry(0, true),
-                        storage_entry(0, true),
-                        storage_entry(0, true),
-                        storage_entry(0, false),
+                        UNIFORM, READ_ONLY, READ_ONLY, READ_ONLY, READ_ONLY, READ_ONLY, READ_ONLY,
+                        READ_WRITE,
                     ],
                 );
                 let bin_pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {

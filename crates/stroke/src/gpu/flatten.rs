@@ -46,7 +46,7 @@
 use std::collections::HashMap;
 use std::sync::Mutex;
 
-use strokex_gpu::bind::{bind_in_order, storage_entry, uniform_entry};
+use strokex_gpu::bind::{bind_in_order, layout_in_order, READ_ONLY, READ_WRITE, UNIFORM};
 use strokex_gpu::timer::PassTimer;
 use strokex_gpu::{Gpu, GpuError};
 use wgpu::util::DeviceExt;
@@ -125,13 +125,14 @@ impl FlattenKernel {
                 label: Some("flatten.wgsl"),
                 source: wgpu::ShaderSource::Wgsl(strokex_gpu::shaders::FLATTEN.into()),
             });
-            let mut entries = vec![uniform_entry(0)];
-            entries.extend((1..=5).map(|b| storage_entry(b, true)));
-            entries.extend((6..=7).map(|b| storage_entry(b, false)));
-            let bind_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("flatten bindings"),
-                entries: &entries,
-            });
+            let bind_layout = layout_in_order(
+                device,
+                "flatten bindings",
+                &[
+                    UNIFORM, READ_ONLY, READ_ONLY, READ_ONLY, READ_ONLY, READ_ONLY, READ_WRITE,
+                    READ_WRITE,
+                ],
+            );
             let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
                 label: Some("flatten"),
                 bind_group_layouts: &[&bind_layout],
