@@ -184,11 +184,9 @@ impl Expander {
                 .map(|r| (r, RasterBackend::Cpu));
         };
         let mut slot = raster.0.lock().unwrap_or_else(|e| e.into_inner());
-        if slot.is_none() {
-            *slot = Some(GpuRasterizer::new(stroker.gpu())?);
-        }
-        let Some(r) = slot.as_ref() else {
-            unreachable!("created above")
+        let r = match &mut *slot {
+            Some(r) => r,
+            empty => empty.insert(GpuRasterizer::new(stroker.gpu())?),
         };
         match r.render(stroker.gpu(), enc, soup, clip, background) {
             Ok((rendered, _)) => Ok((rendered, RasterBackend::Gpu)),

@@ -1,6 +1,7 @@
 //! Per-path coverage masks: the binning and fine stages run over one path's
-//! tile bounding box. Tests use it to check exact areas, and the GPU port
-//! compares its coverage against it (within 1/255 per pixel).
+//! tile bounding box. Tests use it to check exact areas, and
+//! `tests/gpu_soup.rs` compares the GPU stroker's soups with the CPU's
+//! through it (within 1/255 per pixel).
 
 use crate::bin::{bin_path, BinStats, Grid, PathTiles, TILE};
 use crate::fine::{tile_coverage_spans, RowSpans, TILE_PIXELS};

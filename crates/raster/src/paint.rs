@@ -71,9 +71,9 @@ fn spread_of(code: u32) -> Spread {
     }
 }
 
-/// Appends a paint's stops to `stops` (two entries each) and returns its
-/// record.
 impl PaintRecord {
+    /// Appends a paint's stops to `stops` (two entries each) and returns its
+    /// record.
     pub fn new(p: &Paint, opacity: f32, stops: &mut Vec<[f32; 4]>) -> PaintRecord {
         let mut rec = PaintRecord::default();
         match p {
