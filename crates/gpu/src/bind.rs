@@ -37,6 +37,20 @@ pub fn layout_in_order(
     })
 }
 
+/// A pipeline layout of the one bind group `layout` (group 0), as every
+/// kernel here declares its bindings.
+pub fn pipeline_layout(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::BindGroupLayout,
+) -> wgpu::PipelineLayout {
+    device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some(label),
+        bind_group_layouts: &[layout],
+        push_constant_ranges: &[],
+    })
+}
+
 /// A bind group with `buffers[i]`, whole, at binding `i`.
 pub fn bind_in_order(
     device: &wgpu::Device,

@@ -17,6 +17,15 @@ pub struct Shader {
 
 include!(concat!(env!("OUT_DIR"), "/shaders.rs"));
 
+/// Compiles an embedded WGSL source (one of this module's constants) on
+/// `device`, labelled `label`. Every GPU stage compiles its shaders here.
+pub fn module(device: &wgpu::Device, label: &str, source: &str) -> wgpu::ShaderModule {
+    device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(label),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    })
+}
+
 /// Look a shader up by file stem.
 pub fn get(name: &str) -> Option<&'static Shader> {
     ALL.iter().find(|s| s.name == name)

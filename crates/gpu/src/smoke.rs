@@ -37,10 +37,7 @@ pub fn run_smoke(gpu: &Gpu, input: &[u32]) -> Result<Vec<u32>, GpuError> {
         })?;
 
     let output = gpu.scoped("smoke kernel", |device| {
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("smoke.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::SMOKE.into()),
-        });
+        let module = crate::shaders::module(device, "smoke.wgsl", crate::shaders::SMOKE);
         let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some("smoke"),
             layout: None,

@@ -42,8 +42,10 @@
 use std::fmt::Display;
 
 use strokex_encode::{Encoding, FillRule};
-use strokex_gpu::bind::{bind_in_order, layout_in_order, READ_ONLY, READ_WRITE, UNIFORM};
-use strokex_gpu::{Gpu, GpuError};
+use strokex_gpu::bind::{
+    bind_in_order, layout_in_order, pipeline_layout, READ_ONLY, READ_WRITE, UNIFORM,
+};
+use strokex_gpu::{shaders, Gpu, GpuError};
 use wgpu::util::DeviceExt;
 
 use crate::line::{AsLine, LineSource};
@@ -227,14 +229,8 @@ impl GpuRasterizer {
         gpu.scoped(
             "compiling shaders/bin.wgsl and shaders/fine.wgsl",
             |device| {
-                let bin_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                    label: Some("bin.wgsl"),
-                    source: wgpu::ShaderSource::Wgsl(strokex_gpu::shaders::BIN.into()),
-                });
-                let fine_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                    label: Some("fine.wgsl"),
-                    source: wgpu::ShaderSource::Wgsl(strokex_gpu::shaders::FINE.into()),
-                });
+                let bin_module = shaders::module(device, "bin.wgsl", shaders::BIN);
+                let fine_module = shaders::module(device, "fine.wgsl", shaders::FINE);
                 let bin_layout = layout_in_order(
                     device,
                     "bin bindings",
@@ -250,16 +246,8 @@ impl GpuRasterizer {
                         READ_WRITE,
                     ],
                 );
-                let bin_pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                    label: Some("bin"),
-                    bind_group_layouts: &[&bin_layout],
-                    push_constant_ranges: &[],
-                });
-                let fine_pl = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                    label: Some("fine"),
-                    bind_group_layouts: &[&fine_layout],
-                    push_constant_ranges: &[],
-                });
+                let bin_pl = pipeline_layout(device, "bin", &bin_layout);
+                let fine_pl = pipeline_layout(device, "fine", &fine_layout);
                 GpuRasterizer {
                     bbox: pipeline(device, &bin_pl, &bin_module, "bbox_main"),
                     alloc: pipeline(device, &bin_pl, &bin_module, "alloc_main"),

@@ -33,15 +33,6 @@ use super::streams::GpuStreams;
 use crate::soup::{Line, LineSoup};
 use crate::{ExpandOptions, StrokeError, MIN_TOLERANCE};
 
-/// Compile a WGSL module. Every kernel of this module compiles its shader
-/// through here, once per kernel object.
-pub fn shader_module(device: &wgpu::Device, label: &str, source: &str) -> wgpu::ShaderModule {
-    device.create_shader_module(wgpu::ShaderModuleDescriptor {
-        label: Some(label),
-        source: wgpu::ShaderSource::Wgsl(source.into()),
-    })
-}
-
 fn gpu_err(e: strokex_gpu::GpuError) -> StrokeError {
     StrokeError::Gpu(e.to_string())
 }

@@ -46,7 +46,9 @@
 use std::collections::HashMap;
 use std::sync::Mutex;
 
-use strokex_gpu::bind::{bind_in_order, layout_in_order, READ_ONLY, READ_WRITE, UNIFORM};
+use strokex_gpu::bind::{
+    bind_in_order, layout_in_order, pipeline_layout, READ_ONLY, READ_WRITE, UNIFORM,
+};
 use strokex_gpu::timer::PassTimer;
 use strokex_gpu::{Gpu, GpuError};
 use wgpu::util::DeviceExt;
@@ -121,10 +123,8 @@ impl FlattenKernel {
     /// Compile `shaders/flatten.wgsl` on `gpu`'s device.
     pub fn new(gpu: &Gpu) -> Result<FlattenKernel, StrokeError> {
         gpu.scoped("compiling shaders/flatten.wgsl", |device| {
-            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some("flatten.wgsl"),
-                source: wgpu::ShaderSource::Wgsl(strokex_gpu::shaders::FLATTEN.into()),
-            });
+            let module =
+                strokex_gpu::shaders::module(device, "flatten.wgsl", strokex_gpu::shaders::FLATTEN);
             let bind_layout = layout_in_order(
                 device,
                 "flatten bindings",
@@ -133,11 +133,7 @@ impl FlattenKernel {
                     READ_WRITE,
                 ],
             );
-            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("flatten"),
-                bind_group_layouts: &[&bind_layout],
-                push_constant_ranges: &[],
-            });
+            let pipeline_layout = pipeline_layout(device, "flatten", &bind_layout);
             FlattenKernel {
                 module,
                 bind_layout,

@@ -99,7 +99,7 @@ impl PathtagScan {
     /// Compile `shaders/pathtag_scan.wgsl` and create its pipelines.
     pub fn new(gpu: &Gpu) -> Result<PathtagScan, GpuError> {
         gpu.scoped("creating the pathtag scan pipelines", |device| {
-            let module = super::expand::shader_module(
+            let module = strokex_gpu::shaders::module(
                 device,
                 "pathtag_scan.wgsl",
                 strokex_gpu::shaders::PATHTAG_SCAN,
