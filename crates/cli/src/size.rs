@@ -1,4 +1,4 @@
-//! Output size and root transform from the SVG size and `SizeArgs`, as
+//! Output size and root transform from the SVG size and [`Options`], as
 //! resvg's CLI computes them (so strokex and the reference render agree
 //! pixel for pixel):
 //!
@@ -15,20 +15,17 @@
 //! .to_transform(tree.size())`), so tree coordinates are in units of
 //! `tree.size()`, and the root transform here only scales those to pixels.
 
-use anyhow::{bail, Result};
+use crate::{Error, Options};
 
-use crate::args::SizeArgs;
+fn size_err(msg: String) -> Error {
+    Error::Size(msg)
+}
 
 /// The largest output dimension accepted, in pixels. Keeps every later
 /// buffer (tiles, coverage, the PNG) bounded for any input.
 pub const MAX_DIMENSION: u32 = 1 << 16;
 
-/// Default limit on the output's pixel count (8192 x 8192, 256 MiB of
-/// RGBA8); `--max-pixels` raises or lowers it. A declared size of
-/// 100000 x 100000 is far more likely a hostile or broken file than a
-/// wanted image.
-pub const DEFAULT_MAX_PIXELS: u64 = 1 << 26;
-
+/// The pixel size of the output and the scale from the SVG's size to it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OutputSize {
     pub width: u32,
@@ -56,7 +53,7 @@ impl OutputSize {
 
 /// The size usvg assumes for an SVG with neither width/height nor viewBox,
 /// as resvg sets it from the size options.
-pub fn default_size(args: &SizeArgs) -> (f32, f32) {
+pub fn default_size(args: &Options) -> (f32, f32) {
     match (args.width, args.height) {
         (Some(w), Some(h)) => (w as f32, h as f32),
         (Some(w), None) => (w as f32, 100.0),
@@ -68,10 +65,23 @@ pub fn default_size(args: &SizeArgs) -> (f32, f32) {
 /// Compute the output size for an SVG of size `svg` (usvg guarantees
 /// positive finite values; checked again so any input gives an error, never
 /// a bad size).
-pub fn output_size(svg: (f32, f32), args: &SizeArgs) -> Result<OutputSize> {
+pub fn output_size(svg: (f32, f32), args: &Options) -> Result<OutputSize, Error> {
     let (w, h) = svg;
+    if args.zoom.is_some() && (args.width.is_some() || args.height.is_some()) {
+        return Err(Error::Options(
+            "zoom cannot be combined with a width or height".into(),
+        ));
+    }
+    if let Some(z) = args.zoom {
+        if !(z.is_finite() && z > 0.0) {
+            return Err(Error::Options(format!("zoom {z} is not a finite number above 0")));
+        }
+    }
+    if args.width == Some(0) || args.height == Some(0) {
+        return Err(Error::Options("width and height must be at least 1".into()));
+    }
     if !(w.is_finite() && h.is_finite() && w > 0.0 && h > 0.0) {
-        bail!("SVG size {w} x {h} is not a positive finite size");
+        return Err(size_err(format!("SVG size {w} x {h} is not a positive finite size")));
     }
     let (tw, th) = match (args.width, args.height, args.zoom) {
         (Some(ow), Some(oh), _) => fit_inside((w, h), (ow as f32, oh as f32)),
@@ -81,27 +91,31 @@ pub fn output_size(svg: (f32, f32), args: &SizeArgs) -> Result<OutputSize> {
         (None, None, None) => (w, h),
     };
     if !(tw.is_finite() && th.is_finite() && tw > 0.0 && th > 0.0) {
-        bail!("output size {tw} x {th} (from SVG size {w} x {h}) is not a positive finite size");
+        return Err(size_err(format!(
+            "output size {tw} x {th} (from SVG size {w} x {h}) is not a positive finite size"
+        )));
     }
     let (pw, ph) = (tw.ceil(), th.ceil());
     let max = MAX_DIMENSION as f32;
     if pw > max || ph > max {
-        bail!(
+        return Err(size_err(format!(
             "output size {pw} x {ph} pixels is larger than the limit of {MAX_DIMENSION} pixels per side \
              (use --width, --height or --zoom to make it smaller)"
-        );
+        )));
     }
-    let limit = args.max_pixels.unwrap_or(DEFAULT_MAX_PIXELS);
+    let limit = args.max_pixels;
     let pixels = pw as u64 * ph as u64;
     if pixels > limit {
-        bail!(
+        return Err(size_err(format!(
             "output size {pw} x {ph} = {pixels} pixels is above the limit of {limit} pixels \
              (raise it with --max-pixels, or use --width, --height or --zoom)"
-        );
+        )));
     }
     let (scale_x, scale_y) = (tw / w, th / h);
     if !(scale_x.is_finite() && scale_y.is_finite() && scale_x > 0.0 && scale_y > 0.0) {
-        bail!("scale {scale_x} x {scale_y} from SVG size {w} x {h} is not positive and finite");
+        return Err(size_err(format!(
+            "scale {scale_x} x {scale_y} from SVG size {w} x {h} is not positive and finite"
+        )));
     }
     Ok(OutputSize {
         width: pw as u32,
@@ -126,18 +140,18 @@ fn fit_inside(s: (f32, f32), b: (f32, f32)) -> (f32, f32) {
 mod tests {
     use super::*;
 
-    fn args(width: Option<u32>, height: Option<u32>, zoom: Option<f32>) -> SizeArgs {
-        SizeArgs {
+    fn args(width: Option<u32>, height: Option<u32>, zoom: Option<f32>) -> Options {
+        Options {
             width,
             height,
             zoom,
-            max_pixels: None,
+            ..Options::default()
         }
     }
 
     #[test]
     fn default_is_svg_size_rounded_up() {
-        let s = output_size((100.0, 80.5), &SizeArgs::default()).unwrap();
+        let s = output_size((100.0, 80.5), &Options::default()).unwrap();
         assert_eq!((s.width, s.height), (100, 81));
         assert_eq!((s.scale_x, s.scale_y), (1.0, 1.0));
     }
@@ -184,12 +198,17 @@ mod tests {
     fn oversized_and_bad_sizes_are_errors() {
         assert!(output_size((100.0, 100.0), &args(None, None, Some(1e6))).is_err());
         assert!(output_size((100.0, 100.0), &args(None, None, Some(1e38))).is_err());
-        assert!(output_size((f32::NAN, 1.0), &SizeArgs::default()).is_err());
-        assert!(output_size((0.0, 1.0), &SizeArgs::default()).is_err());
+        assert!(output_size((f32::NAN, 1.0), &Options::default()).is_err());
+        assert!(output_size((0.0, 1.0), &Options::default()).is_err());
         // An extreme aspect ratio overflows the other side.
         assert!(output_size((1.0, 1e6), &args(Some(100), None, None)).is_err());
         // Zoom overflowing f32 to infinity.
         assert!(output_size((3e38, 1.0), &args(None, None, Some(10.0))).is_err());
+        // Options the CLI's parser refuses are refused here too.
+        assert!(output_size((10.0, 10.0), &args(Some(5), None, Some(2.0))).is_err());
+        assert!(output_size((10.0, 10.0), &args(None, None, Some(f32::NAN))).is_err());
+        assert!(output_size((10.0, 10.0), &args(None, None, Some(-1.0))).is_err());
+        assert!(output_size((10.0, 10.0), &args(Some(0), None, None)).is_err());
     }
 
     #[test]
@@ -202,7 +221,7 @@ mod tests {
 
     #[test]
     fn default_size_follows_resvg() {
-        assert_eq!(default_size(&SizeArgs::default()), (100.0, 100.0));
+        assert_eq!(default_size(&Options::default()), (100.0, 100.0));
         assert_eq!(default_size(&args(Some(30), None, None)), (30.0, 100.0));
         assert_eq!(default_size(&args(Some(30), Some(40), None)), (30.0, 40.0));
     }

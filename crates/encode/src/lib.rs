@@ -3,16 +3,22 @@
 //! tags (Table 1, see [`tag`]), path data, transforms, styles, and a draw
 //! list with paints (see [`streams`]).
 //!
-//! * [`encode`] (module `walk`) writes the streams; [`decode`] reads them
+//! * [`encode`] (module `walk`) writes the streams through [`builder`], the
+//!   one place that writes them (hand-built scenes and the dash pass use it
+//!   too); [`decode`] reads them
 //!   back through the tag monoid only, as the GPU does.
 //! * [`first_tangent`] / [`last_tangent`] are the tangent rules the encoder
 //!   and the stroke expander share bit for bit.
 //! * [`SceneStats`] counts what a scene holds.
+//! * [`soup`]: the line soup, the stroker's output and the rasterizer's
+//!   input ([`Line`], [`LineSoup`]).
 
 mod affine;
+pub mod builder;
 pub mod decode;
 pub mod line_like;
 mod paint;
+pub mod soup;
 pub mod stats;
 pub mod streams;
 mod style;
@@ -21,7 +27,9 @@ pub mod tag;
 pub mod tangent;
 mod walk;
 
+pub use builder::{black_draw, EncodingBuilder};
 pub use decode::{decode, CapMarker, DecodeError, DecodedPath, DecodedSubpath, Segment};
+pub use soup::{Line, LineSoup};
 pub use stats::{SceneStats, Stages};
 pub use streams::*;
 pub use style::normalize_dashes;

@@ -237,42 +237,71 @@ pub enum Paint {
     Unsupported(&'static str),
 }
 
-/// One entry of the draw stream, one per encoded path, in draw order.
+/// One entry of the draw stream, one per encoded path, in path order.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Draw {
     pub paint: Paint,
     /// Fill or stroke opacity, 0..=1.
     pub opacity: f32,
-    /// Index into `Encoding::groups` of the innermost group that holds this
-    /// path (0 is the root).
-    pub group: u32,
     /// The SVG element id, or empty.
     pub id: String,
 }
 
-/// A group node of the scene, kept as a flat tree (parent before child).
+/// A group of the scene: what its `Begin` item opens.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Group {
-    /// Parent group index; the root is its own parent (0).
-    pub parent: u32,
     pub opacity: f32,
-    /// Index into `Encoding::clips` of this group's clip path, if any.
-    pub clip: Option<u32>,
+    /// Whether the group's clip follows its content: a `BeginClip` …
+    /// `EndClip` span just before its `End`.
+    pub clipped: bool,
     /// Features of this group, or of images/text directly in it, that the
     /// renderer does not draw yet: "mask", "filter", "blend-mode", "image",
-    /// "text". Clip encodings record none (clips ignore them).
+    /// "text". Groups inside clip paths record none (clips ignore them).
     pub unsupported: Vec<&'static str>,
 }
 
-/// A clip path, encoded as its own fill-only encoding in output pixels
-/// (draw paints opaque black, group opacities 1: only coverage matters).
-/// Indices in `Group::clip` and `Clip::clip` refer to the `clips` list of
-/// the encoding that holds the group or clip.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Clip {
-    pub encoding: Encoding,
-    /// A clip of this clip path (clip-path on a clipPath), if any.
-    pub clip: Option<u32>,
+impl Group {
+    /// Whether the group draws into a layer of its own: it has an opacity
+    /// below 1 or a clip.
+    pub fn needs_layer(&self) -> bool {
+        self.opacity < 1.0 || self.clipped
+    }
+
+    /// Whether the group is left out of the picture: its content needs a
+    /// mask or filter, which are not drawn yet (nothing rather than
+    /// something wrong).
+    pub fn never_drawn(&self) -> bool {
+        self.unsupported
+            .iter()
+            .any(|u| *u == "mask" || *u == "filter")
+    }
+}
+
+/// One item of the scene stream ([`Encoding::scene`]): the structure of
+/// the drawing in paint order, as vello's draw tags give it. Paths are drawn
+/// by `Draw`; a group's items lie between its `Begin` and `End`:
+///
+/// `Begin(g) content [BeginClip clip-content EndClip] End`
+///
+/// The bracket is there exactly when `groups[g].clipped`. Clip content is
+/// drawn for its coverage only (its paths are opaque black fills) and may
+/// hold groups with clips of their own; a clip that is itself clipped
+/// (`clip-path` on a `clipPath`) nests one more `BeginClip … EndClip` at the
+/// end of its content, so its coverage is multiplied by the inner clip's
+/// (resvg's intersection). Clip paths are paths of the one path stream like
+/// every other, so one expansion of the encoding gives the lines of all.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SceneItem {
+    /// Draw path `i` (an index into `draws` and into the path stream). The
+    /// `Draw` items name the paths 0, 1, 2, … in that order, each once.
+    Draw(u32),
+    /// Open group `g` (an index into `groups`).
+    Begin(u32),
+    /// The clip content of the group (or clip) being closed follows.
+    BeginClip,
+    EndClip,
+    /// Close the innermost open group.
+    End,
 }
 
 /// Paint the encoder left out because it cannot change a pixel (issue 6:
@@ -294,11 +323,12 @@ pub struct Encoding {
     pub path_data: Vec<[f32; 2]>,
     pub transforms: Vec<Transform>,
     pub styles: Vec<Style>,
-    /// One per encoded path, in draw order.
+    /// One per encoded path, in path order.
     pub draws: Vec<Draw>,
-    /// groups[0] is the root group.
+    /// The groups the scene stream opens, in the order of their `Begin`.
     pub groups: Vec<Group>,
-    pub clips: Vec<Clip>,
+    /// The scene stream: paths, groups and clips in paint order.
+    pub scene: Vec<SceneItem>,
     /// Unsupported features present in the scene (masks, patterns, filters,
     /// raster images, blend modes, ...), sorted and unique.
     pub unsupported: Vec<&'static str>,
@@ -313,5 +343,26 @@ impl Encoding {
     /// Number of encoded paths (path-end bits).
     pub fn n_paths(&self) -> usize {
         self.draws.len()
+    }
+
+    /// For every path, whether it is drawn as clip content (inside a
+    /// `BeginClip` … `EndClip` span of the scene stream) rather than
+    /// painted. Paths the stream does not draw count as painted.
+    pub fn clip_paths(&self) -> Vec<bool> {
+        let mut out = vec![false; self.draws.len()];
+        let mut depth = 0usize;
+        for item in &self.scene {
+            match *item {
+                SceneItem::BeginClip => depth += 1,
+                SceneItem::EndClip => depth = depth.saturating_sub(1),
+                SceneItem::Draw(i) if depth > 0 => {
+                    if let Some(c) = out.get_mut(i as usize) {
+                        *c = true;
+                    }
+                }
+                _ => {}
+            }
+        }
+        out
     }
 }

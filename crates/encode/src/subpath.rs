@@ -17,28 +17,7 @@
 //! * A closed subpath (every fill subpath, and a stroke subpath with `Z`)
 //!   whose last point differs from its start gets an inserted closing line.
 
-/// A segment: `count` points after the shared start point (1 line,
-/// 2 quadratic, 3 cubic); `pts[count..]` are unused.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Seg {
-    pub count: u8,
-    pub pts: [[f32; 2]; 3],
-}
-
-impl Seg {
-    pub fn line(p: [f32; 2]) -> Seg {
-        Seg {
-            count: 1,
-            pts: [p, [0.0; 2], [0.0; 2]],
-        }
-    }
-    pub fn points(&self) -> &[[f32; 2]] {
-        &self.pts[..self.count as usize]
-    }
-    pub fn end(&self) -> [f32; 2] {
-        self.pts[self.count as usize - 1]
-    }
-}
+use crate::builder::{Seg, Subpath};
 
 /// A subpath as found in the source data.
 #[derive(Clone, Debug, PartialEq)]
@@ -85,15 +64,9 @@ pub(crate) fn split(path: &usvg::tiny_skia_path::Path) -> Vec<SourceSubpath> {
                 finish(&mut cur, &mut out);
                 continue;
             }
-            S::LineTo(p) => Seg::line(pt(p)),
-            S::QuadTo(p1, p2) => Seg {
-                count: 2,
-                pts: [pt(p1), pt(p2), [0.0; 2]],
-            },
-            S::CubicTo(p1, p2, p3) => Seg {
-                count: 3,
-                pts: [pt(p1), pt(p2), pt(p3)],
-            },
+            S::LineTo(p) => Seg::Line(pt(p)),
+            S::QuadTo(p1, p2) => Seg::Quad(pt(p1), pt(p2)),
+            S::CubicTo(p1, p2, p3) => Seg::Cubic(pt(p1), pt(p2), pt(p3)),
         };
         cur.get_or_insert_with(|| SourceSubpath {
             start: last_start,
@@ -109,9 +82,10 @@ pub(crate) fn split(path: &usvg::tiny_skia_path::Path) -> Vec<SourceSubpath> {
 
 impl SourceSubpath {
     pub fn is_zero_length(&self) -> bool {
-        self.segs
-            .iter()
-            .all(|s| s.points().iter().all(|&p| p == self.start))
+        self.segs.iter().all(|s| {
+            let (pts, n) = s.points();
+            pts[..n].iter().all(|&p| p == self.start)
+        })
     }
 
     fn last_point(&self) -> [f32; 2] {
@@ -119,25 +93,18 @@ impl SourceSubpath {
     }
 }
 
-/// A subpath ready to be written: segments including any inserted closing
-/// line, and whether its stroke is closed.
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) struct Prepared {
-    pub start: [f32; 2],
-    pub segs: Vec<Seg>,
-    pub closed: bool,
-}
-
 /// Applies the fill rules of the module docs; `None` when nothing is drawn.
-pub(crate) fn prepare_fill(s: &SourceSubpath) -> Option<Prepared> {
+/// The result is ready to be written: segments including any inserted
+/// closing line.
+pub(crate) fn prepare_fill(s: &SourceSubpath) -> Option<Subpath> {
     if s.is_zero_length() {
         return None;
     }
     let mut segs = s.segs.clone();
     if s.last_point() != s.start {
-        segs.push(Seg::line(s.start));
+        segs.push(Seg::Line(s.start));
     }
-    Some(Prepared {
+    Some(Subpath {
         start: s.start,
         segs,
         closed: true,
@@ -146,26 +113,27 @@ pub(crate) fn prepare_fill(s: &SourceSubpath) -> Option<Prepared> {
 
 /// Applies the stroke rules of the module docs. Line-like curves become
 /// lines first ([`crate::line_like`], Skia's convention).
-pub(crate) fn prepare_stroke(s: &SourceSubpath) -> Prepared {
+pub(crate) fn prepare_stroke(s: &SourceSubpath) -> Subpath {
     let mut segs = Vec::with_capacity(s.segs.len());
     let mut at = s.start;
     for seg in &s.segs {
-        let mut pts = vec![at];
-        pts.extend_from_slice(seg.points());
-        match crate::line_like::line_like(&pts) {
-            Some(ends) => segs.extend(ends.into_iter().map(Seg::line)),
+        let (p, n) = seg.points();
+        let mut pts = [at; 4];
+        pts[1..=n].copy_from_slice(&p[..n]);
+        match crate::line_like::line_like(&pts[..=n]) {
+            Some(ends) => segs.extend(ends.into_iter().map(Seg::Line)),
             None => segs.push(*seg),
         }
         at = seg.end();
     }
     if segs.is_empty() {
-        segs.push(Seg::line(s.start));
+        segs.push(Seg::Line(s.start));
     }
     let closed = s.closed && !s.is_zero_length();
     if closed && s.last_point() != s.start {
-        segs.push(Seg::line(s.start));
+        segs.push(Seg::Line(s.start));
     }
-    Prepared {
+    Subpath {
         start: s.start,
         segs,
         closed,

@@ -1,11 +1,13 @@
 //! The encoder: a depth-first walk of the usvg tree that writes the streams
 //! of [`crate::streams`] (paper §8.2).
 //!
-//! * Every usvg group (the root included) becomes one entry of
-//!   `Encoding::groups`, parent before child; a path's draw entry names the
-//!   innermost group that holds it. Text nodes are walked through their
-//!   flattened group (usvg lays text out as paths when fonts are loaded); a
-//!   text node with nothing flattened counts as unsupported `"text"`.
+//! * Every usvg group (the root included) that draws anything becomes a
+//!   `Begin … End` span of the scene stream ([`crate::SceneItem`]) and an
+//!   entry of `Encoding::groups`; a group that draws nothing (all its paint
+//!   invisible or culled) is left out with its clip. Text nodes are walked
+//!   through their flattened group (usvg lays text out as paths when fonts
+//!   are loaded); a text node with nothing flattened counts as unsupported
+//!   `"text"`.
 //! * Transforms: the stream entry of a path is `root_transform *
 //!   path.abs_transform`, local coordinates to output pixels.
 //! * A path with fill and stroke becomes two encoded paths, in usvg's paint
@@ -13,10 +15,12 @@
 //! * Clip paths: resvg draws a clip's children with the referencing group's
 //!   absolute transform times the clipPath's own transform, and a clip-path
 //!   on the clipPath with the group's transform alone. The clip's children
-//!   are encoded fill-only into the clip's own `Encoding` (group opacity 1,
-//!   paint opaque black: only coverage matters; paths without fill are
-//!   skipped as resvg does). Clip indices (`Group::clip`, `Clip::clip`)
-//!   refer to the `clips` list of the encoding that holds the group or clip.
+//!   are encoded fill-only (group opacity 1, paint opaque black: only
+//!   coverage matters; paths without fill are skipped as resvg does) into
+//!   paths of the one path stream, drawn between `BeginClip` and `EndClip`
+//!   after the clipped group's content. A clip is encoded when its group
+//!   starts (so element numbers follow the walk) and written into the
+//!   streams when the group ends.
 //! * Non-finite coordinates, transforms (also after composition or after
 //!   mapping a point to output pixels), gradient data or stroke parameters
 //!   are an error naming the element: its id, or `path #N` where N counts
@@ -25,10 +29,10 @@
 use std::collections::BTreeSet;
 
 use crate::affine::Affine;
-use crate::subpath::{self, Prepared};
-use crate::tag::{bits, PathTag};
+use crate::builder::{EncodingBuilder, Subpath};
+use crate::subpath;
 use crate::{
-    Clip, Color, Draw, EncodeError, EncodeOptions, Encoding, Group, Paint, Style, Transform,
+    Color, Draw, EncodeError, EncodeOptions, Encoding, Group, Paint, Style, Transform,
 };
 
 /// Shared across the main encoding and its clip encodings.
@@ -37,13 +41,18 @@ struct Walk {
 }
 
 struct Builder {
-    enc: Encoding,
+    out: EncodingBuilder,
     unsupported: BTreeSet<&'static str>,
     clip_mode: bool,
     /// Leave out paint that cannot change a pixel ([`crate::Skipped`]).
     skip_unseen: bool,
-    last_transform: Option<Transform>,
-    last_style: Option<Style>,
+}
+
+/// A clip path encoded on its own, waiting to be written after the content
+/// of the group it clips; `inner` is the clip of the clip path.
+struct ClipEncoding {
+    enc: Encoding,
+    inner: Option<Box<ClipEncoding>>,
 }
 
 /// Encodes a usvg tree into streams. See the module docs of
@@ -78,7 +87,7 @@ fn encode_inner(
     let mut walk = Walk { paths_seen: 0 };
     let mut b = Builder::new(opts.width, opts.height, false);
     b.skip_unseen = skip_unseen;
-    b.group(tree.root(), 0, root, &mut walk)?;
+    b.group(tree.root(), root, &mut walk)?;
     Ok(b.finish())
 }
 
@@ -89,49 +98,38 @@ fn non_finite(element: String, what: &'static str) -> EncodeError {
 impl Builder {
     fn new(width: u32, height: u32, clip_mode: bool) -> Builder {
         Builder {
-            enc: Encoding {
-                width,
-                height,
-                ..Encoding::default()
-            },
+            out: EncodingBuilder::bare(width, height),
             unsupported: BTreeSet::new(),
             clip_mode,
             skip_unseen: false,
-            last_transform: None,
-            last_style: None,
         }
     }
 
-    fn finish(mut self) -> Encoding {
-        self.enc.unsupported = self.unsupported.into_iter().collect();
-        self.enc
+    fn finish(self) -> Encoding {
+        let mut enc = self.out.finish();
+        enc.unsupported = self.unsupported.into_iter().collect();
+        enc
     }
 
     fn mark_unsupported(&mut self, group: u32, what: &'static str) {
         self.unsupported.insert(what);
-        let g = &mut self.enc.groups[group as usize];
+        let g = &mut self.out.enc.groups[group as usize];
         if !g.unsupported.contains(&what) {
             g.unsupported.push(what);
         }
     }
 
-    fn group(
-        &mut self,
-        g: &usvg::Group,
-        parent: u32,
-        base: Affine,
-        walk: &mut Walk,
-    ) -> Result<(), EncodeError> {
-        let idx = self.enc.groups.len() as u32;
+    fn group(&mut self, g: &usvg::Group, base: Affine, walk: &mut Walk) -> Result<(), EncodeError> {
+        let scene_at = self.out.enc.scene.len();
+        let draws_at = self.out.enc.draws.len();
         let opacity = if self.clip_mode {
             1.0
         } else {
             g.opacity().get()
         };
-        self.enc.groups.push(Group {
-            parent: if idx == 0 { 0 } else { parent },
+        let idx = self.out.begin_group(Group {
             opacity,
-            clip: None,
+            clipped: false,
             unsupported: Vec::new(),
         });
         if !self.clip_mode {
@@ -145,7 +143,8 @@ impl Builder {
                 self.mark_unsupported(idx, "blend-mode");
             }
         }
-        if let Some(clip) = g.clip_path() {
+        let mut clip = None;
+        if let Some(c) = g.clip_path() {
             let group_base = base.then_apply(Affine::from_usvg(g.abs_transform()));
             let name = if g.id().is_empty() {
                 format!("group #{idx}")
@@ -155,13 +154,12 @@ impl Builder {
             if group_base.to_f32().is_none() {
                 return Err(non_finite(name, "transform"));
             }
-            let c = self.clip(clip, group_base, walk)?;
-            self.enc.groups[idx as usize].clip = Some(c);
+            clip = Some(self.clip(c, group_base, walk)?);
         }
         for child in g.children() {
             match child {
-                usvg::Node::Group(cg) => self.group(cg, idx, base, walk)?,
-                usvg::Node::Path(p) => self.path(p, idx, base, walk)?,
+                usvg::Node::Group(cg) => self.group(cg, base, walk)?,
+                usvg::Node::Path(p) => self.path(p, base, walk)?,
                 usvg::Node::Image(_) => {
                     // Clips ignore images (resvg draws only paths and text).
                     if !self.clip_mode {
@@ -172,48 +170,60 @@ impl Builder {
                     if t.flattened().children().is_empty() {
                         self.mark_unsupported(idx, "text");
                     } else {
-                        self.group(t.flattened(), idx, base, walk)?;
+                        self.group(t.flattened(), base, walk)?;
                     }
                 }
             }
         }
+        if self.out.enc.draws.len() == draws_at {
+            // The group draws nothing, so neither it nor its clip can change
+            // a pixel: leave both out (what it held is gone already).
+            self.out.enc.scene.truncate(scene_at);
+            self.out.enc.groups.truncate(idx as usize);
+            return Ok(());
+        }
+        if let Some(c) = clip {
+            self.out.enc.groups[idx as usize].clipped = true;
+            self.write_clip(c);
+        }
+        self.out.end_group();
         Ok(())
     }
 
-    /// Encodes a clip path into `self.enc.clips`; returns its index.
+    /// Encodes a clip path on its own, for [`Builder::write_clip`].
     fn clip(
         &mut self,
         clip: &usvg::ClipPath,
         group_base: Affine,
         walk: &mut Walk,
-    ) -> Result<u32, EncodeError> {
+    ) -> Result<ClipEncoding, EncodeError> {
         let base = group_base.then_apply(Affine::from_usvg(clip.transform()));
         if base.to_f32().is_none() {
             return Err(non_finite(format!("clipPath {}", clip.id()), "transform"));
         }
-        let mut sub = Builder::new(self.enc.width, self.enc.height, true);
-        sub.group(clip.root(), 0, base, walk)?;
+        let mut sub = Builder::new(self.out.enc.width, self.out.enc.height, true);
+        sub.group(clip.root(), base, walk)?;
         let inner = match clip.clip_path() {
-            Some(c2) => Some(self.clip(c2, group_base, walk)?),
+            Some(c2) => Some(Box::new(self.clip(c2, group_base, walk)?)),
             None => None,
         };
-        let encoding = sub.finish();
-        self.unsupported
-            .extend(encoding.unsupported.iter().copied());
-        self.enc.clips.push(Clip {
-            encoding,
-            clip: inner,
-        });
-        Ok(self.enc.clips.len() as u32 - 1)
+        let enc = sub.finish();
+        self.unsupported.extend(enc.unsupported.iter().copied());
+        Ok(ClipEncoding { enc, inner })
     }
 
-    fn path(
-        &mut self,
-        p: &usvg::Path,
-        group: u32,
-        base: Affine,
-        walk: &mut Walk,
-    ) -> Result<(), EncodeError> {
+    /// Writes a clip into the streams: `BeginClip`, its content, its own
+    /// clip (nested), `EndClip`.
+    fn write_clip(&mut self, clip: ClipEncoding) {
+        self.out.begin_clip();
+        self.out.append(clip.enc);
+        if let Some(inner) = clip.inner {
+            self.write_clip(*inner);
+        }
+        self.out.end_clip();
+    }
+
+    fn path(&mut self, p: &usvg::Path, base: Affine, walk: &mut Walk) -> Result<(), EncodeError> {
         let n = walk.paths_seen;
         walk.paths_seen += 1;
         if !p.is_visible() {
@@ -239,8 +249,10 @@ impl Builder {
             f32::NEG_INFINITY,
         ];
         for s in &subs {
-            let pts =
-                std::iter::once(s.start).chain(s.segs.iter().flat_map(|g| g.points().to_vec()));
+            let pts = std::iter::once(s.start).chain(s.segs.iter().flat_map(|g| {
+                let (p, n) = g.points();
+                p.into_iter().take(n)
+            }));
             for q in pts {
                 if !(q[0].is_finite() && q[1].is_finite()) {
                     return Err(non_finite(element(), "coordinate"));
@@ -268,7 +280,6 @@ impl Builder {
                         a: 1.0,
                     }),
                     opacity: 1.0,
-                    group,
                     id: p.id().to_string(),
                 };
                 let prepared: Vec<_> = subs.iter().filter_map(subpath::prepare_fill).collect();
@@ -307,7 +318,7 @@ impl Builder {
             };
             if self.skip_unseen && !prepared.is_empty() {
                 if !(opacity > 0.0) || style.stroke().is_some_and(|st| !(st.width > 0.0)) {
-                    self.enc.skipped.invisible += 1;
+                    self.out.enc.skipped.invisible += 1;
                     continue;
                 }
                 let reach = match &style {
@@ -315,7 +326,7 @@ impl Builder {
                     Style::Stroke(st) => 0.5 * st.width * transform.max_scale() * stroke_extent(st),
                 };
                 if !self.may_touch_output(bounds, reach) {
-                    self.enc.skipped.culled += 1;
+                    self.out.enc.skipped.culled += 1;
                     continue;
                 }
             }
@@ -326,7 +337,6 @@ impl Builder {
             let draw = Draw {
                 paint,
                 opacity,
-                group,
                 id: p.id().to_string(),
             };
             self.push(&prepared, transform, style, draw)
@@ -341,80 +351,22 @@ impl Builder {
         let m = reach + 1.0;
         !(b[2] + m < 0.0
             || b[3] + m < 0.0
-            || b[0] - m > self.enc.width as f32
-            || b[1] - m > self.enc.height as f32)
+            || b[0] - m > self.out.enc.width as f32
+            || b[1] - m > self.out.enc.height as f32)
     }
 
     /// Appends one encoded path. Writes nothing when `subpaths` is empty.
     /// Fails (before writing anything) with the name of a non-finite value.
     fn push(
         &mut self,
-        subpaths: &[Prepared],
+        subpaths: &[Subpath],
         transform: Transform,
         style: Style,
         draw: Draw,
     ) -> Result<(), &'static str> {
-        if subpaths.is_empty() {
-            return Ok(());
-        }
-        let stroke = style.is_stroke();
-        // Start tangents first, so that an error leaves the streams as they were.
-        let tangents = subpaths
-            .iter()
-            .map(|sp| {
-                let mut p = vec![sp.start];
-                if let Some(s0) = sp.segs.first() {
-                    p.extend_from_slice(s0.points());
-                }
-                let t = crate::first_tangent(&p);
-                if t[0].is_finite() && t[1].is_finite() {
-                    Ok(t)
-                } else {
-                    Err("start tangent")
-                }
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-
-        let enc = &mut self.enc;
-        let first_tag = enc.path_tags.len();
-        let mut first_bits = 0;
-        if self.last_transform != Some(transform) {
-            enc.transforms.push(transform);
-            self.last_transform = Some(transform);
-            first_bits |= bits::TRANSFORM;
-        }
-        if self.last_style.as_ref() != Some(&style) {
-            enc.styles.push(style.clone());
-            self.last_style = Some(style);
-            first_bits |= bits::STYLE;
-        }
-        for (sp, tangent) in subpaths.iter().zip(tangents) {
-            enc.path_data.push(sp.start);
-            let last = sp.segs.len() - 1;
-            for (i, seg) in sp.segs.iter().enumerate() {
-                enc.path_data.extend_from_slice(seg.points());
-                let mut tag = bits::F32 | seg.count;
-                if !stroke && i == last {
-                    tag |= bits::SUBPATH_END;
-                }
-                enc.path_tags.push(PathTag(tag));
-            }
-            if stroke {
-                enc.path_data.push(sp.start);
-                enc.path_data.push(tangent);
-                let mut tag = bits::F32 | 2 | bits::SUBPATH_END;
-                if sp.closed {
-                    tag |= bits::CLOSED;
-                }
-                enc.path_tags.push(PathTag(tag));
-            }
-        }
-        enc.path_tags[first_tag].0 |= first_bits;
-        if let Some(t) = enc.path_tags.last_mut() {
-            t.0 |= bits::PATH_END;
-        }
-        enc.draws.push(draw);
-        Ok(())
+        self.out
+            .try_path(transform, &style, draw, subpaths)
+            .map(|_| ())
     }
 }
 
@@ -436,20 +388,14 @@ fn stroke_extent(st: &crate::Stroke) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::subpath::Seg;
+    use crate::builder::Seg;
 
     #[test]
     fn overflowing_start_tangent_writes_nothing() {
         let mut b = Builder::new(10, 10, false);
-        b.enc.groups.push(Group {
-            parent: 0,
-            opacity: 1.0,
-            clip: None,
-            unsupported: Vec::new(),
-        });
-        let sp = Prepared {
+        let sp = Subpath {
             start: [-3e38, 0.0],
-            segs: vec![Seg::line([3e38, 0.0])],
+            segs: vec![Seg::Line([3e38, 0.0])],
             closed: false,
         };
         let style = Style::Stroke(crate::Stroke {
@@ -464,12 +410,13 @@ mod tests {
         let draw = Draw {
             paint: Paint::Unsupported("test"),
             opacity: 1.0,
-            group: 0,
             id: String::new(),
         };
         let r = b.push(&[sp], Transform::IDENTITY, style, draw);
         assert_eq!(r, Err("start tangent"));
-        assert!(b.enc.path_tags.is_empty() && b.enc.path_data.is_empty());
-        assert!(b.enc.transforms.is_empty() && b.enc.draws.is_empty());
+        let enc = b.finish();
+        assert!(enc.path_tags.is_empty() && enc.path_data.is_empty());
+        assert!(enc.transforms.is_empty() && enc.draws.is_empty());
+        assert!(enc.scene.is_empty());
     }
 }

@@ -7,12 +7,14 @@
 //!   device or the CPU twin ([`backend`]).
 //! * [`shaders`] embeds every `shaders/*.wgsl`; `build.rs` validates each one
 //!   with naga and fails the build on the first invalid shader.
+//! * [`dispatch::grid`] lays a workgroup count out on the 2-D dispatch grid.
 //! * [`smoke`] is a trivial compute kernel that proves a device works, and
 //!   [`test_support::gpu_or_skip`] is the skip-or-fail policy of GPU tests.
 
 pub mod backend;
 pub mod bind;
 pub mod device;
+pub mod dispatch;
 pub mod error;
 pub mod readback;
 pub mod shaders;

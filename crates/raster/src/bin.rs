@@ -62,22 +62,12 @@
 //! `backdrop_rule_matches_ray_casting` recomputes the rule against direct
 //! ray casting.
 
-use crate::fine::floor_i32;
+use crate::fixed::floor_i32;
 use crate::line::{AsLine, LineSeg};
+use crate::tile::{Piece, TILE};
 use crate::RasterError;
 
-/// Tile edge length in pixels.
-pub const TILE: u32 = 16;
 const TILE_F: f32 = TILE as f32;
-
-/// A piece of a line inside one tile, tile-local coordinates in `0..=16`.
-/// GPU layout: 4 × f32, 16 bytes.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
-#[repr(C)]
-pub struct Piece {
-    pub p0: [f32; 2],
-    pub p1: [f32; 2],
-}
 
 /// One tile of a path's bounding box. GPU layout: 3 × 32-bit words.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]

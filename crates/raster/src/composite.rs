@@ -20,13 +20,12 @@
 
 use crate::bin::PathTiles;
 use crate::coverage::tile_of_spans;
-use crate::fine::{RowSpans, TILE_PIXELS};
 use crate::paint::{PaintRecord, PAINT_NOTHING, PAINT_SOLID};
 use crate::scene::{
     Cmd, FlatScene, CMD_BEGIN, CMD_BEGIN_CLIP, CMD_DRAW, CMD_END, CMD_END_CLIP, FLAG_LAYER,
     FLAG_NEVER,
 };
-use crate::TILE;
+use crate::tile::{RowSpans, TILE, TILE_PIXELS};
 
 /// Premultiplied RGBA pixels of one tile, row-major.
 pub type TileRgba = [[f32; 4]; TILE_PIXELS];

@@ -3,8 +3,9 @@
 //! `tests/gpu_soup.rs` compares the GPU stroker's soups with the CPU's
 //! through it (within 1/255 per pixel).
 
-use crate::bin::{bin_path, BinStats, Grid, PathTiles, TILE};
-use crate::fine::{tile_coverage_spans, RowSpans, TILE_PIXELS};
+use crate::bin::{bin_path, BinStats, Grid, PathTiles};
+use crate::fine::tile_coverage_spans;
+use crate::tile::{RowSpans, TILE, TILE_PIXELS};
 use crate::line::AsLine;
 use crate::RasterError;
 use strokex_encode::FillRule;

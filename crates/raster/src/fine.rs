@@ -39,11 +39,11 @@
 //! exactly the rounded area of that cell, the value the GPU computes per
 //! pixel ([`piece_pixel_area`]).
 
-use crate::bin::{Piece, TILE};
+use crate::fixed::{floor_i32, quantize};
+pub use crate::fixed::AREA_ONE;
+use crate::tile::{Piece, RowSpans, TILE, TILE_PIXELS};
 use strokex_encode::FillRule;
 
-/// Pixels per tile.
-pub const TILE_PIXELS: usize = (TILE * TILE) as usize;
 const T: usize = TILE as usize;
 
 /// Coverage from accumulated signed area `a` (winding integrated over the
@@ -79,38 +79,6 @@ fn ramp_mean(t: f32, lo: f32, hi: f32, inv2w: f32) -> f32 {
         let d = t - lo;
         d * d * inv2w
     }
-}
-
-/// Fixed-point units per unit of area: accumulated area is an `i32` in
-/// units of 2⁻²⁰ pixel (module docs, "Fixed point").
-pub const AREA_ONE: f32 = 1_048_576.0;
-
-/// `⌊y⌋` for `|y| < 2³¹`, with neither a libm call (the x86-64 baseline has
-/// no rounding instruction, so `f64::floor` is a function call there) nor
-/// a saturating float-to-int conversion (Rust's `as`, which costs compares
-/// and branches): adding `1.5 · 2⁵²` rounds `y` to the nearest integer
-/// (ties to even) and leaves it in the low bits of the sum, and one compare
-/// steps down where that rounded up.
-#[inline]
-fn floor_f64(y: f64) -> i32 {
-    const MAGIC: f64 = 6_755_399_441_055_744.0; // 1.5 · 2⁵²
-    let t = y + MAGIC;
-    let nearest = t.to_bits() as u32 as i32;
-    nearest - i32::from(t - MAGIC > y)
-}
-
-/// `⌊v⌋` for `|v| < 2³¹`: equal to WGSL's `floor` for those values.
-#[inline]
-pub fn floor_i32(v: f32) -> i32 {
-    floor_f64(f64::from(v))
-}
-
-/// An area in fixed point: `⌊v · 2²⁰ + ½⌋`, the expression of `fine.wgsl`
-/// (the sum is rounded to f32 first, as there). Areas here lie in
-/// `[−2, 2]`.
-#[inline]
-pub fn quantize(v: f32) -> i32 {
-    floor_i32(v * AREA_ONE + 0.5)
 }
 
 /// Left-edge term of a piece end at height `y` on the tile's left edge,
@@ -317,10 +285,6 @@ fn tile_sums(pieces: &[Piece]) -> TileSums {
     }
     s
 }
-
-/// Per pixel row, the columns `[start, end)` outside which a tile's
-/// coverage is zero, so compositing can skip them.
-pub type RowSpans = [(u8, u8); T];
 
 /// Coverage in `0..=1` of a tile, row-major 16 × 16, and the span of each
 /// row outside which it is zero. A tile without pieces is filled with

@@ -22,15 +22,17 @@ pub mod bin;
 pub mod composite;
 pub mod coverage;
 pub mod fine;
+mod fixed;
 pub mod gpu;
 pub mod gradient;
 pub mod line;
 pub mod paint;
 mod render;
 pub mod scene;
+pub mod tile;
 mod validate;
 
-pub use bin::{BinStats, Grid, PathTiles, Piece, TileEntry, TILE};
+pub use bin::{BinStats, Grid, PathTiles, TileEntry};
 pub use coverage::{coverage, PathCoverage};
 pub use line::{group_by_path, polygon, AsLine, LineSeg, LineSource};
 pub use render::{
@@ -38,6 +40,7 @@ pub use render::{
     MAX_PIXELS,
 };
 pub use scene::{flatten_scene, FlatScene};
+pub use tile::{Piece, TILE, TILE_PIXELS};
 pub use validate::path_rules;
 
 /// Why a scene could not be rasterized.
@@ -53,14 +56,6 @@ pub enum RasterError {
     },
     #[error("line names path {path_ix}, but the encoding has {n_paths} paths")]
     PathIndex { path_ix: u32, n_paths: usize },
-    #[error("clip {clip}: {source}")]
-    Clip {
-        clip: u32,
-        #[source]
-        source: Box<RasterError>,
-    },
-    #[error("clip {clip}: flattening its encoding failed: {message}")]
-    ClipFlatten { clip: u32, message: String },
     #[error("malformed encoding: {0}")]
     Malformed(String),
     #[error("image of {width} x {height} pixels is too large")]

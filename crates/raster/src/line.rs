@@ -44,7 +44,7 @@ impl AsLine for LineSeg {
 }
 
 /// The stroker's soup line (`path_ix` is implied by where it is stored).
-impl AsLine for strokex_stroke::Line {
+impl AsLine for strokex_encode::Line {
     fn p0(&self) -> [f32; 2] {
         self.p0
     }
@@ -76,11 +76,11 @@ impl<L: AsLine> LineSource for Vec<Vec<L>> {
 }
 
 /// The stroker's output, grouped by path in draw order
-/// (`strokex_stroke::expand_cpu`).
-impl LineSource for strokex_stroke::LineSoup {
-    type Line = strokex_stroke::Line;
-    fn path_lines(&self, path_ix: usize) -> &[strokex_stroke::Line] {
-        strokex_stroke::LineSoup::path_lines(self, path_ix)
+/// (`strokex_encode::LineSoup`, what the stroker writes).
+impl LineSource for strokex_encode::LineSoup {
+    type Line = strokex_encode::Line;
+    fn path_lines(&self, path_ix: usize) -> &[strokex_encode::Line] {
+        strokex_encode::LineSoup::path_lines(self, path_ix)
     }
 }
 

@@ -1,4 +1,4 @@
-//! Whole-scene rendering: validate, flatten clips, bin every path, then run
+//! Whole-scene rendering: validate and flatten the scene, bin every path, then run
 //! the per-tile compositor over all tiles (tile rows in parallel) and
 //! convert to un-premultiplied RGBA8.
 //!
@@ -8,16 +8,15 @@
 //! `fine.wgsl`).
 
 use std::collections::BTreeSet;
-use std::fmt::Display;
 
 use rayon::prelude::*;
 use strokex_encode::Encoding;
 
-use crate::bin::{bin_path, Grid, PathTiles, TILE};
+use crate::bin::{bin_path, Grid, PathTiles};
 use crate::composite::{run_tile, TileRgba};
-use crate::fine::TILE_PIXELS;
+use crate::tile::{TILE, TILE_PIXELS};
 use crate::line::LineSource;
-use crate::scene::{cull_to_rows, flatten_scene, group_bboxes, FlatScene, PathLines};
+use crate::scene::{cull_to_rows, flatten_scene, group_bboxes, FlatScene};
 use crate::RasterError;
 
 /// An un-premultiplied RGBA8 image, row-major, 4 bytes per pixel.
@@ -95,24 +94,17 @@ fn round_byte(v: f32) -> u8 {
     nearest.wrapping_sub(u8::from(t - MAGIC > y))
 }
 
-/// The unsupported features of an encoding and its clips, each once.
+/// The unsupported features of an encoding, each once.
 pub fn warnings(enc: &Encoding) -> Vec<&'static str> {
-    fn collect(enc: &Encoding, out: &mut BTreeSet<&'static str>) {
-        out.extend(enc.unsupported.iter().copied());
-        for g in &enc.groups {
-            out.extend(g.unsupported.iter().copied());
-        }
-        for d in &enc.draws {
-            if let strokex_encode::Paint::Unsupported(what) = d.paint {
-                out.insert(what);
-            }
-        }
-        for c in &enc.clips {
-            collect(&c.encoding, out);
+    let mut set: BTreeSet<&'static str> = enc.unsupported.iter().copied().collect();
+    for g in &enc.groups {
+        set.extend(g.unsupported.iter().copied());
+    }
+    for d in &enc.draws {
+        if let strokex_encode::Paint::Unsupported(what) = d.paint {
+            set.insert(what);
         }
     }
-    let mut set = BTreeSet::new();
-    collect(enc, &mut set);
     set.into_iter().collect()
 }
 
@@ -150,39 +142,29 @@ where
     let results: Vec<Result<PathTiles, RasterError>> = (0..scene.paths.len())
         .into_par_iter()
         .with_min_len(16)
-        .map(|g| match scene.path_lines(lines, g) {
-            PathLines::Main(l) => bin_path(l, grid).map_err(|e| RasterError::Path {
+        .map(|g| {
+            bin_path(lines.path_lines(g), grid).map_err(|e| RasterError::Path {
                 path_ix: g,
                 source: Box::new(e),
-            }),
-            PathLines::Clip(l) => bin_path(l, grid),
+            })
         })
         .collect();
     results.into_iter().collect()
 }
 
-/// Renders an encoding. `lines` holds the line soup of every drawn path
-/// (device pixels); `flatten_clip` turns a clip's fill-only encoding into
-/// its line soup (the CLI passes the stroker's CPU expansion). The image is
+/// Renders an encoding. `lines` holds the line soup of every path of the
+/// encoding, clip paths included (device pixels). The image is
 /// `enc.width × enc.height`; `background` (straight RGBA8) lies under the
 /// scene, transparent when `None`.
-pub fn render<S, F, C, E>(
-    enc: &Encoding,
-    lines: &S,
-    flatten_clip: F,
-    background: Option<[u8; 4]>,
-) -> Result<Rendered, RasterError>
+pub fn render<S>(enc: &Encoding, lines: &S, background: Option<[u8; 4]>) -> Result<Rendered, RasterError>
 where
     S: LineSource + Sync + ?Sized,
     S::Line: Sync,
-    F: Fn(&Encoding) -> Result<C, E>,
-    C: LineSource,
-    E: Display,
 {
     let (w, h) = (enc.width, enc.height);
     check_size(w, h)?;
     let grid = Grid::new(w, h);
-    let mut scene = flatten_scene(enc, &flatten_clip)?;
+    let mut scene = flatten_scene(enc)?;
     let tiles = bin_all(&scene, lines, grid)?;
     let bboxes: Vec<[u32; 4]> = tiles.iter().map(|t| t.bbox).collect();
     group_bboxes(&mut scene.cmds, &bboxes);
@@ -237,20 +219,12 @@ where
 }
 
 /// [`render`] without the warnings.
-pub fn render_cpu<S, F, C, E>(
-    enc: &Encoding,
-    lines: &S,
-    flatten_clip: F,
-    background: Option<[u8; 4]>,
-) -> Result<Image, RasterError>
+pub fn render_cpu<S>(enc: &Encoding, lines: &S, background: Option<[u8; 4]>) -> Result<Image, RasterError>
 where
     S: LineSource + Sync + ?Sized,
     S::Line: Sync,
-    F: Fn(&Encoding) -> Result<C, E>,
-    C: LineSource,
-    E: Display,
 {
-    render(enc, lines, flatten_clip, background).map(|r| r.image)
+    render(enc, lines, background).map(|r| r.image)
 }
 
 #[cfg(test)]

@@ -1,7 +1,8 @@
-//! The flat scene both rasterizers run: every path of the encoding and of
-//! its clip encodings numbered in one list, paints as flat records
-//! ([`crate::paint`]), and the draw list as one linear command stream that
-//! a tile runs from start to end on a stack of layers.
+//! The flat scene both rasterizers run: every path of the encoding (clip
+//! paths included: they are paths of the one stream) with its fill rule and
+//! paint as a flat record ([`crate::paint`]), and the encoding's scene
+//! stream as one linear command stream that a tile runs from start to end
+//! on a stack of layers.
 //!
 //! # Command stream (`CMD_*`, the same in `shaders/fine.wgsl`)
 //!
@@ -13,14 +14,13 @@
 //! | `BEGIN_CLIP bbox` | push a transparent layer for a clip's own drawing |
 //! | `END_CLIP bbox` | pop layer `m`, then `top ← top · m_a` (every channel) |
 //!
-//! A group with a clip becomes `BEGIN(LAYER) content BEGIN_CLIP clip-content
-//! END_CLIP END`. The clip's content is its own encoding's stream (whose
-//! groups may have clips of their own); a clip that is itself clipped
-//! (`clip-path` on a `clipPath`) nests one more `BEGIN_CLIP … END_CLIP`
-//! inside it, so its alpha is multiplied by the inner mask: resvg's
-//! intersection. A clip used by several groups is repeated in the stream
-//! (its paths are not: they are binned once). Skips are relative, so clip
-//! streams are copied without relocation.
+//! The commands are the encoding's scene items one for one
+//! ([`strokex_encode::SceneItem`]): a group with a clip is `BEGIN(LAYER)
+//! content BEGIN_CLIP clip-content END_CLIP END`, where the clip's content
+//! may hold groups with clips of their own, and a clip that is itself
+//! clipped (`clip-path` on a `clipPath`) nests one more `BEGIN_CLIP …
+//! END_CLIP` inside it, so its alpha is multiplied by the inner mask:
+//! resvg's intersection.
 //!
 //! `bbox` is the tile box of the group's own content (not of its clip):
 //! outside it the group draws nothing, so skipping it there changes no
@@ -30,11 +30,8 @@
 //! drops every command whose box misses its tile before any pixel runs the
 //! stream, which gives the pixels of the CPU's jump.
 
-use std::fmt::Display;
+use strokex_encode::{Encoding, FillRule, SceneItem};
 
-use strokex_encode::{Encoding, FillRule};
-
-use crate::line::{AsLine, LineSeg, LineSource};
 use crate::paint::PaintRecord;
 use crate::validate::{check, path_rules};
 use crate::RasterError;
@@ -50,11 +47,7 @@ pub const FLAG_LAYER: u32 = 1;
 /// `BEGIN` flag: the group is never drawn (mask or filter).
 pub const FLAG_NEVER: u32 = 2;
 
-/// Clip encodings nest (clip paths inside clip paths); deeper than this is
-/// treated as malformed.
-pub const MAX_CLIP_DEPTH: usize = 64;
-
-/// Longest command stream accepted (clips repeated per use count).
+/// Longest command stream accepted.
 pub const MAX_CMDS: usize = 1 << 24;
 
 /// One command, 32 bytes; WGSL `struct Cmd { tag: u32, arg: u32, opacity:
@@ -81,6 +74,7 @@ pub struct ScenePath {
 /// An encoding flattened for the rasterizers (module docs).
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct FlatScene {
+    /// One per path of the encoding, in path order.
     pub paths: Vec<ScenePath>,
     pub paints: Vec<PaintRecord>,
     /// Two entries per gradient stop (see [`crate::paint`]).
@@ -88,238 +82,75 @@ pub struct FlatScene {
     pub cmds: Vec<Cmd>,
     /// Deepest layer stack a tile can need.
     pub max_depth: u32,
-    /// Paths `0..n_main` are the encoding's draws (their lines stay with
-    /// the caller's [`LineSource`]); the rest belong to clips.
-    pub n_main: usize,
-    /// Lines of path `n_main + i`.
-    pub clip_lines: Vec<Vec<LineSeg>>,
 }
 
-/// The lines of one path of a flat scene.
-#[derive(Debug)]
-pub enum PathLines<'a, L> {
-    Main(&'a [L]),
-    Clip(&'a [LineSeg]),
-}
-
-impl FlatScene {
-    pub fn path_lines<'a, S: LineSource + ?Sized>(
-        &'a self,
-        main: &'a S,
-        g: usize,
-    ) -> PathLines<'a, S::Line> {
-        if g < self.n_main {
-            PathLines::Main(main.path_lines(g))
-        } else {
-            PathLines::Clip(&self.clip_lines[g - self.n_main])
-        }
+/// Flattens `enc` (validated here) into a [`FlatScene`].
+pub fn flatten_scene(enc: &Encoding) -> Result<FlatScene, RasterError> {
+    check(enc)?;
+    if enc.scene.len() > MAX_CMDS {
+        return Err(RasterError::Malformed(format!(
+            "the command stream would exceed {MAX_CMDS} commands"
+        )));
     }
-}
-
-/// A clip of one scene level: its stream and its own clip.
-struct ClipStream {
-    cmds: Vec<Cmd>,
-    inner: Option<u32>,
-}
-
-struct Builder<'f, F> {
-    scene: FlatScene,
-    flatten: &'f F,
-}
-
-fn chain(parents: &[u32], mut g: u32) -> Vec<u32> {
-    let mut c = vec![g];
-    while g != 0 {
-        g = parents[g as usize];
-        c.push(g);
+    let rules = path_rules(enc)?;
+    let mut scene = FlatScene::default();
+    for (d, rule) in enc.draws.iter().zip(rules) {
+        let paint = scene.paints.len() as u32;
+        let rec = PaintRecord::new(&d.paint, d.opacity, &mut scene.stops);
+        scene.paints.push(rec);
+        scene.paths.push(ScenePath { rule, paint });
     }
-    c.reverse();
-    c
-}
-
-fn too_long() -> RasterError {
-    RasterError::Malformed(format!(
-        "the command stream would exceed {MAX_CMDS} commands"
-    ))
-}
-
-/// Appends the stream of clip `ci` (and of the clips it is clipped by).
-fn push_clip(out: &mut Vec<Cmd>, clips: &[ClipStream], ci: u32) -> Result<(), RasterError> {
-    let mut depth = 0;
-    let mut next = Some(ci);
-    let mut opened = 0;
-    while let Some(c) = next {
-        depth += 1;
-        if depth > MAX_CLIP_DEPTH {
-            return Err(RasterError::Malformed(format!(
-                "clip paths nested deeper than {MAX_CLIP_DEPTH}"
-            )));
-        }
-        let clip = clips.get(c as usize).ok_or_else(|| {
-            RasterError::Malformed(format!("clip {c} of {} referenced", clips.len()))
-        })?;
-        if out.len() + clip.cmds.len() + 2 * depth > MAX_CMDS {
-            return Err(too_long());
-        }
-        out.push(Cmd {
-            tag: CMD_BEGIN_CLIP,
-            ..Cmd::default()
-        });
-        out.extend_from_slice(&clip.cmds);
-        opened += 1;
-        next = clip.inner;
-    }
-    for _ in 0..opened {
-        out.push(Cmd {
-            tag: CMD_END_CLIP,
-            ..Cmd::default()
-        });
-    }
-    Ok(())
-}
-
-impl<F, C, E> Builder<'_, F>
-where
-    F: Fn(&Encoding) -> Result<C, E>,
-    C: LineSource,
-    E: Display,
-{
-    /// Numbers `enc`'s paths (after those already listed), builds its clips
-    /// and returns its command stream.
-    fn scene(
-        &mut self,
-        enc: &Encoding,
-        lines: Option<&C>,
-        depth: usize,
-    ) -> Result<Vec<Cmd>, RasterError> {
-        if depth > MAX_CLIP_DEPTH {
-            return Err(RasterError::Malformed(format!(
-                "clip paths nested deeper than {MAX_CLIP_DEPTH}"
-            )));
-        }
-        check(enc)?;
-        let rules = path_rules(enc)?;
-        let base = self.scene.paths.len() as u32;
-        for (i, (d, rule)) in enc.draws.iter().zip(rules).enumerate() {
-            let paint = self.scene.paints.len() as u32;
-            let rec = PaintRecord::new(&d.paint, d.opacity, &mut self.scene.stops);
-            self.scene.paints.push(rec);
-            self.scene.paths.push(ScenePath { rule, paint });
-            if let Some(src) = lines {
-                let segs: Vec<LineSeg> = src
-                    .path_lines(i)
-                    .iter()
-                    .map(|l| LineSeg::new(l.p0(), l.p1()))
-                    .collect();
-                if let Some(bad) = segs.iter().position(|l| !l.is_finite()) {
-                    return Err(RasterError::Path {
-                        path_ix: i,
-                        source: Box::new(RasterError::NonFinite { line: bad }),
-                    });
-                }
-                self.scene.clip_lines.push(segs);
-            }
-        }
-        let mut clips = Vec::with_capacity(enc.clips.len());
-        for (ci, c) in enc.clips.iter().enumerate() {
-            let ci = ci as u32;
-            let clines = (self.flatten)(&c.encoding).map_err(|e| RasterError::ClipFlatten {
-                clip: ci,
-                message: e.to_string(),
-            })?;
-            let cmds = self
-                .scene(&c.encoding, Some(&clines), depth + 1)
-                .map_err(|e| RasterError::Clip {
-                    clip: ci,
-                    source: Box::new(e),
-                })?;
-            clips.push(ClipStream {
-                cmds,
-                inner: c.clip,
-            });
-        }
-
-        let parents: Vec<u32> = enc.groups.iter().map(|g| g.parent).collect();
-        let mut out: Vec<Cmd> = Vec::new();
-        // (group, index of its BEGIN)
-        let mut stack: Vec<(u32, usize)> = Vec::new();
-        let close = |out: &mut Vec<Cmd>, stack: &mut Vec<(u32, usize)>| {
-            let (g, at) = stack.pop().expect("close on a non-empty stack");
-            let info = &enc.groups[g as usize];
-            if let Some(c) = info.clip {
-                push_clip(out, &clips, c)?;
-            }
-            let flags = out[at].flags & FLAG_LAYER;
-            out[at].arg = (out.len() - at) as u32;
-            out.push(Cmd {
-                tag: CMD_END,
-                opacity: info.opacity,
-                flags,
+    let mut cmds: Vec<Cmd> = Vec::with_capacity(enc.scene.len());
+    // The BEGIN of each open group, and the group.
+    let mut open: Vec<(usize, u32)> = Vec::new();
+    for item in &enc.scene {
+        let cmd = match *item {
+            SceneItem::Draw(i) => Cmd {
+                tag: CMD_DRAW,
+                arg: i,
                 ..Cmd::default()
-            });
-            Ok::<(), RasterError>(())
-        };
-        for (i, d) in enc.draws.iter().enumerate() {
-            let want = chain(&parents, d.group);
-            let common = stack
-                .iter()
-                .zip(&want)
-                .take_while(|((s, _), w)| s == *w)
-                .count();
-            while stack.len() > common {
-                close(&mut out, &mut stack)?;
-            }
-            for &w in &want[common..] {
-                let g = &enc.groups[w as usize];
+            },
+            SceneItem::Begin(g) => {
+                let group = &enc.groups[g as usize];
                 let mut flags = 0;
-                if g.opacity < 1.0 || g.clip.is_some() {
+                if group.needs_layer() {
                     flags |= FLAG_LAYER;
                 }
-                if g.unsupported.iter().any(|u| *u == "mask" || *u == "filter") {
+                if group.never_drawn() {
                     flags |= FLAG_NEVER;
                 }
-                stack.push((w, out.len()));
-                out.push(Cmd {
+                open.push((cmds.len(), g));
+                Cmd {
                     tag: CMD_BEGIN,
                     flags,
                     ..Cmd::default()
-                });
+                }
             }
-            out.push(Cmd {
-                tag: CMD_DRAW,
-                arg: base + i as u32,
+            SceneItem::End => {
+                // `check` balanced the stream.
+                let (at, g) = open.pop().expect("a BEGIN for every END");
+                cmds[at].arg = (cmds.len() - at) as u32;
+                Cmd {
+                    tag: CMD_END,
+                    opacity: enc.groups[g as usize].opacity,
+                    flags: cmds[at].flags & FLAG_LAYER,
+                    ..Cmd::default()
+                }
+            }
+            SceneItem::BeginClip => Cmd {
+                tag: CMD_BEGIN_CLIP,
                 ..Cmd::default()
-            });
-            if out.len() > MAX_CMDS {
-                return Err(too_long());
-            }
-        }
-        while !stack.is_empty() {
-            close(&mut out, &mut stack)?;
-        }
-        Ok(out)
+            },
+            SceneItem::EndClip => Cmd {
+                tag: CMD_END_CLIP,
+                ..Cmd::default()
+            },
+        };
+        cmds.push(cmd);
     }
-}
-
-/// Flattens `enc` (validated here) into a [`FlatScene`]. `flatten_clip`
-/// turns a clip's encoding into its lines.
-pub fn flatten_scene<F, C, E>(enc: &Encoding, flatten_clip: &F) -> Result<FlatScene, RasterError>
-where
-    F: Fn(&Encoding) -> Result<C, E>,
-    C: LineSource,
-    E: Display,
-{
-    let mut b = Builder {
-        scene: FlatScene {
-            n_main: enc.draws.len(),
-            ..FlatScene::default()
-        },
-        flatten: flatten_clip,
-    };
-    let cmds = b.scene(enc, None, 0)?;
-    b.scene.max_depth = max_depth(&cmds);
-    b.scene.cmds = cmds;
-    Ok(b.scene)
+    scene.max_depth = max_depth(&cmds);
+    scene.cmds = cmds;
+    Ok(scene)
 }
 
 /// Deepest layer stack the stream needs.

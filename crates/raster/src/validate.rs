@@ -1,10 +1,11 @@
 //! Structural checks of an encoding before rasterizing: every index the
-//! renderer follows must be in range, the group tree must be parent before
-//! child, and clip references must not loop. The renderer then indexes
-//! without further checks and cannot panic on a malformed encoding.
+//! renderer follows must be in range, and the scene stream must be
+//! balanced, draw every path once in order, and nest no deeper than
+//! [`MAX_NESTING`]. The renderer then indexes without further checks and
+//! cannot panic on a malformed encoding.
 
 use crate::RasterError;
-use strokex_encode::{Encoding, FillRule, SegmentIndices, Style};
+use strokex_encode::{Encoding, FillRule, SceneItem, SegmentIndices, Style};
 
 fn bad(msg: String) -> RasterError {
     RasterError::Malformed(msg)
@@ -42,52 +43,83 @@ pub fn path_rules(enc: &Encoding) -> Result<Vec<FillRule>, RasterError> {
     Ok(out)
 }
 
-/// Checks groups, draws and clips of one encoding (not its clips' own
-/// encodings: those are checked when they are prepared).
+/// Deepest nesting of groups and clips the scene stream may have. usvg
+/// itself refuses deeper documents long before this.
+pub const MAX_NESTING: usize = 1 << 12;
+
+/// Checks the draws, groups and scene stream of an encoding.
 pub(crate) fn check(enc: &Encoding) -> Result<(), RasterError> {
-    let ng = enc.groups.len();
-    let nc = enc.clips.len();
-    if ng == 0 && !enc.draws.is_empty() {
-        return Err(bad("draws but no root group".into()));
-    }
     for (i, g) in enc.groups.iter().enumerate() {
-        if i > 0 && g.parent as usize >= i {
-            return Err(bad(format!(
-                "group {i}: parent {} is not before it",
-                g.parent
-            )));
-        }
         if !(0.0..=1.0).contains(&g.opacity) {
             return Err(bad(format!("group {i}: opacity {}", g.opacity)));
         }
-        if let Some(c) = g.clip {
-            if c as usize >= nc {
-                return Err(bad(format!("group {i}: clip {c} of {nc}")));
-            }
-        }
     }
     for (i, d) in enc.draws.iter().enumerate() {
-        if d.group as usize >= ng {
-            return Err(bad(format!("draw {i}: group {} of {ng}", d.group)));
-        }
         if !(0.0..=1.0).contains(&d.opacity) {
             return Err(bad(format!("draw {i}: opacity {}", d.opacity)));
         }
     }
-    for (i, c) in enc.clips.iter().enumerate() {
-        // Follow the clip-of-clip chain; longer than the list means a loop.
-        let mut cur = c.clip;
-        let mut steps = 0;
-        while let Some(n) = cur {
-            if n as usize >= nc {
-                return Err(bad(format!("clip {i}: clip {n} of {nc}")));
+    // Open spans: Some(group) for a group, None for a clip; and whether the
+    // group's clip has been seen.
+    let mut open: Vec<(Option<u32>, bool)> = Vec::new();
+    let (mut next_draw, mut next_group) = (0u32, 0u32);
+    for (at, item) in enc.scene.iter().enumerate() {
+        let err = |m: &str| bad(format!("scene item {at}: {m}"));
+        match *item {
+            SceneItem::Draw(i) => {
+                if i != next_draw || i as usize >= enc.draws.len() {
+                    return Err(err(&format!("draws path {i}, expected {next_draw}")));
+                }
+                if open.is_empty() {
+                    return Err(err("draw outside any group"));
+                }
+                next_draw += 1;
             }
-            steps += 1;
-            if steps > nc {
-                return Err(bad(format!("clip {i}: clip-path references loop")));
+            SceneItem::Begin(g) => {
+                if g != next_group || g as usize >= enc.groups.len() {
+                    return Err(err(&format!("opens group {g}, expected {next_group}")));
+                }
+                next_group += 1;
+                open.push((Some(g), false));
             }
-            cur = enc.clips[n as usize].clip;
+            SceneItem::BeginClip => match open.last_mut() {
+                Some((Some(g), seen)) if enc.groups[*g as usize].clipped && !*seen => {
+                    *seen = true;
+                    open.push((None, false));
+                }
+                // A clip of a clip path nests at the end of the clip.
+                Some((None, seen)) if !*seen => {
+                    *seen = true;
+                    open.push((None, false));
+                }
+                _ => return Err(err("a clip where none belongs")),
+            },
+            SceneItem::EndClip => match open.pop() {
+                Some((None, _)) => {}
+                _ => return Err(err("EndClip without BeginClip")),
+            },
+            SceneItem::End => match open.pop() {
+                Some((Some(g), seen)) => {
+                    if enc.groups[g as usize].clipped != seen {
+                        return Err(err(&format!("group {g}: clip missing or not declared")));
+                    }
+                }
+                _ => return Err(err("End without Begin")),
+            },
         }
+        if open.len() > MAX_NESTING {
+            return Err(err(&format!("groups and clips nested deeper than {MAX_NESTING}")));
+        }
+    }
+    if !open.is_empty() {
+        return Err(bad(format!("scene stream ends with {} spans open", open.len())));
+    }
+    if next_draw as usize != enc.draws.len() || next_group as usize != enc.groups.len() {
+        return Err(bad(format!(
+            "scene stream draws {next_draw} of {} paths and opens {next_group} of {} groups",
+            enc.draws.len(),
+            enc.groups.len()
+        )));
     }
     Ok(())
 }

@@ -4,8 +4,8 @@
 //!
 //! # Passes
 //!
-//! 1. Upload the flat scene ([`crate::scene`]): every path's lines (the
-//!    encoding's draws, then the clip paths), path records, paints, stops.
+//! 1. Upload the flat scene ([`crate::scene`]): every path's lines (clip
+//!    paths included), path records, paints, stops.
 //! 2. `bbox_main` (a thread per line) and `alloc_main` (one workgroup): each
 //!    path's tile box and first tile, and the totals, which the host reads
 //!    back with the boxes. The tile and piece buffers are then made to
@@ -39,8 +39,6 @@
 //! its last bit and a channel by one step of rounding. Tests
 //! (`crates/raster/tests/gpu_raster.rs`) compare with the CPU twin.
 
-use std::fmt::Display;
-
 use strokex_encode::{Encoding, FillRule};
 use strokex_gpu::bind::{
     bind_in_order, layout_in_order, pipeline_layout, READ_ONLY, READ_WRITE, UNIFORM,
@@ -50,7 +48,7 @@ use wgpu::util::DeviceExt;
 
 use crate::line::{AsLine, LineSource};
 use crate::render::{background_premul, check_size, warnings};
-use crate::scene::{flatten_scene, group_bboxes, FlatScene, PathLines};
+use crate::scene::{flatten_scene, group_bboxes, FlatScene};
 use crate::{Image, RasterError, Rendered};
 
 /// Layers one pixel can stack on the GPU (`MAX_LAYERS` in `fine.wgsl`).
@@ -220,7 +218,7 @@ fn groups_for(items: u64, per_group: u64, max_dim: u32) -> Result<(u32, u32), Ra
     }
     let too_many = || RasterError::DeviceLimit(format!("{total} workgroups in one dispatch"));
     let total = u32::try_from(total).map_err(|_| too_many())?;
-    strokex_stroke::gpu::flatten::grid(total, max_dim).ok_or_else(too_many)
+    strokex_gpu::dispatch::grid(total, max_dim).ok_or_else(too_many)
 }
 
 impl GpuRasterizer {
@@ -269,23 +267,19 @@ impl GpuRasterizer {
     /// [`RasterError::DeviceLimit`] where the scene does not fit the device
     /// (the caller may then use the CPU twin) and [`RasterError::Gpu`] when
     /// the device fails.
-    pub fn render<S, F, C, E>(
+    pub fn render<S>(
         &self,
         gpu: &Gpu,
         enc: &Encoding,
         lines: &S,
-        flatten_clip: F,
         background: Option<[u8; 4]>,
     ) -> Result<(Rendered, GpuRasterStats), RasterError>
     where
         S: LineSource + ?Sized,
-        F: Fn(&Encoding) -> Result<C, E>,
-        C: LineSource,
-        E: Display,
     {
         let (w, h) = (enc.width, enc.height);
         check_size(w, h)?;
-        let scene = flatten_scene(enc, &flatten_clip)?;
+        let scene = flatten_scene(enc)?;
         if scene.max_depth > MAX_LAYERS {
             return Err(RasterError::DeviceLimit(format!(
                 "groups and clips nest {} layers deep; the GPU rasterizer holds {MAX_LAYERS}",
@@ -526,7 +520,8 @@ where
 {
     let mut out = Vec::new();
     for g in 0..scene.paths.len() {
-        let mut push = |i: usize, p0: [f32; 2], p1: [f32; 2]| {
+        for (i, l) in lines.path_lines(g).iter().enumerate() {
+            let (p0, p1) = (l.p0(), l.p1());
             if !(p0.iter().chain(&p1).all(|v| v.is_finite())) {
                 return Err(RasterError::Path {
                     path_ix: g,
@@ -539,19 +534,6 @@ where
                 path: g as u32,
                 _pad: 0,
             });
-            Ok(())
-        };
-        match scene.path_lines(lines, g) {
-            PathLines::Main(ls) => {
-                for (i, l) in ls.iter().enumerate() {
-                    push(i, l.p0(), l.p1())?;
-                }
-            }
-            PathLines::Clip(ls) => {
-                for (i, l) in ls.iter().enumerate() {
-                    push(i, l.p0, l.p1)?;
-                }
-            }
         }
     }
     Ok(out)

@@ -128,8 +128,9 @@ pub fn dash_encoding(enc: &Encoding, tol: f32) -> Result<Option<Encoding>, Strok
         }
     }
     let mut out = b.finish();
+    // The paths keep their numbers, so the scene stream stays as it was.
     out.groups = enc.groups.clone();
-    out.clips = enc.clips.clone();
+    out.scene = enc.scene.clone();
     out.unsupported = enc.unsupported.clone();
     Ok(Some(out))
 }

@@ -15,8 +15,8 @@ use std::process::ExitCode;
 
 use anyhow::{anyhow, Context as _, Result};
 
-use crate::args::{CompareArgs, CompareOptions};
-use crate::context::Context;
+use crate::cli::args::{CompareArgs, CompareOptions};
+use crate::cli::context::Context;
 
 pub fn run(args: &CompareArgs, _ctx: &Context) -> Result<ExitCode> {
     compare_files(&args.expected, &args.actual, &args.thresholds)?;
@@ -168,7 +168,7 @@ pub fn compare_files(expected: &Path, actual: &Path, t: &CompareOptions) -> Resu
         .context(actual.display().to_string());
     }
     let (per_pixel, stats) = diff(&e, &a, t.channel_tolerance);
-    crate::output::print(&format!("{}\n", stats.summary()))?;
+    crate::cli::output::print(&format!("{}\n", stats.summary()))?;
     if stats.within(t) {
         return Ok(());
     }
@@ -187,16 +187,10 @@ pub fn compare_files(expected: &Path, actual: &Path, t: &CompareOptions) -> Resu
         ))
         .context(shown_actual);
     }
-    crate::output::check_output_path(&diff_path)?;
+    crate::cli::output::check_output_path(&diff_path)?;
     let img = diff_image(&e, &a, &per_pixel);
-    let png = super::render::encode_png(&strokex_raster::Image {
-        width: img.width,
-        height: img.height,
-        rgba: img.rgba,
-    })
-    .map_err(|err| anyhow!("encoding the PNG: {err}"))
-    .with_context(|| diff_path.display().to_string())?;
-    crate::output::write_atomic(&diff_path, &png)?;
+    let png = strokex::encode_png(img.width, img.height, &img.rgba);
+    crate::cli::output::write_atomic(&diff_path, &png)?;
     Err(anyhow!("{beyond}; diff image: {}", diff_path.display())).context(shown_actual)
 }
 

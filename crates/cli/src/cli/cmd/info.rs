@@ -13,21 +13,36 @@ use anyhow::Result;
 use serde_json::json;
 use strokex_encode::{SceneStats, Stages};
 
-use crate::args::InfoArgs;
-use crate::context::Context;
-use crate::load::Scene;
+use std::path::Path;
+
+use anyhow::Context as _;
+use strokex::Scene;
+
+use crate::cli::args::InfoArgs;
+use crate::cli::context::Context;
+use crate::cli::pipeline::read_input;
 
 pub fn run(args: &InfoArgs, ctx: &Context) -> Result<()> {
-    let scene = crate::load::load_scene(&args.input, &args.size, ctx)?;
+    let shown = args.input.display().to_string();
+    let data = read_input(&args.input).with_context(|| shown.clone())?;
+    let scene = strokex::Renderer::new()
+        .encode_svg(&data, &args.size.options_for(&args.input))
+        .with_context(|| shown.clone())?;
+    if scene.fonts_loaded > 0 {
+        ctx.note(format_args!(
+            "loaded {} system font faces in {:.0?}",
+            scene.fonts_loaded, scene.font_load
+        ));
+    }
     let stats = SceneStats::from_encoding(&scene.encoding);
     let text = if args.json {
-        let mut s = serde_json::to_string_pretty(&to_json(&scene, &stats))?;
+        let mut s = serde_json::to_string_pretty(&to_json(&args.input, &scene, &stats))?;
         s.push('\n');
         s
     } else {
-        to_text(&scene, &stats)
+        to_text(&args.input, &scene, &stats)
     };
-    crate::output::print(&text)
+    crate::cli::output::print(&text)
 }
 
 /// One stage: needed or skipped, and why.
@@ -88,12 +103,12 @@ fn counts(m: &BTreeMap<&'static str, usize>) -> String {
         .join(", ")
 }
 
-pub fn to_text(scene: &Scene, st: &SceneStats) -> String {
+pub fn to_text(path: &Path, scene: &Scene, st: &SceneStats) -> String {
     let mut s = String::new();
     let (sw, sh) = scene.svg_size;
     let z = &scene.size;
     // Writing to a String cannot fail.
-    let _ = writeln!(s, "file: {}", scene.path.display());
+    let _ = writeln!(s, "file: {}", path.display());
     let _ = writeln!(s, "svg size: {sw} x {sh}");
     let _ = writeln!(
         s,
@@ -160,7 +175,7 @@ fn gpu_pipelines(scene: &Scene) -> String {
     )
 }
 
-pub fn to_json(scene: &Scene, st: &SceneStats) -> serde_json::Value {
+pub fn to_json(path: &Path, scene: &Scene, st: &SceneStats) -> serde_json::Value {
     let stages: serde_json::Map<String, serde_json::Value> = stage_lines(st, st.stages())
         .into_iter()
         .map(|l| {
@@ -171,7 +186,7 @@ pub fn to_json(scene: &Scene, st: &SceneStats) -> serde_json::Value {
         })
         .collect();
     json!({
-        "file": scene.path.display().to_string(),
+        "file": path.display().to_string(),
         "svg_size": [scene.svg_size.0, scene.svg_size.1],
         "output_size": [scene.size.width, scene.size.height],
         "scale": [scene.size.scale_x, scene.size.scale_y],

@@ -8,7 +8,7 @@
 //! the whole batch: each file's stroke expansion and rasterizing take their
 //! turns on it while the other files parse, encode and write PNGs on the
 //! CPU threads (a pipeline through one device). Each file goes through the same
-//! [`render_file`](super::render::render_file) as single-file rendering, so
+//! [`render_file`] as single-file rendering, so
 //! the PNGs are byte-identical to it. One failed file never stops the
 //! others: each failure is listed at the end with its reason, followed by
 //! the summary `N rendered, M failed, K skipped in X.XX s` on stderr, and the
@@ -28,9 +28,11 @@ use std::sync::Mutex;
 use anyhow::{anyhow, Context as _, Result};
 use rayon::prelude::*;
 
-use crate::args::RenderArgs;
-use crate::context::Context;
-use crate::expander::Expander;
+use strokex::Renderer;
+
+use crate::cli::args::RenderArgs;
+use crate::cli::context::Context;
+use crate::cli::pipeline::{render_file, renderer};
 
 /// One file to render.
 #[derive(Debug, Clone, PartialEq)]
@@ -142,7 +144,7 @@ pub fn run(args: &RenderArgs, ctx: &Context) -> Result<ExitCode> {
         .out_dir
         .as_deref()
         .ok_or_else(|| anyhow!("batch rendering needs an output folder (-o OUTDIR)"))?;
-    let expander = Expander::select(args.opts.backend, ctx).context("nothing was written")?;
+    let renderer = renderer(args.opts.backend.into(), ctx).context("nothing was written")?;
     if out_dir.exists() && !out_dir.is_dir() {
         return Err(anyhow!("the output folder is not a folder"))
             .context(out_dir.display().to_string());
@@ -171,7 +173,7 @@ pub fn run(args: &RenderArgs, ctx: &Context) -> Result<ExitCode> {
     let outcomes: Vec<Outcome> = pool.install(|| {
         jobs.par_iter()
             .map(|job| {
-                let outcome = run_job(job, args, ctx, &progress, &expander);
+                let outcome = run_job(job, args, ctx, &progress, &renderer);
                 progress.done(&job.input, &outcome);
                 outcome
             })
@@ -209,7 +211,7 @@ fn run_job(
     args: &RenderArgs,
     ctx: &Context,
     progress: &Progress,
-    expander: &Expander,
+    renderer: &Renderer,
 ) -> Outcome {
     if args.skip_existing && job.output.exists() {
         return Outcome::Skipped;
@@ -220,7 +222,7 @@ fn run_job(
                 .map_err(|e| anyhow!("cannot create the output folder: {e}"))
                 .with_context(|| parent.display().to_string())?;
         }
-        super::render::render_file(&job.input, &job.output, &args.opts, ctx, expander)
+        render_file(&job.input, &job.output, &args.opts, ctx, renderer)
     })();
     match result {
         Ok(warning) => {
@@ -281,7 +283,7 @@ impl Progress {
             Progress::Lines(lock) => {
                 let _guard = lock.lock().unwrap_or_else(|e| e.into_inner());
                 // A closed stdout only ends the per-file lines.
-                let _ = crate::output::print(&line);
+                let _ = crate::cli::output::print(&line);
             }
             Progress::Bar(bar) => {
                 if let Outcome::Failed(_) = outcome {

@@ -8,9 +8,11 @@
 //! Exit codes: 0 success, 1 any error (printed as `strokex: <file>:
 //! <problem>`), 2 usage errors (clap's default).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
+use anyhow::{anyhow, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use strokex::DEFAULT_TOLERANCE;
 
 #[derive(Debug, Parser)]
 #[command(
@@ -46,7 +48,7 @@ pub enum Command {
     /// Print what a scene holds and which pipeline stages it needs.
     Info(InfoArgs),
     /// Expand the strokes of an SVG into fill outlines (JSON or SVG).
-    Expand(crate::cmd::expand::ExpandArgs),
+    Expand(ExpandArgs),
 }
 
 /// Output size options shared by the commands that draw.
@@ -83,20 +85,53 @@ pub enum Backend {
     Cpu,
 }
 
-impl From<Backend> for strokex_gpu::BackendRequest {
+impl From<Backend> for strokex::Backend {
     fn from(b: Backend) -> Self {
         match b {
-            Backend::Auto => strokex_gpu::BackendRequest::Auto,
-            Backend::Gpu => strokex_gpu::BackendRequest::Gpu,
-            Backend::Cpu => strokex_gpu::BackendRequest::Cpu,
+            Backend::Auto => strokex::Backend::Auto,
+            Backend::Gpu => strokex::Backend::Gpu,
+            Backend::Cpu => strokex::Backend::Cpu,
         }
     }
 }
 
-/// Flattening tolerance: the largest distance, in device pixels, between
-/// the true outline and its approximation (see
-/// `strokex_stroke::DEFAULT_TOLERANCE` for why 0.1).
-pub const DEFAULT_TOLERANCE: f32 = strokex_stroke::DEFAULT_TOLERANCE;
+impl SizeArgs {
+    /// The library options for this size, otherwise the defaults.
+    pub fn options(&self) -> strokex::Options {
+        strokex::Options {
+            width: self.width,
+            height: self.height,
+            zoom: self.zoom,
+            max_pixels: self.max_pixels.unwrap_or(strokex::DEFAULT_MAX_PIXELS),
+            parse_timeout: Some(parse_timeout()),
+            ..strokex::Options::default()
+        }
+    }
+
+    /// [`SizeArgs::options`] for the file `input`: relative image
+    /// references resolve against its folder, as resvg does.
+    pub fn options_for(&self, input: &Path) -> strokex::Options {
+        strokex::Options {
+            resources_dir: std::fs::canonicalize(input)
+                .ok()
+                .and_then(|p| p.parent().map(Path::to_path_buf)),
+            ..self.options()
+        }
+    }
+}
+
+/// How long parsing one file may take: `STROKEX_PARSE_TIMEOUT_S` seconds
+/// (a positive number), else [`strokex::DEFAULT_PARSE_TIMEOUT`].
+pub fn parse_timeout() -> std::time::Duration {
+    std::env::var("STROKEX_PARSE_TIMEOUT_S")
+        .ok()
+        .and_then(|v| v.trim().parse::<f64>().ok())
+        .filter(|s| s.is_finite() && *s > 0.0)
+        .map_or(
+            strokex::DEFAULT_PARSE_TIMEOUT,
+            std::time::Duration::from_secs_f64,
+        )
+}
 
 /// `strokex render`: `IN.svg OUT.png` (single file), or `INPUT... -o
 /// OUTDIR` (batch: files and folders, searched recursively for `*.svg`).
@@ -185,6 +220,71 @@ pub struct RenderOptions {
     /// transparent when absent.
     #[arg(long, value_name = "COLOR", value_parser = parse_color)]
     pub background: Option<[u8; 4]>,
+}
+
+impl RenderOptions {
+    /// The library options for rendering `input`.
+    pub fn options_for(&self, input: &Path) -> strokex::Options {
+        strokex::Options {
+            tolerance: self.tolerance,
+            backend: self.backend.into(),
+            background: self.background,
+            ..self.size.options_for(input)
+        }
+    }
+}
+
+/// `strokex expand IN.svg -o OUT.json|OUT.svg`.
+#[derive(Debug, Args)]
+pub struct ExpandArgs {
+    /// Input SVG file.
+    pub input: PathBuf,
+    /// Output file: `.json` (outlines as data) or `.svg` (outlines drawn).
+    #[arg(short, long, value_name = "OUT")]
+    pub output: PathBuf,
+    #[command(flatten)]
+    pub size: SizeArgs,
+    /// Flattening tolerance in device pixels (finite, > 0).
+    #[arg(long, value_name = "PX", default_value_t = DEFAULT_TOLERANCE, value_parser = parse_tolerance, allow_negative_numbers = true)]
+    pub tolerance: f32,
+    /// Which stroke expansion runs: `gpu` (any adapter, lavapipe included;
+    /// an error without one), `cpu` (the CPU twin) or `auto` (a hardware GPU
+    /// if there is one, else the CPU twin).
+    #[arg(long, value_enum, default_value_t = Backend::Auto)]
+    pub backend: Backend,
+}
+
+impl ExpandArgs {
+    /// The library options for expanding the input.
+    pub fn options(&self) -> strokex::Options {
+        strokex::Options {
+            tolerance: self.tolerance,
+            backend: self.backend.into(),
+            ..self.size.options_for(&self.input)
+        }
+    }
+}
+
+/// What `expand -o` asks for, from its extension.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ExpandFormat {
+    Json,
+    Svg,
+}
+
+impl ExpandFormat {
+    pub fn from_path(p: &Path) -> Result<ExpandFormat> {
+        match p
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase)
+            .as_deref()
+        {
+            Some("json") => Ok(ExpandFormat::Json),
+            Some("svg") => Ok(ExpandFormat::Svg),
+            _ => Err(anyhow!("{}: output must end in .json or .svg", p.display())),
+        }
+    }
 }
 
 /// `strokex compare EXPECTED.png ACTUAL.png`.
@@ -378,6 +478,20 @@ mod tests {
         ] {
             assert!(parse_color(bad).is_err(), "{bad:?} accepted");
         }
+    }
+
+    #[test]
+    fn format_from_extension() {
+        assert_eq!(
+            ExpandFormat::from_path(Path::new("a.json")).unwrap(),
+            ExpandFormat::Json
+        );
+        assert_eq!(
+            ExpandFormat::from_path(Path::new("a.SVG")).unwrap(),
+            ExpandFormat::Svg
+        );
+        assert!(ExpandFormat::from_path(Path::new("a.png")).is_err());
+        assert!(ExpandFormat::from_path(Path::new("noext")).is_err());
     }
 
     #[test]

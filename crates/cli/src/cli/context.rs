@@ -2,7 +2,7 @@
 //! `--quiet`; progress notes only with `--verbose`. Errors are not printed
 //! here but returned, and `main` prints them whatever the verbosity.
 
-use crate::args::GlobalArgs;
+use crate::cli::args::GlobalArgs;
 
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Context {

@@ -1,0 +1,61 @@
+//! `strokex expand IN.svg -o OUT.json|OUT.svg`: stroke expansion only, the
+//! outlines written as JSON or SVG ([`strokex::Outlines`] has the formats).
+//!
+//! The scene is encoded, then expanded by the backend's stroke kernels
+//! (`--backend`: the GPU kernels or their CPU twin) into a line soup in
+//! output pixels. Both backends write the same format; `--backend gpu`
+//! without an adapter is an error, never a silent fallback. The output is
+//! written atomically.
+
+use anyhow::{Context as _, Result};
+
+use crate::cli::args::{ExpandArgs, ExpandFormat};
+use crate::cli::context::Context;
+use crate::cli::pipeline::{read_input, renderer};
+
+pub fn run(args: &ExpandArgs, ctx: &Context) -> Result<()> {
+    let format = ExpandFormat::from_path(&args.output)?;
+    crate::cli::output::check_output_path(&args.output)?;
+    let input = args.input.display().to_string();
+    let renderer = renderer(args.backend.into(), ctx)
+        .with_context(|| format!("{input}: {} was not written", args.output.display()))?;
+    let data = read_input(&args.input).with_context(|| input.clone())?;
+    let options = args.options();
+    let scene = renderer
+        .encode_svg(&data, &options)
+        .with_context(|| input.clone())?;
+    if !scene.encoding.unsupported.is_empty() {
+        ctx.warn(format_args!(
+            "{input}: not drawn yet: {}",
+            scene.encoding.unsupported.join(", ")
+        ));
+    }
+    let outlines = renderer
+        .expand_scene(&scene, &options)
+        .with_context(|| input.clone())?;
+    ctx.note(format_args!(
+        "expanded {} paths into {} lines in {:.1?} (tolerance {} px)",
+        outlines.paths.len(),
+        outlines.n_lines(),
+        outlines.took,
+        args.tolerance
+    ));
+    let bytes = match format {
+        ExpandFormat::Json => outlines.to_json().into_bytes(),
+        ExpandFormat::Svg => {
+            let svg = outlines.to_svg();
+            if svg.open_lines > 0 {
+                ctx.warn(format_args!(
+                    "{input}: {} of {} lines do not chain into closed outlines; \
+                     they are written as open subpaths",
+                    svg.open_lines,
+                    outlines.n_lines()
+                ));
+            }
+            svg.text.into_bytes()
+        }
+    };
+    crate::cli::output::write_atomic(&args.output, &bytes)?;
+    ctx.note(format_args!("wrote {}", args.output.display()));
+    Ok(())
+}

@@ -1,0 +1,125 @@
+//! A rendered image: [`Image`], with the warnings and figures of its render.
+
+use std::time::Duration;
+
+use image::ImageEncoder as _;
+
+/// Something the renderer did not do as the file asks, reported with the
+/// result rather than printed.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Warning {
+    /// Features of the file that are not drawn yet, sorted, each once
+    /// (`"mask"`, `"filter"`, `"pattern"`, …).
+    NotDrawn(Vec<&'static str>),
+}
+
+impl std::fmt::Display for Warning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Warning::NotDrawn(what) => write!(f, "not drawn yet: {}", what.join(", ")),
+        }
+    }
+}
+
+/// What one render measured and chose, for `-v` and benchmarks.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RenderStats {
+    pub parse: Duration,
+    pub encode: Duration,
+    pub expand: Duration,
+    pub raster: Duration,
+    /// Encoded paths (clip paths included) and path tags.
+    pub paths: usize,
+    pub segments: usize,
+    /// Lines of the soup.
+    pub lines: usize,
+    /// Where strokes were expanded: `"cpu"` or `"gpu"`.
+    pub expand_backend: &'static str,
+    /// Where the scene was rasterized: `"cpu"`, `"gpu"`, or `"cpu: WHY"`
+    /// when the GPU was asked for but the scene did not fit it.
+    pub raster_backend: String,
+    /// The GPU adapter, when one was used.
+    pub adapter: Option<String>,
+    /// System font faces loaded for this render (0 when none were needed
+    /// or they were loaded before), and how long that took.
+    pub fonts_loaded: usize,
+    pub font_load: Duration,
+}
+
+/// An un-premultiplied RGBA8 image, row-major, 4 bytes a pixel: the bytes
+/// the PNG holds.
+#[derive(Clone, Debug)]
+pub struct Image {
+    pub(crate) width: u32,
+    pub(crate) height: u32,
+    pub(crate) rgba: Vec<u8>,
+    pub(crate) warnings: Vec<Warning>,
+    pub(crate) stats: RenderStats,
+}
+
+impl Image {
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// RGBA8, not premultiplied, row-major.
+    pub fn pixels(&self) -> &[u8] {
+        &self.rgba
+    }
+
+    /// The pixel at `(x, y)`.
+    pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
+        let i = ((y as usize) * (self.width as usize) + x as usize) * 4;
+        [
+            self.rgba[i],
+            self.rgba[i + 1],
+            self.rgba[i + 2],
+            self.rgba[i + 3],
+        ]
+    }
+
+    /// What was not drawn as the file asks.
+    pub fn warnings(&self) -> &[Warning] {
+        &self.warnings
+    }
+
+    /// Timings and backends of the render.
+    pub fn stats(&self) -> &RenderStats {
+        &self.stats
+    }
+
+    /// The image as an RGBA8 PNG. The encoder is deterministic: the same
+    /// pixels give the same bytes.
+    pub fn to_png(&self) -> Vec<u8> {
+        encode_png(self.width, self.height, &self.rgba)
+    }
+}
+
+/// RGBA8 pixels as a PNG.
+pub fn encode_png(width: u32, height: u32, rgba: &[u8]) -> Vec<u8> {
+    let mut out = Vec::new();
+    // Writing into a Vec cannot fail, and the size matches the pixels
+    // (every `Image` is built that way; a mismatch is a bug).
+    image::codecs::png::PngEncoder::new(&mut out)
+        .write_image(rgba, width, height, image::ExtendedColorType::Rgba8)
+        .expect("RGBA8 pixels of the given size encode as PNG");
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn png_round_trips() {
+        let rgba = vec![255, 0, 0, 255, 0, 0, 0, 0];
+        let png = encode_png(2, 1, &rgba);
+        let back = image::load_from_memory(&png).unwrap().to_rgba8();
+        assert_eq!((back.width(), back.height()), (2, 1));
+        assert_eq!(back.as_raw(), &rgba);
+    }
+}

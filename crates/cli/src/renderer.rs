@@ -1,0 +1,201 @@
+//! The render pipeline: SVG bytes → usvg tree ([`crate::parse`]) → scene
+//! encoding at the output size (`strokex_encode`) → line soup (the stroke
+//! kernels or their CPU twin) → pixels (the rasterizer or its CPU twin),
+//! with the devices of [`crate::backend`] kept for every render of one
+//! [`Renderer`].
+
+use std::collections::BTreeSet;
+use std::sync::OnceLock;
+use std::time::{Duration, Instant};
+
+use strokex_encode::Encoding;
+
+use crate::backend::Devices;
+use crate::image::{Image, RenderStats, Warning};
+use crate::outlines::Outlines;
+use crate::size::{output_size, OutputSize};
+use crate::{Backend, Error, Options};
+
+/// A parsed and encoded scene: what the pipeline draws.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    /// The SVG's own size (usvg's `Tree::size`).
+    pub svg_size: (f32, f32),
+    /// The output size and the scale to it.
+    pub size: OutputSize,
+    pub encoding: Encoding,
+    /// How long parsing and encoding took.
+    pub parse: Duration,
+    pub encode: Duration,
+    /// System font faces loaded to parse it (0 when none were needed or
+    /// they were ready), and how long that took.
+    pub fonts_loaded: usize,
+    pub font_load: Duration,
+}
+
+/// Renders SVGs, keeping the GPU devices and compiled pipelines for every
+/// render it does (a batch shares one). Cheap to create: devices are made
+/// when a render first needs them.
+#[derive(Debug, Default)]
+pub struct Renderer {
+    devices: Devices,
+}
+
+impl Renderer {
+    pub fn new() -> Renderer {
+        Renderer::default()
+    }
+
+    /// Makes the device `backend` uses ready now (a render would make it
+    /// on first need) and names its adapter; `None` when the CPU twins run
+    /// ([`Renderer::cpu_reason`] says why). `Backend::Gpu` without an
+    /// adapter is an error, so a caller can fail before any work.
+    pub fn prepare(&self, backend: Backend) -> Result<Option<String>, Error> {
+        Ok(self.devices.device(backend)?.map(|s| s.summary()))
+    }
+
+    /// Why `backend` draws on the CPU twins, once a scene needed its device
+    /// and none was had (for notes); `None` otherwise.
+    pub fn cpu_reason(&self, backend: Backend) -> Option<String> {
+        if backend == Backend::Cpu {
+            return None;
+        }
+        self.devices.cpu_reason(backend)
+    }
+
+    /// Parses `data` (SVG, or gzip-compressed SVGZ) and encodes it at the
+    /// size `options` ask for.
+    pub fn encode_svg(&self, data: &[u8], options: &Options) -> Result<Scene, Error> {
+        let parsed = crate::parse::parse(data, options)?;
+        let mut scene = self.encode_tree(&parsed.tree, options)?;
+        scene.parse = parsed.took;
+        scene.fonts_loaded = parsed.fonts_loaded;
+        scene.font_load = parsed.font_load;
+        Ok(scene)
+    }
+
+    /// Encodes a usvg tree at the size `options` ask for.
+    pub fn encode_tree(&self, tree: &usvg::Tree, options: &Options) -> Result<Scene, Error> {
+        let svg_size = (tree.size().width(), tree.size().height());
+        let size = output_size(svg_size, options)?;
+        let t = Instant::now();
+        let encoding = strokex_encode::encode(tree, &size.encode_options())?;
+        Ok(Scene {
+            svg_size,
+            size,
+            encoding,
+            parse: Duration::ZERO,
+            encode: t.elapsed(),
+            fonts_loaded: 0,
+            font_load: Duration::ZERO,
+        })
+    }
+
+    /// Renders SVG bytes.
+    pub fn render_svg(&self, data: &[u8], options: &Options) -> Result<Image, Error> {
+        let scene = self.encode_svg(data, options)?;
+        self.render_scene(&scene, options)
+    }
+
+    /// Renders a usvg tree.
+    pub fn render_tree(&self, tree: &usvg::Tree, options: &Options) -> Result<Image, Error> {
+        let scene = self.encode_tree(tree, options)?;
+        self.render_scene(&scene, options)
+    }
+
+    /// Renders an encoded scene: expands it and rasterizes it where
+    /// `options.backend` says.
+    pub fn render_scene(&self, scene: &Scene, options: &Options) -> Result<Image, Error> {
+        check_tolerance(options.tolerance)?;
+        let enc = &scene.encoding;
+        let target = self.devices.target(options.backend, enc)?;
+        let t = Instant::now();
+        let soup = target.expand(enc, options.tolerance)?;
+        let expand = t.elapsed();
+        let t = Instant::now();
+        let (rendered, raster_backend) = target.rasterize(enc, &soup, options.background)?;
+        let raster = t.elapsed();
+        let not_drawn: BTreeSet<&'static str> = rendered
+            .warnings
+            .iter()
+            .chain(&enc.unsupported)
+            .copied()
+            .collect();
+        let mut warnings = Vec::new();
+        if !not_drawn.is_empty() {
+            warnings.push(Warning::NotDrawn(not_drawn.into_iter().collect()));
+        }
+        let img = rendered.image;
+        Ok(Image {
+            width: img.width,
+            height: img.height,
+            rgba: img.rgba,
+            warnings,
+            stats: RenderStats {
+                parse: scene.parse,
+                encode: scene.encode,
+                expand,
+                raster,
+                paths: enc.n_paths(),
+                segments: enc.path_tags.len(),
+                lines: soup.lines.len(),
+                expand_backend: target.name(),
+                raster_backend,
+                adapter: target.adapter(),
+                fonts_loaded: scene.fonts_loaded,
+                font_load: scene.font_load,
+            },
+        })
+    }
+
+    /// The outlines of SVG bytes: every painted path (fills and strokes,
+    /// clip paths left out) as closed loops of lines in output pixels.
+    pub fn expand_svg(&self, data: &[u8], options: &Options) -> Result<Outlines, Error> {
+        let scene = self.encode_svg(data, options)?;
+        self.expand_scene(&scene, options)
+    }
+
+    /// [`Renderer::expand_svg`] of an encoded scene.
+    pub fn expand_scene(&self, scene: &Scene, options: &Options) -> Result<Outlines, Error> {
+        check_tolerance(options.tolerance)?;
+        let enc = &scene.encoding;
+        let target = self.devices.target(options.backend, enc)?;
+        let t = Instant::now();
+        let soup = target.expand(enc, options.tolerance)?;
+        Outlines::new(enc, &soup, options.tolerance, target.name(), t.elapsed())
+    }
+}
+
+/// A tolerance the stroker accepts, checked before any device is touched.
+fn check_tolerance(tol: f32) -> Result<(), Error> {
+    if tol.is_finite() && tol > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::Options(format!(
+            "tolerance {tol} is not a finite number above 0"
+        )))
+    }
+}
+
+/// The renderer the free functions share, so that a process creates each
+/// device once.
+fn shared() -> &'static Renderer {
+    static SHARED: OnceLock<Renderer> = OnceLock::new();
+    SHARED.get_or_init(Renderer::new)
+}
+
+/// Renders SVG bytes (or gzip-compressed SVGZ) as `options` say.
+pub fn render_svg(data: &[u8], options: &Options) -> Result<Image, Error> {
+    shared().render_svg(data, options)
+}
+
+/// Renders a usvg tree as `options` say (its parse options are the
+/// caller's; `options`' font and resource fields are not used).
+pub fn render_tree(tree: &usvg::Tree, options: &Options) -> Result<Image, Error> {
+    shared().render_tree(tree, options)
+}
+
+/// The outlines of SVG bytes: see [`Renderer::expand_svg`].
+pub fn expand_svg(data: &[u8], options: &Options) -> Result<Outlines, Error> {
+    shared().expand_svg(data, options)
+}
