@@ -63,13 +63,17 @@ impl GpuStack {
     }
 }
 
+/// Why a device could not be had: whether there is no adapter at all, and
+/// the message.
+type NoDevice = (bool, String);
+
 /// The devices of a renderer, each created on first need.
 #[derive(Debug, Default)]
 pub(crate) struct Devices {
     /// For [`Backend::Gpu`]: any adapter, or why there is none.
-    any: OnceLock<Result<GpuStack, String>>,
+    any: OnceLock<Result<GpuStack, NoDevice>>,
     /// For [`Backend::Auto`]: a hardware adapter, or why not.
-    hardware: OnceLock<Result<GpuStack, String>>,
+    hardware: OnceLock<Result<GpuStack, NoDevice>>,
 }
 
 /// Where one scene goes.
@@ -91,12 +95,16 @@ impl Devices {
         };
         let made = slot.get_or_init(|| match strokex_gpu::select_backend(backend.into()) {
             Ok(strokex_gpu::Selection::Gpu(g)) => Ok(GpuStack::new(*g)),
-            Ok(strokex_gpu::Selection::Cpu { reason }) => Err(reason),
-            Err(e) => Err(e.to_string()),
+            Ok(strokex_gpu::Selection::Cpu { reason }) => Err((false, reason)),
+            Err(e) => Err((
+                matches!(e, strokex_gpu::GpuError::NoAdapter { .. }),
+                e.to_string(),
+            )),
         });
         match (made, backend) {
             (Ok(s), _) => Ok(Some(s)),
-            (Err(why), Backend::Gpu) => Err(Error::Gpu(why.clone())),
+            (Err((true, why)), Backend::Gpu) => Err(Error::NoAdapter(why.clone())),
+            (Err((false, why)), Backend::Gpu) => Err(Error::Gpu(why.clone())),
             (Err(_), _) => Ok(None),
         }
     }
@@ -109,7 +117,8 @@ impl Devices {
             Backend::Gpu => &self.any,
             Backend::Auto => &self.hardware,
         };
-        slot.get().and_then(|r| r.as_ref().err().cloned())
+        slot.get()
+            .and_then(|r| r.as_ref().err().map(|(_, why)| why.clone()))
     }
 
     /// Where `enc` goes under `backend` (see the module docs).

@@ -21,7 +21,10 @@ pub enum Error {
     Expand(#[from] strokex_stroke::StrokeError),
     #[error("rasterizing: {0}")]
     Raster(#[from] strokex_raster::RasterError),
-    /// `Backend::Gpu` was asked for and no device could be had.
+    /// `Backend::Gpu` was asked for and there is no wgpu adapter at all.
+    #[error("--backend gpu: {0}")]
+    NoAdapter(String),
+    /// `Backend::Gpu` was asked for and its device could not be created.
     #[error("--backend gpu: {0}")]
     Gpu(String),
     /// The outlines hold a value no file format can carry (a non-finite

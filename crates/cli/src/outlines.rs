@@ -52,6 +52,8 @@ pub struct Outlines {
     /// Where the strokes were expanded (`"cpu"` or `"gpu"`) and how long
     /// it took.
     pub backend: &'static str,
+    /// The GPU adapter, when one expanded the strokes.
+    pub adapter: Option<String>,
     pub took: Duration,
     /// Features of the scene that are not drawn yet (masks, filters, …),
     /// sorted, each once.
@@ -66,6 +68,7 @@ impl Outlines {
         soup: &LineSoup,
         tolerance: f32,
         backend: &'static str,
+        adapter: Option<String>,
         took: Duration,
     ) -> Result<Outlines, Error> {
         let clip = enc.clip_paths();
@@ -101,6 +104,7 @@ impl Outlines {
             tolerance,
             paths,
             backend,
+            adapter,
             took,
             not_drawn: enc.unsupported.clone(),
         })

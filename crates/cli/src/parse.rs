@@ -55,8 +55,8 @@ pub(crate) fn font_database(fonts: &FontOptions) -> (Arc<usvg::fontdb::Database>
         None if fonts.system_fonts => system_fonts(),
         None => Arc::new(usvg::fontdb::Database::new()),
     };
-    let own_sources = fonts.database.is_none()
-        && (!fonts.font_files.is_empty() || !fonts.font_dirs.is_empty());
+    let own_sources =
+        fonts.database.is_none() && (!fonts.font_files.is_empty() || !fonts.font_dirs.is_empty());
     let families = [
         &fonts.serif,
         &fonts.sans_serif,
@@ -98,7 +98,10 @@ pub(crate) fn font_database(fonts: &FontOptions) -> (Arc<usvg::fontdb::Database>
 
 /// The usvg options for `options`, with fonts when `text` (see the module
 /// docs), and how many font faces were loaded for it in what time.
-pub(crate) fn usvg_options(options: &Options, text: bool) -> (usvg::Options<'static>, usize, Duration) {
+pub(crate) fn usvg_options(
+    options: &Options,
+    text: bool,
+) -> (usvg::Options<'static>, usize, Duration) {
     let mut opt = usvg::Options {
         resources_dir: options.resources_dir.clone(),
         dpi: options.dpi,

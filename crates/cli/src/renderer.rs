@@ -106,8 +106,21 @@ impl Renderer {
     /// Renders an encoded scene: expands it and rasterizes it where
     /// `options.backend` says.
     pub fn render_scene(&self, scene: &Scene, options: &Options) -> Result<Image, Error> {
+        let mut image = self.render_encoding(&scene.encoding, options)?;
+        let s = &mut image.stats;
+        s.parse = scene.parse;
+        s.encode = scene.encode;
+        s.fonts_loaded = scene.fonts_loaded;
+        s.font_load = scene.font_load;
+        Ok(image)
+    }
+
+    /// Renders an encoding made by `strokex_encode` (at a size and root
+    /// transform of the caller's choosing): expands it and rasterizes it
+    /// where `options.backend` says. The size fields of `options` are not
+    /// used.
+    pub fn render_encoding(&self, enc: &Encoding, options: &Options) -> Result<Image, Error> {
         check_tolerance(options.tolerance)?;
-        let enc = &scene.encoding;
         let target = self.devices.target(options.backend, enc)?;
         let t = Instant::now();
         let soup = target.expand(enc, options.tolerance)?;
@@ -132,8 +145,6 @@ impl Renderer {
             rgba: img.rgba,
             warnings,
             stats: RenderStats {
-                parse: scene.parse,
-                encode: scene.encode,
                 expand,
                 raster,
                 paths: enc.n_paths(),
@@ -142,8 +153,7 @@ impl Renderer {
                 expand_backend: target.name(),
                 raster_backend,
                 adapter: target.adapter(),
-                fonts_loaded: scene.fonts_loaded,
-                font_load: scene.font_load,
+                ..RenderStats::default()
             },
         })
     }
@@ -162,7 +172,15 @@ impl Renderer {
         let target = self.devices.target(options.backend, enc)?;
         let t = Instant::now();
         let soup = target.expand(enc, options.tolerance)?;
-        Outlines::new(enc, &soup, options.tolerance, target.name(), t.elapsed())
+        let took = t.elapsed();
+        Outlines::new(
+            enc,
+            &soup,
+            options.tolerance,
+            target.name(),
+            target.adapter(),
+            took,
+        )
     }
 }
 

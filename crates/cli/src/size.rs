@@ -74,14 +74,18 @@ pub fn output_size(svg: (f32, f32), args: &Options) -> Result<OutputSize, Error>
     }
     if let Some(z) = args.zoom {
         if !(z.is_finite() && z > 0.0) {
-            return Err(Error::Options(format!("zoom {z} is not a finite number above 0")));
+            return Err(Error::Options(format!(
+                "zoom {z} is not a finite number above 0"
+            )));
         }
     }
     if args.width == Some(0) || args.height == Some(0) {
         return Err(Error::Options("width and height must be at least 1".into()));
     }
     if !(w.is_finite() && h.is_finite() && w > 0.0 && h > 0.0) {
-        return Err(size_err(format!("SVG size {w} x {h} is not a positive finite size")));
+        return Err(size_err(format!(
+            "SVG size {w} x {h} is not a positive finite size"
+        )));
     }
     let (tw, th) = match (args.width, args.height, args.zoom) {
         (Some(ow), Some(oh), _) => fit_inside((w, h), (ow as f32, oh as f32)),

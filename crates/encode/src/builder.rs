@@ -213,8 +213,7 @@ impl EncodingBuilder {
                 continue;
             }
             enc.path_data.push(sp.start);
-            let closing = (sp.closed || !stroke)
-                && sp.segs.last().map(Seg::end) != Some(sp.start);
+            let closing = (sp.closed || !stroke) && sp.segs.last().map(Seg::end) != Some(sp.start);
             let n = sp.segs.len() + usize::from(closing);
             let segs = sp
                 .segs
@@ -264,29 +263,53 @@ impl EncodingBuilder {
     /// one holds: its paths, draws and groups are renumbered after this
     /// one's, and its scene stream follows this one's. Its first path
     /// carries the transform and style bits (a builder's first path always
-    /// does), so its transform and style entries stay its own.
+    /// does), so its transform and style entries stay its own, except that
+    /// a first entry equal to the one in effect here is shared instead of
+    /// repeated.
     pub(crate) fn append(&mut self, other: Encoding) {
         let (d0, g0) = (self.enc.draws.len() as u32, self.enc.groups.len() as u32);
-        let enc = &mut self.enc;
-        if let Some(t) = other.transforms.last() {
+        let Encoding {
+            mut path_tags,
+            path_data,
+            mut transforms,
+            mut styles,
+            draws,
+            groups,
+            scene,
+            skipped,
+            ..
+        } = other;
+        if let Some(first) = path_tags.first_mut() {
+            if first.0 & bits::TRANSFORM != 0 && transforms.first() == self.last_transform.as_ref()
+            {
+                first.0 &= !bits::TRANSFORM;
+                transforms.remove(0);
+            }
+            if first.0 & bits::STYLE != 0 && styles.first() == self.last_style.as_ref() {
+                first.0 &= !bits::STYLE;
+                styles.remove(0);
+            }
+        }
+        if let Some(t) = transforms.last() {
             self.last_transform = Some(*t);
         }
-        if let Some(s) = other.styles.last() {
+        if let Some(s) = styles.last() {
             self.last_style = Some(s.clone());
         }
-        enc.path_tags.extend_from_slice(&other.path_tags);
-        enc.path_data.extend_from_slice(&other.path_data);
-        enc.transforms.extend_from_slice(&other.transforms);
-        enc.styles.extend(other.styles);
-        enc.draws.extend(other.draws);
-        enc.groups.extend(other.groups);
-        enc.scene.extend(other.scene.iter().map(|item| match *item {
+        let enc = &mut self.enc;
+        enc.path_tags.extend_from_slice(&path_tags);
+        enc.path_data.extend_from_slice(&path_data);
+        enc.transforms.extend_from_slice(&transforms);
+        enc.styles.extend(styles);
+        enc.draws.extend(draws);
+        enc.groups.extend(groups);
+        enc.scene.extend(scene.iter().map(|item| match *item {
             SceneItem::Draw(i) => SceneItem::Draw(i + d0),
             SceneItem::Begin(g) => SceneItem::Begin(g + g0),
             other => other,
         }));
-        enc.skipped.culled += other.skipped.culled;
-        enc.skipped.invisible += other.skipped.invisible;
+        enc.skipped.culled += skipped.culled;
+        enc.skipped.invisible += skipped.invisible;
     }
 
     pub fn finish(mut self) -> Encoding {

@@ -6,13 +6,15 @@ use std::collections::BTreeMap;
 
 use crate::{Cap, Encoding, Join, Style};
 
-/// Counts over an encoding (the main drawing; clip encodings are not
-/// included). Segment counts are of encoded segments: inserted closing
-/// lines (and the zero-length line of `M x y Z`) count as lines, stroke cap
+/// Counts over an encoding, clip paths included (they are paths of the one
+/// stream). Segment counts are of encoded segments: inserted closing lines
+/// (and the zero-length line of `M x y Z`) count as lines, stroke cap
 /// markers are counted apart.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SceneStats {
     pub paths: usize,
+    /// Of `paths`, those drawn as clip content (their coverage only).
+    pub clip_paths: usize,
     pub fill_paths: usize,
     pub stroke_paths: usize,
     pub subpaths: usize,
@@ -71,6 +73,7 @@ impl SceneStats {
     pub fn from_encoding(enc: &Encoding) -> SceneStats {
         let mut st = SceneStats {
             paths: enc.n_paths(),
+            clip_paths: enc.clip_paths().iter().filter(|c| **c).count(),
             max_transform_scale: enc
                 .transforms
                 .iter()

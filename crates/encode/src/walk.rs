@@ -31,9 +31,7 @@ use std::collections::BTreeSet;
 use crate::affine::Affine;
 use crate::builder::{EncodingBuilder, Subpath};
 use crate::subpath;
-use crate::{
-    Color, Draw, EncodeError, EncodeOptions, Encoding, Group, Paint, Style, Transform,
-};
+use crate::{Color, Draw, EncodeError, EncodeOptions, Encoding, Group, Paint, Style, Transform};
 
 /// Shared across the main encoding and its clip encodings.
 struct Walk {

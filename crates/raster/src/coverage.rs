@@ -5,8 +5,8 @@
 
 use crate::bin::{bin_path, BinStats, Grid, PathTiles};
 use crate::fine::tile_coverage_spans;
-use crate::tile::{RowSpans, TILE, TILE_PIXELS};
 use crate::line::AsLine;
+use crate::tile::{RowSpans, TILE, TILE_PIXELS};
 use crate::RasterError;
 use strokex_encode::FillRule;
 

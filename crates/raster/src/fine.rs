@@ -39,8 +39,8 @@
 //! exactly the rounded area of that cell, the value the GPU computes per
 //! pixel ([`piece_pixel_area`]).
 
-use crate::fixed::{floor_i32, quantize};
 pub use crate::fixed::AREA_ONE;
+use crate::fixed::{floor_i32, quantize};
 use crate::tile::{Piece, RowSpans, TILE, TILE_PIXELS};
 use strokex_encode::FillRule;
 

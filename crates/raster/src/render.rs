@@ -14,9 +14,9 @@ use strokex_encode::Encoding;
 
 use crate::bin::{bin_path, Grid, PathTiles};
 use crate::composite::{run_tile, TileRgba};
-use crate::tile::{TILE, TILE_PIXELS};
 use crate::line::LineSource;
 use crate::scene::{cull_to_rows, flatten_scene, group_bboxes, FlatScene};
+use crate::tile::{TILE, TILE_PIXELS};
 use crate::RasterError;
 
 /// An un-premultiplied RGBA8 image, row-major, 4 bytes per pixel.
@@ -156,7 +156,11 @@ where
 /// encoding, clip paths included (device pixels). The image is
 /// `enc.width × enc.height`; `background` (straight RGBA8) lies under the
 /// scene, transparent when `None`.
-pub fn render<S>(enc: &Encoding, lines: &S, background: Option<[u8; 4]>) -> Result<Rendered, RasterError>
+pub fn render<S>(
+    enc: &Encoding,
+    lines: &S,
+    background: Option<[u8; 4]>,
+) -> Result<Rendered, RasterError>
 where
     S: LineSource + Sync + ?Sized,
     S::Line: Sync,
@@ -219,7 +223,11 @@ where
 }
 
 /// [`render`] without the warnings.
-pub fn render_cpu<S>(enc: &Encoding, lines: &S, background: Option<[u8; 4]>) -> Result<Image, RasterError>
+pub fn render_cpu<S>(
+    enc: &Encoding,
+    lines: &S,
+    background: Option<[u8; 4]>,
+) -> Result<Image, RasterError>
 where
     S: LineSource + Sync + ?Sized,
     S::Line: Sync,

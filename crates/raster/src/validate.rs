@@ -108,11 +108,16 @@ pub(crate) fn check(enc: &Encoding) -> Result<(), RasterError> {
             },
         }
         if open.len() > MAX_NESTING {
-            return Err(err(&format!("groups and clips nested deeper than {MAX_NESTING}")));
+            return Err(err(&format!(
+                "groups and clips nested deeper than {MAX_NESTING}"
+            )));
         }
     }
     if !open.is_empty() {
-        return Err(bad(format!("scene stream ends with {} spans open", open.len())));
+        return Err(bad(format!(
+            "scene stream ends with {} spans open",
+            open.len()
+        )));
     }
     if next_draw as usize != enc.draws.len() || next_group as usize != enc.groups.len() {
         return Err(bad(format!(

@@ -10,7 +10,7 @@ use strokex_raster::{render, Image, RasterError, Rendered};
 const NZ: FillRule = FillRule::NonZero;
 
 fn draw(s: &SceneBuilder, bg: Option<[u8; 4]>) -> Rendered {
-    render(&s.enc, &s.lines, flatten_lines, bg).unwrap()
+    render(&s.encoding(), &s.lines, bg).unwrap()
 }
 
 /// Expected RGBA8 of a premultiplied f32 colour, by the documented rule.
@@ -21,20 +21,8 @@ fn q(p: [f32; 4]) -> [u8; 4] {
 #[test]
 fn solid_source_over_on_premultiplied_values() {
     let mut s = SceneBuilder::new(40, 40);
-    s.fill(
-        &rect(0.0, 0.0, 30.0, 30.0),
-        NZ,
-        solid(1.0, 0.0, 0.0),
-        1.0,
-        0,
-    );
-    s.fill(
-        &rect(10.0, 10.0, 40.0, 40.0),
-        NZ,
-        solid(0.0, 0.0, 1.0),
-        0.5,
-        0,
-    );
+    s.fill(&rect(0.0, 0.0, 30.0, 30.0), NZ, solid(1.0, 0.0, 0.0), 1.0);
+    s.fill(&rect(10.0, 10.0, 40.0, 40.0), NZ, solid(0.0, 0.0, 1.0), 0.5);
     // Half-covered column at x = 35.5 .. a rect edge at 35.5? use opacity.
     let img = draw(&s, None).image;
     assert_eq!(img.pixel(5, 5), [255, 0, 0, 255]);
@@ -50,13 +38,7 @@ fn solid_source_over_on_premultiplied_values() {
 fn background_and_partial_coverage() {
     let mut s = SceneBuilder::new(20, 20);
     // Right edge at x = 10.5: pixel column 10 is half covered.
-    s.fill(
-        &rect(0.0, 0.0, 10.5, 20.0),
-        NZ,
-        solid(0.0, 1.0, 0.0),
-        0.25,
-        0,
-    );
+    s.fill(&rect(0.0, 0.0, 10.5, 20.0), NZ, solid(0.0, 1.0, 0.0), 0.25);
     let img = draw(&s, Some([255, 255, 255, 255])).image;
     // 0.25 green over white: (0.75, 1, 0.75, 1).
     assert_eq!(img.pixel(3, 3), q([0.75, 1.0, 0.75, 1.0]));
@@ -66,13 +48,7 @@ fn background_and_partial_coverage() {
     assert_eq!(img.pixel(15, 3), [255, 255, 255, 255]);
     // Without background: half-covered opaque red is (255, 0, 0, 128).
     let mut s = SceneBuilder::new(20, 20);
-    s.fill(
-        &rect(0.0, 0.0, 10.5, 20.0),
-        NZ,
-        solid(1.0, 0.0, 0.0),
-        1.0,
-        0,
-    );
+    s.fill(&rect(0.0, 0.0, 10.5, 20.0), NZ, solid(1.0, 0.0, 0.0), 1.0);
     let img = draw(&s, None).image;
     assert_eq!(img.pixel(10, 3), [255, 0, 0, 128]);
 }
@@ -81,55 +57,28 @@ fn background_and_partial_coverage() {
 fn group_opacity_differs_from_per_shape_opacity() {
     // Two overlapping opaque shapes in a group at 50%...
     let mut g = SceneBuilder::new(40, 40);
-    let grp = g.group(0, 0.5, None);
-    g.fill(
-        &rect(0.0, 0.0, 30.0, 30.0),
-        NZ,
-        solid(1.0, 0.0, 0.0),
-        1.0,
-        grp,
-    );
-    g.fill(
-        &rect(10.0, 10.0, 40.0, 40.0),
-        NZ,
-        solid(0.0, 0.0, 1.0),
-        1.0,
-        grp,
-    );
+    g.begin(0.5, false);
+    g.fill(&rect(0.0, 0.0, 30.0, 30.0), NZ, solid(1.0, 0.0, 0.0), 1.0);
+    g.fill(&rect(10.0, 10.0, 40.0, 40.0), NZ, solid(0.0, 0.0, 1.0), 1.0);
+    g.end();
     let gi = draw(&g, None).image;
     // ...show only the top shape in the overlap, at half alpha.
     assert_eq!(gi.pixel(20, 20), [0, 0, 255, 128]);
     assert_eq!(gi.pixel(5, 5), [255, 0, 0, 128]);
     // Each shape at 50%: the red shows through the blue.
     let mut p = SceneBuilder::new(40, 40);
-    p.fill(
-        &rect(0.0, 0.0, 30.0, 30.0),
-        NZ,
-        solid(1.0, 0.0, 0.0),
-        0.5,
-        0,
-    );
-    p.fill(
-        &rect(10.0, 10.0, 40.0, 40.0),
-        NZ,
-        solid(0.0, 0.0, 1.0),
-        0.5,
-        0,
-    );
+    p.fill(&rect(0.0, 0.0, 30.0, 30.0), NZ, solid(1.0, 0.0, 0.0), 0.5);
+    p.fill(&rect(10.0, 10.0, 40.0, 40.0), NZ, solid(0.0, 0.0, 1.0), 0.5);
     let pi = draw(&p, None).image;
     assert_eq!(pi.pixel(20, 20), q([0.25, 0.0, 0.5, 0.75]));
     assert_ne!(pi.pixel(20, 20), gi.pixel(20, 20));
     // Nested groups multiply opacities.
     let mut n = SceneBuilder::new(16, 16);
-    let a = n.group(0, 0.5, None);
-    let b = n.group(a, 0.5, None);
-    n.fill(
-        &rect(0.0, 0.0, 16.0, 16.0),
-        NZ,
-        solid(1.0, 1.0, 1.0),
-        1.0,
-        b,
-    );
+    n.begin(0.5, false);
+    n.begin(0.5, false);
+    n.fill(&rect(0.0, 0.0, 16.0, 16.0), NZ, solid(1.0, 1.0, 1.0), 1.0);
+    n.end();
+    n.end();
     assert_eq!(
         draw(&n, None).image.pixel(8, 8),
         q([0.25, 0.25, 0.25, 0.25])
@@ -140,28 +89,11 @@ fn group_opacity_differs_from_per_shape_opacity() {
 fn sibling_groups_and_draw_order() {
     // root: red (root), group A (blue, 50%), then green in root again.
     let mut s = SceneBuilder::new(32, 32);
-    s.fill(
-        &rect(0.0, 0.0, 32.0, 32.0),
-        NZ,
-        solid(1.0, 0.0, 0.0),
-        1.0,
-        0,
-    );
-    let a = s.group(0, 0.5, None);
-    s.fill(
-        &rect(0.0, 0.0, 16.0, 32.0),
-        NZ,
-        solid(0.0, 0.0, 1.0),
-        1.0,
-        a,
-    );
-    s.fill(
-        &rect(8.0, 0.0, 24.0, 32.0),
-        NZ,
-        solid(0.0, 1.0, 0.0),
-        1.0,
-        0,
-    );
+    s.fill(&rect(0.0, 0.0, 32.0, 32.0), NZ, solid(1.0, 0.0, 0.0), 1.0);
+    s.begin(0.5, false);
+    s.fill(&rect(0.0, 0.0, 16.0, 32.0), NZ, solid(0.0, 0.0, 1.0), 1.0);
+    s.end();
+    s.fill(&rect(8.0, 0.0, 24.0, 32.0), NZ, solid(0.0, 1.0, 0.0), 1.0);
     let img = draw(&s, None).image;
     assert_eq!(img.pixel(4, 4), q([0.5, 0.0, 0.5, 1.0]));
     assert_eq!(img.pixel(12, 4), [0, 255, 0, 255]);
@@ -187,7 +119,6 @@ fn linear_gradient_spread_modes_at_known_points() {
             NZ,
             linear(8.0, 18.0, spread),
             1.0,
-            0,
         );
         let img = draw(&s, None).image;
         // Pixel centres x + 0.5; t = (x + 0.5 - 8) / 10.
@@ -240,7 +171,7 @@ fn radial_gradient_concentric_matches_distance() {
             },
         ],
     });
-    s.fill(&rect(0.0, 0.0, 40.0, 40.0), NZ, g, 1.0, 0);
+    s.fill(&rect(0.0, 0.0, 40.0, 40.0), NZ, g, 1.0);
     let img = draw(&s, None).image;
     for (x, y) in [(20, 20), (27, 21), (5, 33), (30, 9), (0, 0)] {
         let d = ((x as f32 + 0.5 - 20.0).powi(2) + (y as f32 + 0.5 - 20.0).powi(2)).sqrt();
@@ -264,7 +195,7 @@ fn gradient_transform_is_inverted() {
         ..base
     });
     let mut s = SceneBuilder::new(32, 4);
-    s.fill(&rect(0.0, 0.0, 32.0, 4.0), NZ, g, 1.0, 0);
+    s.fill(&rect(0.0, 0.0, 32.0, 4.0), NZ, g, 1.0);
     let img = draw(&s, None).image;
     let lvl = |t: f32| (t * 255.0 + 0.5).floor() as u8;
     assert_eq!(gray_at(&img, 13), lvl((13.5 - 4.0) / 20.0));
@@ -274,60 +205,34 @@ fn gradient_transform_is_inverted() {
 
 #[test]
 fn clip_mask_restricts_drawing_and_clips_of_clips_intersect() {
+    let left = rect(0.0, 0.0, 20.5, 40.0);
+    let top = rect(0.0, 0.0, 40.0, 20.0);
+    let black = || solid(0.0, 0.0, 0.0);
+    // A group clipped to the left half.
     let mut s = SceneBuilder::new(40, 40);
-    let mut c1 = SceneBuilder::new(40, 40);
-    c1.fill(
-        &rect(0.0, 0.0, 20.5, 40.0),
-        NZ,
-        solid(0.0, 0.0, 0.0),
-        1.0,
-        0,
-    );
-    let mut c2 = SceneBuilder::new(40, 40);
-    c2.fill(
-        &rect(0.0, 0.0, 40.0, 20.0),
-        NZ,
-        solid(0.0, 0.0, 0.0),
-        1.0,
-        0,
-    );
-    let inner = s.clip(c2, None);
-    let outer = s.clip(c1, Some(inner));
-    let only_c1 = {
-        let mut c = SceneBuilder::new(40, 40);
-        c.fill(
-            &rect(0.0, 0.0, 20.5, 40.0),
-            NZ,
-            solid(0.0, 0.0, 0.0),
-            1.0,
-            0,
-        );
-        s.clip(c, None)
-    };
-    let g = s.group(0, 1.0, Some(only_c1));
-    s.fill(
-        &rect(0.0, 0.0, 40.0, 40.0),
-        NZ,
-        solid(1.0, 0.0, 0.0),
-        1.0,
-        g,
-    );
+    s.begin(1.0, true);
+    s.fill(&rect(0.0, 0.0, 40.0, 40.0), NZ, solid(1.0, 0.0, 0.0), 1.0);
+    s.begin_clip();
+    s.fill(&left, NZ, black(), 1.0);
+    s.end_clip();
+    s.end();
     let img = draw(&s, None).image;
     assert_eq!(img.pixel(10, 30), [255, 0, 0, 255]);
     assert_eq!(img.pixel(30, 30), [0, 0, 0, 0]);
     // Column 20 is half inside the clip.
     assert_eq!(img.pixel(20, 30), [255, 0, 0, 128]);
 
+    // The left-half clip, itself clipped to the top half: the intersection.
     let mut s2 = SceneBuilder::new(40, 40);
-    s2.enc.clips = s.enc.clips.clone();
-    let g = s2.group(0, 1.0, Some(outer));
-    s2.fill(
-        &rect(0.0, 0.0, 40.0, 40.0),
-        NZ,
-        solid(1.0, 0.0, 0.0),
-        1.0,
-        g,
-    );
+    s2.begin(1.0, true);
+    s2.fill(&rect(0.0, 0.0, 40.0, 40.0), NZ, solid(1.0, 0.0, 0.0), 1.0);
+    s2.begin_clip();
+    s2.fill(&left, NZ, black(), 1.0);
+    s2.begin_clip();
+    s2.fill(&top, NZ, black(), 1.0);
+    s2.end_clip();
+    s2.end_clip();
+    s2.end();
     let img = draw(&s2, None).image;
     assert_eq!(img.pixel(10, 10), [255, 0, 0, 255]);
     assert_eq!(img.pixel(10, 30), [0, 0, 0, 0]);
@@ -337,24 +242,41 @@ fn clip_mask_restricts_drawing_and_clips_of_clips_intersect() {
 #[test]
 fn clip_children_union_and_clip_with_opacity() {
     let mut s = SceneBuilder::new(32, 32);
-    let mut c = SceneBuilder::new(32, 32);
+    s.begin(0.5, true);
+    s.fill(&rect(0.0, 0.0, 32.0, 32.0), NZ, solid(1.0, 1.0, 1.0), 1.0);
     // Two clip children, each half covering pixel column 8: their union
     // covers 1 - (1 - 0.5)^2 = 0.75 of it.
-    c.fill(&rect(0.0, 0.0, 8.5, 32.0), NZ, solid(0.0, 0.0, 0.0), 1.0, 0);
-    c.fill(&rect(0.0, 0.0, 8.5, 32.0), NZ, solid(0.0, 0.0, 0.0), 1.0, 0);
-    let ci = s.clip(c, None);
-    let g = s.group(0, 0.5, Some(ci));
-    s.fill(
-        &rect(0.0, 0.0, 32.0, 32.0),
-        NZ,
-        solid(1.0, 1.0, 1.0),
-        1.0,
-        g,
-    );
+    s.begin_clip();
+    s.fill(&rect(0.0, 0.0, 8.5, 32.0), NZ, solid(0.0, 0.0, 0.0), 1.0);
+    s.fill(&rect(0.0, 0.0, 8.5, 32.0), NZ, solid(0.0, 0.0, 0.0), 1.0);
+    s.end_clip();
+    s.end();
     let img = draw(&s, None).image;
     assert_eq!(img.pixel(2, 2), q([0.5, 0.5, 0.5, 0.5]));
     assert_eq!(img.pixel(8, 2), q([0.375, 0.375, 0.375, 0.375]));
     assert_eq!(img.pixel(20, 2), [0, 0, 0, 0]);
+}
+
+#[test]
+fn a_group_clip_holds_groups_with_clips_of_their_own() {
+    // The clip content is a group clipped to the top half, drawing the left
+    // half: the clip is their intersection.
+    let mut s = SceneBuilder::new(40, 40);
+    s.begin(1.0, true);
+    s.fill(&rect(0.0, 0.0, 40.0, 40.0), NZ, solid(0.0, 0.0, 1.0), 1.0);
+    s.begin_clip();
+    s.begin(1.0, true);
+    s.fill(&rect(0.0, 0.0, 20.0, 40.0), NZ, solid(0.0, 0.0, 0.0), 1.0);
+    s.begin_clip();
+    s.fill(&rect(0.0, 0.0, 40.0, 20.0), NZ, solid(0.0, 0.0, 0.0), 1.0);
+    s.end_clip();
+    s.end();
+    s.end_clip();
+    s.end();
+    let img = draw(&s, None).image;
+    assert_eq!(img.pixel(10, 10), [0, 0, 255, 255]);
+    assert_eq!(img.pixel(10, 30), [0, 0, 0, 0]);
+    assert_eq!(img.pixel(30, 10), [0, 0, 0, 0]);
 }
 
 #[test]
@@ -365,34 +287,22 @@ fn unsupported_features_warn_once_and_draw_nothing() {
         NZ,
         Paint::Unsupported("pattern"),
         1.0,
-        0,
     );
     s.fill(
         &rect(0.0, 0.0, 8.0, 8.0),
         NZ,
         Paint::Unsupported("pattern"),
         1.0,
-        0,
     );
-    let m = s.group(0, 1.0, None);
+    let m = s.begin(1.0, false);
     s.enc.groups[m as usize].unsupported.push("mask");
     s.enc.unsupported.push("mask");
-    s.fill(
-        &rect(0.0, 0.0, 32.0, 32.0),
-        NZ,
-        solid(1.0, 0.0, 0.0),
-        1.0,
-        m,
-    );
-    let b = s.group(0, 1.0, None);
+    s.fill(&rect(0.0, 0.0, 32.0, 32.0), NZ, solid(1.0, 0.0, 0.0), 1.0);
+    s.end();
+    let b = s.begin(1.0, false);
     s.enc.groups[b as usize].unsupported.push("blend-mode");
-    s.fill(
-        &rect(16.0, 16.0, 32.0, 32.0),
-        NZ,
-        solid(0.0, 1.0, 0.0),
-        1.0,
-        b,
-    );
+    s.fill(&rect(16.0, 16.0, 32.0, 32.0), NZ, solid(0.0, 1.0, 0.0), 1.0);
+    s.end();
     let r = draw(&s, None);
     assert_eq!(r.warnings, vec!["blend-mode", "mask", "pattern"]);
     // Pattern and masked group: nothing; blend-mode group: drawn normally.
@@ -403,7 +313,6 @@ fn unsupported_features_warn_once_and_draw_nothing() {
 #[test]
 fn rendering_is_deterministic() {
     let mut s = SceneBuilder::new(130, 97);
-    let g = s.group(0, 0.7, None);
     for i in 0..40 {
         let cx = 10.0 + (i * 37 % 110) as f32 + 0.3;
         let cy = 8.0 + (i * 53 % 80) as f32 + 0.7;
@@ -420,7 +329,14 @@ fn rendering_is_deterministic() {
             solid((i % 5) as f32 / 4.0, 0.3, 1.0 - (i % 4) as f32 / 3.0)
         };
         let rule = if i % 2 == 0 { NZ } else { FillRule::EvenOdd };
-        s.fill(&pts, rule, paint, 0.6, if i % 4 == 0 { g } else { 0 });
+        // Every fourth shape goes in a group at 70 %.
+        if i % 4 == 0 {
+            s.begin(0.7, false);
+        }
+        s.fill(&pts, rule, paint, 0.6);
+        if i % 4 == 0 {
+            s.end();
+        }
     }
     let a = draw(&s, Some([10, 20, 30, 255])).image;
     let b = draw(&s, Some([10, 20, 30, 255])).image;
@@ -431,46 +347,67 @@ fn rendering_is_deterministic() {
 #[test]
 fn malformed_encodings_are_errors() {
     let mut s = SceneBuilder::new(16, 16);
-    s.fill(&rect(0.0, 0.0, 8.0, 8.0), NZ, solid(1.0, 0.0, 0.0), 1.0, 0);
-    let mut bad = s.enc.clone();
-    bad.draws[0].group = 9;
-    assert!(matches!(
-        render(&bad, &s.lines, flatten_lines, None),
-        Err(RasterError::Malformed(_))
-    ));
-    let mut bad = s.enc.clone();
-    bad.groups[0].clip = Some(0);
-    assert!(render(&bad, &s.lines, flatten_lines, None).is_err());
-    let mut bad = s.enc.clone();
+    s.fill(&rect(0.0, 0.0, 8.0, 8.0), NZ, solid(1.0, 0.0, 0.0), 1.0);
+    let good = s.encoding();
+    assert!(render(&good, &s.lines, None).is_ok());
+    let malformed = |enc: &strokex_encode::Encoding| {
+        matches!(render(enc, &s.lines, None), Err(RasterError::Malformed(_)))
+    };
+    use strokex_encode::SceneItem;
+    // The scene stream: unbalanced, a path drawn twice or never, out of
+    // order, a group index out of range, a clip on an unclipped group, a
+    // draw outside every group.
+    let streams: [&[SceneItem]; 8] = [
+        &[SceneItem::Begin(0), SceneItem::Draw(0)],
+        &[
+            SceneItem::Begin(0),
+            SceneItem::Draw(0),
+            SceneItem::End,
+            SceneItem::End,
+        ],
+        &[
+            SceneItem::Begin(0),
+            SceneItem::Draw(0),
+            SceneItem::Draw(0),
+            SceneItem::End,
+        ],
+        &[SceneItem::Begin(0), SceneItem::End],
+        &[SceneItem::Begin(1), SceneItem::Draw(0), SceneItem::End],
+        &[
+            SceneItem::Begin(0),
+            SceneItem::Draw(0),
+            SceneItem::BeginClip,
+            SceneItem::EndClip,
+            SceneItem::End,
+        ],
+        &[SceneItem::Draw(0)],
+        &[
+            SceneItem::Begin(0),
+            SceneItem::Draw(0),
+            SceneItem::EndClip,
+            SceneItem::End,
+        ],
+    ];
+    for stream in streams {
+        let mut bad = good.clone();
+        bad.scene = stream.to_vec();
+        assert!(malformed(&bad), "{stream:?}");
+    }
+    // A clipped group whose clip is missing.
+    let mut bad = good.clone();
+    bad.groups[0].clipped = true;
+    assert!(malformed(&bad));
+    let mut bad = good.clone();
+    bad.groups[0].opacity = 2.0;
+    assert!(malformed(&bad));
+    let mut bad = good.clone();
     bad.styles.clear();
-    assert!(render(&bad, &s.lines, flatten_lines, None).is_err());
-    // A clip flattener failure names the clip.
-    let mut s2 = SceneBuilder::new(16, 16);
-    let c = SceneBuilder::new(16, 16);
-    let ci = s2.clip(c, None);
-    let g = s2.group(0, 1.0, Some(ci));
-    s2.fill(&rect(0.0, 0.0, 8.0, 8.0), NZ, solid(1.0, 0.0, 0.0), 1.0, g);
-    let e = render(
-        &s2.enc,
-        &s2.lines,
-        |_: &strokex_encode::Encoding| -> Result<Vec<Vec<strokex_raster::LineSeg>>, String> {
-            Err("nope".into())
-        },
-        None,
-    )
-    .unwrap_err();
-    assert_eq!(
-        e,
-        RasterError::ClipFlatten {
-            clip: 0,
-            message: "nope".into()
-        }
-    );
+    assert!(render(&bad, &s.lines, None).is_err());
     // Non-finite line.
     let mut lines = s.lines.clone();
     lines[0][1].p0[1] = f32::NAN;
     assert!(matches!(
-        render(&s.enc, &lines, flatten_lines, None),
+        render(&good, &lines, None),
         Err(RasterError::Path { path_ix: 0, .. })
     ));
 }

@@ -123,7 +123,13 @@ pub fn render_file(
         .with_context(|| shown.clone())?;
     note_render(&image, options.tolerance, ctx);
     let s = image.stats();
-    note_auto_choice(renderer, options.backend, s.segments, s.adapter.as_deref(), ctx);
+    note_auto_choice(
+        renderer,
+        options.backend,
+        s.segments,
+        s.adapter.as_deref(),
+        ctx,
+    );
     let warning = (!image.warnings().is_empty()).then(|| {
         let all: Vec<String> = image.warnings().iter().map(|w| w.to_string()).collect();
         format!("{shown}: {}", all.join("; "))

@@ -148,15 +148,7 @@ pub fn view_options() -> strokex_encode::EncodeOptions {
 /// were measured at it; the CLI default is now 0.1).
 pub fn render_pixels(enc: &strokex_encode::Encoding) -> Vec<u8> {
     let soup = strokex_stroke::expand_cpu(enc, 0.25).unwrap();
-    strokex_raster::render(
-        enc,
-        &soup,
-        |e: &strokex_encode::Encoding| strokex_stroke::expand_cpu(e, 0.25),
-        None,
-    )
-    .unwrap()
-    .image
-    .rgba
+    strokex_raster::render(enc, &soup, None).unwrap().image.rgba
 }
 
 #[test]

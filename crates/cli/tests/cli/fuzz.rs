@@ -1,6 +1,7 @@
 //! Fuzzing the rendering pipeline (issue 6): SVG text → usvg → encode →
-//! `expand_cpu` → CPU raster, through the library crates (not the binary,
-//! for speed).
+//! `expand_cpu` → CPU raster, stage by stage through the pipeline's crates
+//! (not the binary, for speed; not `strokex::render_svg`, because each
+//! stage's output is checked on its own).
 //!
 //! Every input must end in a clean `Err` from one stage or in an image;
 //! [`pipeline`] asserts, for each input:
@@ -8,10 +9,9 @@
 //! * no panic in any stage;
 //! * the errors are the clean ones a stage documents for bad input (usvg's
 //!   parse errors, the encoder's `NonFinite`, the stroker's
-//!   `TooManyLines` / `TooManyDashes` / `Overflow`, the raster's clip
-//!   flattening failing for one of those reasons); a `Malformed` encoding
-//!   from our own encoder, or a non-finite value passing the encoder, is a
-//!   bug;
+//!   `TooManyLines` / `TooManyDashes` / `Overflow`); any raster error, a
+//!   `Malformed` encoding from our own encoder, or a non-finite value
+//!   passing the encoder, is a bug;
 //! * every output line is finite, the soup holds at most
 //!   [`strokex_stroke::MAX_LINES`] lines, and its per-path index is
 //!   consistent with the draws;
@@ -46,7 +46,6 @@ use std::path::Path;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, FileFailurePersistence, TestRunner};
 use strokex_encode::{encode, EncodeOptions, Encoding, Transform};
-use strokex_raster::RasterError;
 use strokex_stroke::{expand_cpu, StrokeError, MAX_LINES};
 
 /// Generated cases per run: about 15–40 s in the test profile on the
@@ -87,8 +86,6 @@ pub(crate) enum Outcome {
     EncodeError,
     /// The stroker refused it (too many lines or dashes, f32 overflow).
     StrokeError,
-    /// The raster refused it (a clip's flattening failed).
-    RasterError,
     /// An image, from this many soup lines.
     Rendered { lines: usize },
 }
@@ -99,7 +96,6 @@ struct Tally {
     unparsed: usize,
     encode: usize,
     stroke: usize,
-    raster: usize,
     rendered: usize,
     rendered_with_lines: usize,
     max_lines: usize,
@@ -111,7 +107,6 @@ impl Tally {
             Outcome::Unparsed => self.unparsed += 1,
             Outcome::EncodeError => self.encode += 1,
             Outcome::StrokeError => self.stroke += 1,
-            Outcome::RasterError => self.raster += 1,
             Outcome::Rendered { lines } => {
                 self.rendered += 1;
                 if *lines > 0 {
@@ -123,7 +118,7 @@ impl Tally {
     }
 
     fn total(&self) -> usize {
-        self.unparsed + self.encode + self.stroke + self.raster + self.rendered
+        self.unparsed + self.encode + self.stroke + self.rendered
     }
 }
 
@@ -210,12 +205,10 @@ fn pipeline_inner(bytes: &[u8], what: &str) -> Outcome {
         }
     };
     check_soup(&enc, &soup, what);
-    let clip_flatten = |e: &Encoding| {
-        let s = expand_cpu(e, TOL)?;
-        check_soup(e, &s, what);
-        Ok::<_, StrokeError>(s)
-    };
-    match strokex_raster::render(&enc, &soup, clip_flatten, None) {
+    // Clip paths are paths of the one stream, expanded above with the
+    // rest; every structural raster error on an encoding our encoder wrote
+    // is a bug.
+    match strokex_raster::render(&enc, &soup, None) {
         Ok(r) => {
             let img = r.image;
             assert_eq!((img.width, img.height), (opts.width, opts.height), "{what}");
@@ -228,29 +221,7 @@ fn pipeline_inner(bytes: &[u8], what: &str) -> Outcome {
                 lines: soup.lines.len(),
             }
         }
-        Err(e) => {
-            assert!(clean_raster_error(&e, &enc), "{what}: raster: {e}");
-            Outcome::RasterError
-        }
-    }
-}
-
-/// A raster error that bad input may cause: a clip whose flattening failed
-/// cleanly. Structural errors on an encoding our encoder wrote are bugs.
-fn clean_raster_error(e: &RasterError, enc: &Encoding) -> bool {
-    match e {
-        RasterError::ClipFlatten { clip, .. } => {
-            // Recompute, to classify the stroker's error rather than its text.
-            let Some(c) = enc.clips.get(*clip as usize) else {
-                return false;
-            };
-            matches!(expand_cpu(&c.encoding, TOL), Err(ref s) if clean_stroke_error(s))
-        }
-        RasterError::Clip { clip, source } => enc
-            .clips
-            .get(*clip as usize)
-            .is_some_and(|c| clean_raster_error(source, &c.encoding)),
-        _ => false,
+        Err(e) => panic!("{what}: raster: {e}"),
     }
 }
 

@@ -52,7 +52,7 @@ fn text_output_has_the_same_counts() {
     r.expect_code(0);
     for line in [
         "file: a.svg",
-        "paths: 3 (fill 1, stroke 2)",
+        "paths: 3 (fill 1, stroke 2; clip paths 0)",
         "subpaths: 3",
         "segments: 7 (line 5, quad 1, cubic 1)",
         "stroke cap markers: 2",
@@ -83,7 +83,7 @@ fn lines_only_skips_euler() {
     let r = strokex_in(t.path(), &["info", "lines.svg"]);
     r.expect_code(0);
     for line in [
-        "paths: 1 (fill 1, stroke 0)",
+        "paths: 1 (fill 1, stroke 0; clip paths 0)",
         "segments: 3 (line 3, quad 0, cubic 0)",
         "  flatten: needed (paths: 1)",
         "  fill: needed (fills: 1)",

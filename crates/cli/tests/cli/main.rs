@@ -11,6 +11,7 @@ mod expand;
 mod fuzz;
 mod hostile;
 mod info;
+mod layering;
 mod render;
 mod snapshots;
 mod util;

@@ -44,6 +44,24 @@ fn hello_renders_at_the_svg_size() {
     }
 }
 
+/// The library's `render_svg` with default options gives the bytes the
+/// command line writes (the CLI is a thin layer over it).
+#[test]
+fn the_library_renders_what_the_command_writes() {
+    let t = TempDir::new();
+    render_hello(&t, "cli.png", &[]);
+    let svg = std::fs::read(hello_svg()).unwrap();
+    let image = strokex::render_svg(&svg, &strokex::Options::default()).unwrap();
+    assert!(image.warnings().is_empty(), "{:?}", image.warnings());
+    let png = Png::read(&t.path().join("cli.png"));
+    assert_eq!((image.width(), image.height()), (png.width, png.height));
+    assert!(image.pixels() == png.rgba.as_slice(), "pixels differ");
+    assert!(
+        image.to_png() == std::fs::read(t.path().join("cli.png")).unwrap(),
+        "PNG bytes differ"
+    );
+}
+
 #[test]
 fn output_is_byte_identical_across_runs() {
     let t = TempDir::new();

@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use crate::invariants::check_structure;
-use crate::model::{check_clips, check_roundtrip};
+use crate::model::check_roundtrip;
 use crate::roundtrip::svg_files;
 
 #[test]
@@ -32,15 +32,16 @@ fn corpus_roundtrips() {
         };
         let opts = strokex_encode::EncodeOptions::for_tree(&tree);
         match strokex_encode::encode_all(&tree, &opts) {
-            Ok(enc) => match check_structure(&enc)
-                .and_then(|_| check_roundtrip(&tree, &enc))
-                .and_then(|_| check_clips(tree.root(), &enc, usvg::Transform::identity()))
-            {
+            Ok(enc) => match check_structure(&enc).and_then(|_| check_roundtrip(&tree, &enc)) {
                 Ok(()) => {
                     ok += 1;
                     draws += enc.draws.len();
                     tags += enc.path_tags.len();
-                    clips += enc.clips.len();
+                    clips += enc
+                        .scene
+                        .iter()
+                        .filter(|i| **i == strokex_encode::SceneItem::BeginClip)
+                        .count();
                 }
                 Err(e) => failures.push(format!("{}: {e}", f.display())),
             },

@@ -334,8 +334,10 @@ fn images_and_unlaid_text_are_unsupported() {
            <path d="M 0 0 L 9 9" fill="none" stroke="black"/>"#
     ));
     assert_eq!(e.unsupported, vec!["image"]);
-    assert!(e.groups.iter().any(|g| g.unsupported.contains(&"image")));
+    // The image's own group draws nothing and is left out of the scene
+    // stream; the line is drawn.
     assert_eq!(e.draws.len(), 1);
+    assert_eq!(e.clip_paths(), [false]);
 }
 
 #[test]
@@ -375,31 +377,66 @@ fn invisible_paths_are_skipped() {
         })));
 }
 
+/// The scene stream's items with each group's opacity and clip flag
+/// written out: `B(opacity, clipped)`, `D(path)`, `E`, `C` and `/C`.
+fn scene_shape(e: &strokex_encode::Encoding) -> Vec<String> {
+    use strokex_encode::SceneItem;
+    e.scene
+        .iter()
+        .map(|item| match *item {
+            SceneItem::Begin(g) => {
+                let g = &e.groups[g as usize];
+                format!("B({}, {})", g.opacity, g.clipped)
+            }
+            SceneItem::Draw(i) => format!("D({i})"),
+            SceneItem::End => "E".into(),
+            SceneItem::BeginClip => "C".into(),
+            SceneItem::EndClip => "/C".into(),
+        })
+        .collect()
+}
+
 #[test]
-fn groups_form_a_flat_tree() {
+fn groups_nest_in_the_scene_stream() {
     let e = testdata("opacity/group-opacity.svg");
-    // root, g(0.75), g(0.5)
-    let shape: Vec<(u32, f32)> = e.groups.iter().map(|g| (g.parent, g.opacity)).collect();
-    assert_eq!(shape, vec![(0, 1.0), (0, 0.75), (1, 0.5)]);
-    let groups: Vec<u32> = e.draws.iter().map(|d| d.group).collect();
-    assert_eq!(groups, vec![1, 2, 2]);
+    // root ( g 0.75 ( rect, g 0.5 ( circle, circle ) ) )
+    assert_eq!(
+        scene_shape(&e),
+        [
+            "B(1, false)",
+            "B(0.75, false)",
+            "D(0)",
+            "B(0.5, false)",
+            "D(1)",
+            "D(2)",
+            "E",
+            "E",
+            "E"
+        ]
+    );
 }
 
 #[test]
 fn clip_paths_encode_fill_only_in_pixels() {
     let e = testdata("clip/clip-path.svg");
-    assert_eq!(e.clips.len(), 2);
-    let clipped: Vec<Option<u32>> = e.groups.iter().map(|g| g.clip).collect();
-    assert_eq!(clipped.iter().flatten().count(), 2);
-    let c0 = &e.clips[0].encoding;
-    assert_eq!(c0.draws.len(), 1);
-    assert!(c0.styles.iter().all(|s| !s.is_stroke()));
+    // root ( g clipped ( rect, line fill, line stroke ) [circle],
+    //        g clipped ( rect ) [triangle] )
+    // (usvg wraps the clipped rect in a group of its own.)
+    let shape = scene_shape(&e);
+    assert_eq!(shape.iter().filter(|s| *s == "C").count(), 2, "{shape:?}");
+    let clip = e.clip_paths();
+    assert_eq!(clip, [false, false, false, true, false, true], "{shape:?}");
+    let styles = e.styles_per_path();
+    for (i, c) in clip.iter().enumerate() {
+        if *c {
+            assert!(!styles[i].is_stroke(), "clip path {i} is a fill");
+        }
+    }
     // objectBoundingBox clip on rect (72,64,48,56): clip path point (0.5, 0)
     // maps to the top middle of the rect, (0,1) (scaled by 0.9) to x=72,
     // y = 64 + 0.9 * 56.
-    let c1 = &e.clips[1].encoding;
-    let d = decode(c1).unwrap();
-    let t = d[0].transform;
+    let d = decode(&e).unwrap();
+    let t = d[5].transform;
     let p = t.apply([0.5, 0.0]);
     assert!(
         (p[0] - 96.0).abs() < 1e-3 && (p[1] - 64.0).abs() < 1e-3,
@@ -413,12 +450,37 @@ fn clip_paths_encode_fill_only_in_pixels() {
 }
 
 #[test]
-fn clip_on_clip_path_is_linked() {
+fn clip_on_clip_path_nests_inside_the_clip() {
     let e = testdata("clip/nested-clip.svg");
-    assert_eq!(e.clips.len(), 2);
-    let g = e.groups.iter().find_map(|g| g.clip).unwrap();
-    let inner = &e.clips[g as usize];
-    let outer = inner.clip.expect("inner clipPath has a clip-path");
-    assert_eq!(e.clips[outer as usize].clip, None);
-    assert_eq!(inner.encoding.styles, vec![Style::Fill(FillRule::EvenOdd)]);
+    assert_eq!(
+        scene_shape(&e),
+        [
+            "B(1, false)",
+            "B(1, true)",
+            "D(0)",
+            "C",
+            "B(1, false)",
+            "D(1)",
+            "E",
+            "C",
+            "B(1, false)",
+            "D(2)",
+            "E",
+            "/C",
+            "/C",
+            "E",
+            "E"
+        ]
+    );
+    let styles = e.styles_per_path();
+    assert_eq!(
+        *styles[1],
+        Style::Fill(FillRule::EvenOdd),
+        "the inner clip's rule"
+    );
+    assert_eq!(
+        *styles[2],
+        Style::Fill(FillRule::NonZero),
+        "the outer clip's rule"
+    );
 }

@@ -80,40 +80,80 @@ pub fn check_structure(enc: &Encoding) -> Result<(), String> {
     if enc.path_data.iter().flatten().any(|v| !v.is_finite()) {
         return Err("non-finite path data".into());
     }
-    if enc.groups.is_empty() || enc.groups[0].parent != 0 {
-        return Err("groups[0] must be the root".into());
-    }
-    for (i, g) in enc.groups.iter().enumerate().skip(1) {
-        if g.parent as usize >= i {
-            return Err(format!("group {i}: parent {} not before it", g.parent));
-        }
-        if let Some(c) = g.clip {
-            if c as usize >= enc.clips.len() {
-                return Err(format!("group {i}: clip out of range"));
-            }
-        }
-    }
-    for d in &enc.draws {
-        if d.group as usize >= enc.groups.len() {
-            return Err("draw group out of range".into());
-        }
-    }
+    check_scene(enc)?;
     let mut sorted = enc.unsupported.clone();
     sorted.sort();
     sorted.dedup();
     if sorted != enc.unsupported {
         return Err("unsupported list not sorted and unique".into());
     }
-    for (k, c) in enc.clips.iter().enumerate() {
-        if c.encoding.styles.iter().any(|s| s.is_stroke()) {
-            return Err(format!("clip {k}: stroke style in a clip"));
-        }
-        if let Some(cc) = c.clip {
-            if cc as usize >= k {
-                return Err(format!("clip {k}: nested clip {cc} not before it"));
+    Ok(())
+}
+
+/// The scene stream: balanced, every path drawn once in order, every group
+/// opened once in order, a clip exactly after the content of each clipped
+/// group (or at the end of a clip, for a clip's own clip), and clip paths
+/// fill-only.
+fn check_scene(enc: &Encoding) -> Result<(), String> {
+    use strokex_encode::SceneItem;
+    let styles = enc.styles_per_path();
+    // Open spans: Some(clipped) for a group, None for a clip.
+    let mut open: Vec<Option<bool>> = Vec::new();
+    let mut clip_depth = 0;
+    let (mut next_draw, mut next_group) = (0u32, 0u32);
+    for (at, item) in enc.scene.iter().enumerate() {
+        match *item {
+            SceneItem::Draw(i) => {
+                if i != next_draw || open.is_empty() {
+                    return Err(format!("item {at}: draws path {i}, expected {next_draw}"));
+                }
+                if clip_depth > 0 && styles.get(i as usize).is_some_and(|s| s.is_stroke()) {
+                    return Err(format!("item {at}: stroke style in a clip"));
+                }
+                next_draw += 1;
+            }
+            SceneItem::Begin(g) => {
+                let Some(group) = enc.groups.get(g as usize) else {
+                    return Err(format!("item {at}: group {g} out of range"));
+                };
+                if g != next_group {
+                    return Err(format!("item {at}: opens group {g}, expected {next_group}"));
+                }
+                next_group += 1;
+                open.push(Some(group.clipped));
+            }
+            SceneItem::BeginClip => {
+                match open.last() {
+                    Some(Some(true)) | Some(None) => {}
+                    _ => return Err(format!("item {at}: a clip where none belongs")),
+                }
+                open.push(None);
+                clip_depth += 1;
+            }
+            SceneItem::EndClip => {
+                if open.pop() != Some(None) {
+                    return Err(format!("item {at}: EndClip without BeginClip"));
+                }
+                clip_depth -= 1;
+                // A clipped group's clip is followed by its End.
+                if let Some(Some(true)) = open.last() {
+                    if enc.scene.get(at + 1) != Some(&SceneItem::End) {
+                        return Err(format!("item {at}: a group's clip is not last"));
+                    }
+                }
+            }
+            SceneItem::End => {
+                if !matches!(open.pop(), Some(Some(_))) {
+                    return Err(format!("item {at}: End without Begin"));
+                }
             }
         }
-        check_structure(&c.encoding).map_err(|e| format!("clip {k}: {e}"))?;
+    }
+    if !open.is_empty() {
+        return Err("scene stream ends with spans open".into());
+    }
+    if next_draw as usize != enc.draws.len() || next_group as usize != enc.groups.len() {
+        return Err("scene stream misses paths or groups".into());
     }
     Ok(())
 }

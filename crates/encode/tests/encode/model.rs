@@ -16,7 +16,7 @@
 //! the roundtrip tests "ignore" inserted lines: they are predicted, not
 //! skipped.
 
-use strokex_encode::{Encoding, Segment};
+use strokex_encode::{Encoding, SceneItem, Segment};
 
 pub type P = [f32; 2];
 
@@ -155,48 +155,154 @@ pub struct ExpectedPath {
     pub subpaths: Vec<Sub>,
 }
 
-/// Expected encoded paths of a tree's main drawing (clips excluded), in draw
-/// order, walking groups and flattened text like resvg's renderer does.
-pub fn expected_paths(tree: &usvg::Tree) -> Vec<ExpectedPath> {
+/// One expected item of the scene stream ([`strokex_encode::SceneItem`]),
+/// with what the encoding must hold for it.
+#[derive(Clone, Debug)]
+pub enum Expected {
+    Begin {
+        opacity: f32,
+        clipped: bool,
+    },
+    End,
+    BeginClip,
+    EndClip,
+    /// A path; `clip` for a clip path (fill only, opaque black, its
+    /// transform a product computed in f64 and rounded, so compared to
+    /// within 1e-5 relative), else a painted path (its transform is usvg's
+    /// own, compared exactly).
+    Path {
+        path: ExpectedPath,
+        clip: bool,
+    },
+}
+
+/// The expected scene stream of a tree, walked as resvg's renderer does:
+/// groups (text through its flattened group) with their content, then
+/// their clip; a group that draws nothing is left out with its clip.
+pub fn expected_scene(tree: &usvg::Tree) -> Vec<Expected> {
     let mut out = Vec::new();
-    walk(tree.root(), &mut out);
+    group(tree.root(), None, &mut out);
     out
 }
 
-fn walk(g: &usvg::Group, out: &mut Vec<ExpectedPath>) {
+/// Paths of the main drawing only, in draw order.
+pub fn expected_paths(tree: &usvg::Tree) -> Vec<ExpectedPath> {
+    expected_scene(tree)
+        .into_iter()
+        .filter_map(|e| match e {
+            Expected::Path { path, clip: false } => Some(path),
+            _ => None,
+        })
+        .collect()
+}
+
+/// `clip`: inside a clip path, with the transform of the clip's content.
+fn group(g: &usvg::Group, clip: Option<[f64; 6]>, out: &mut Vec<Expected>) {
+    let start = out.len();
+    let opacity = if clip.is_some() {
+        1.0
+    } else {
+        g.opacity().get()
+    };
+    out.push(Expected::Begin {
+        opacity,
+        clipped: false,
+    });
+    let clip_items = g.clip_path().map(|c| {
+        let base = clip.map_or(ts_array(g.abs_transform()).map(f64::from), |b| {
+            mul(to_ts(b), g.abs_transform())
+        });
+        clip_stream(c, base)
+    });
     for n in g.children() {
         match n {
-            usvg::Node::Group(g) => walk(g, out),
-            usvg::Node::Text(t) => walk(t.flattened(), out),
-            usvg::Node::Image(_) => {}
-            usvg::Node::Path(p) => {
-                if !p.is_visible() {
-                    continue;
-                }
-                let src = source_subpaths(p.data());
-                let mut both = vec![];
-                if let Some(_f) = p.fill() {
-                    both.push((false, expected_fill(&src)));
-                }
-                if let Some(_s) = p.stroke() {
-                    both.push((true, expected_stroke(&src)));
-                }
-                if p.paint_order() == usvg::PaintOrder::StrokeAndFill {
-                    both.reverse();
-                }
-                for (stroke, subpaths) in both {
-                    if subpaths.is_empty() {
-                        continue;
-                    }
-                    out.push(ExpectedPath {
-                        id: p.id().to_string(),
-                        stroke,
-                        transform: p.abs_transform(),
-                        subpaths,
-                    });
+            usvg::Node::Group(c) => group(c, clip, out),
+            usvg::Node::Text(t) => {
+                if !t.flattened().children().is_empty() {
+                    group(t.flattened(), clip, out)
                 }
             }
+            usvg::Node::Image(_) => {}
+            usvg::Node::Path(p) => path(p, clip, out),
         }
+    }
+    let drew = out[start..]
+        .iter()
+        .any(|e| matches!(e, Expected::Path { .. }));
+    if !drew {
+        out.truncate(start);
+        return;
+    }
+    if let Some(items) = clip_items {
+        out[start] = Expected::Begin {
+            opacity,
+            clipped: true,
+        };
+        out.push(Expected::BeginClip);
+        out.extend(items);
+        out.push(Expected::EndClip);
+    }
+    out.push(Expected::End);
+}
+
+/// A clip path's content and, nested at its end, its own clip.
+/// `group_base`: the clipped group's transform to pixels.
+fn clip_stream(c: &usvg::ClipPath, group_base: [f64; 6]) -> Vec<Expected> {
+    let base = mul(to_ts(group_base), c.transform());
+    let mut out = Vec::new();
+    group(c.root(), Some(base), &mut out);
+    if let Some(inner) = c.clip_path() {
+        out.push(Expected::BeginClip);
+        out.extend(clip_stream(inner, group_base));
+        out.push(Expected::EndClip);
+    }
+    out
+}
+
+fn path(p: &usvg::Path, clip: Option<[f64; 6]>, out: &mut Vec<Expected>) {
+    if !p.is_visible() {
+        return;
+    }
+    let src = source_subpaths(p.data());
+    if let Some(base) = clip {
+        // Clips draw fills only (resvg skips paths without fill).
+        let subpaths = expected_fill(&src);
+        if p.fill().is_some() && !subpaths.is_empty() {
+            out.push(Expected::Path {
+                path: ExpectedPath {
+                    id: p.id().to_string(),
+                    stroke: false,
+                    transform: to_ts(mul(to_ts(base), p.abs_transform())),
+                    subpaths,
+                },
+                clip: true,
+            });
+        }
+        return;
+    }
+    let mut both = vec![];
+    if p.fill().is_some() {
+        both.push((false, expected_fill(&src)));
+    }
+    if p.stroke().is_some() {
+        both.push((true, expected_stroke(&src)));
+    }
+    if p.paint_order() == usvg::PaintOrder::StrokeAndFill {
+        both.reverse();
+    }
+    for (stroke, subpaths) in both {
+        if subpaths.is_empty() {
+            continue;
+        }
+        out.push(Expected::Path {
+            path: ExpectedPath {
+                id: p.id().to_string(),
+                stroke,
+                transform: p.abs_transform(),
+                subpaths,
+            },
+            clip: false,
+        });
     }
 }
 
@@ -220,86 +326,6 @@ pub fn ts_array(t: usvg::Transform) -> [f32; 6] {
     [t.sx, t.ky, t.kx, t.sy, t.tx, t.ty]
 }
 
-/// Compares the decoded encoding (identity root transform) with the model;
-/// returns a description of the first difference.
-pub fn check_roundtrip(tree: &usvg::Tree, enc: &Encoding) -> Result<(), String> {
-    let decoded = strokex_encode::decode(enc).map_err(|e| format!("decode: {e}"))?;
-    let expected = expected_paths(tree);
-    if decoded.len() != expected.len() {
-        return Err(format!(
-            "{} paths decoded, {} expected",
-            decoded.len(),
-            expected.len()
-        ));
-    }
-    for (k, (d, e)) in decoded.iter().zip(&expected).enumerate() {
-        let ctx = format!("path {k} (id {:?})", e.id);
-        if enc.draws[k].id != e.id {
-            return Err(format!("{ctx}: draw id {:?}", enc.draws[k].id));
-        }
-        if d.style.is_stroke() != e.stroke {
-            return Err(format!("{ctx}: stroke flag"));
-        }
-        if d.transform.0 != ts_array(e.transform) {
-            return Err(format!(
-                "{ctx}: transform {:?} vs {:?}",
-                d.transform, e.transform
-            ));
-        }
-        if d.subpaths.len() != e.subpaths.len() {
-            return Err(format!(
-                "{ctx}: {} subpaths, {} expected",
-                d.subpaths.len(),
-                e.subpaths.len()
-            ));
-        }
-        for (j, (ds, es)) in d.subpaths.iter().zip(&e.subpaths).enumerate() {
-            if ds.segments != es.segs {
-                return Err(format!(
-                    "{ctx} subpath {j}: segments\n{:?}\nvs\n{:?}",
-                    ds.segments, es.segs
-                ));
-            }
-            if ds.closed != es.closed {
-                return Err(format!("{ctx} subpath {j}: closed {}", ds.closed));
-            }
-            match (&ds.marker, e.stroke) {
-                (None, false) => {}
-                (Some(m), true) => {
-                    let first = ds.segments[0].points();
-                    let last = *ds.segments.last().unwrap().points().last().unwrap();
-                    let want_tangent = strokex_encode::first_tangent(first);
-                    if m.start != es.start || m.last != last || m.tangent != want_tangent {
-                        return Err(format!("{ctx} subpath {j}: marker {m:?}"));
-                    }
-                }
-                _ => return Err(format!("{ctx} subpath {j}: marker presence")),
-            }
-        }
-    }
-    Ok(())
-}
-
-/// Pre-order list of the usvg groups the encoder turns into group entries
-/// (root first, flattened text groups included).
-pub fn groups_preorder(root: &usvg::Group) -> Vec<&usvg::Group> {
-    fn go<'a>(g: &'a usvg::Group, out: &mut Vec<&'a usvg::Group>) {
-        out.push(g);
-        for n in g.children() {
-            match n {
-                usvg::Node::Group(c) => go(c, out),
-                usvg::Node::Text(t) if !t.flattened().children().is_empty() => {
-                    go(t.flattened(), out)
-                }
-                _ => {}
-            }
-        }
-    }
-    let mut out = Vec::new();
-    go(root, &mut out);
-    out
-}
-
 fn mul(a: usvg::Transform, b: usvg::Transform) -> [f64; 6] {
     let [a0, a1, a2, a3, a4, a5] = ts_array(a).map(f64::from);
     let [b0, b1, b2, b3, b4, b5] = ts_array(b).map(f64::from);
@@ -318,94 +344,115 @@ fn to_ts(m: [f64; 6]) -> usvg::Transform {
     usvg::Transform::from_row(m[0], m[1], m[2], m[3], m[4], m[5])
 }
 
-/// Clip encodings against usvg's clip paths: for each group with a clip,
-/// the clip's fill paths (visible, with a fill) decode to their segments
-/// with the expected fill rules, in pixels `group.abs * clip.transform *
-/// path.abs`; a clip-path on the clipPath links to a clip encoded with
-/// `group.abs * inner.transform`. Recurses into groups inside clips.
-pub fn check_clips(
-    root: &usvg::Group,
-    enc: &Encoding,
-    base: usvg::Transform,
-) -> Result<(), String> {
-    let groups = groups_preorder(root);
-    if groups.len() != enc.groups.len() {
+/// Compares the encoding (identity root transform, nothing culled) with the
+/// model: the scene stream item for item, every group's opacity and clip
+/// flag, and every path decoded against its expected subpaths, transform
+/// and style; returns a description of the first difference.
+pub fn check_roundtrip(tree: &usvg::Tree, enc: &Encoding) -> Result<(), String> {
+    let decoded = strokex_encode::decode(enc).map_err(|e| format!("decode: {e}"))?;
+    let expected = expected_scene(tree);
+    if enc.scene.len() != expected.len() {
         return Err(format!(
-            "{} groups, {} expected",
-            enc.groups.len(),
-            groups.len()
+            "{} scene items, {} expected",
+            enc.scene.len(),
+            expected.len()
         ));
     }
-    for (k, (g, eg)) in groups.iter().zip(&enc.groups).enumerate() {
-        let mut clip = g.clip_path();
-        let mut idx = eg.clip;
-        let group_base = to_ts(mul(base, g.abs_transform()));
-        while let Some(c) = clip {
-            let i = idx.ok_or(format!("group {k}: clip missing"))? as usize;
-            let ce = enc
-                .clips
-                .get(i)
-                .ok_or(format!("group {k}: clip {i} out of range"))?;
-            let cbase = to_ts(mul(group_base, c.transform()));
-            check_clip_paths(c.root(), &ce.encoding, cbase)
-                .map_err(|e| format!("group {k} clip {:?}: {e}", c.id()))?;
-            check_clips(c.root(), &ce.encoding, cbase)?;
-            clip = c.clip_path();
-            idx = ce.clip;
-        }
-        if idx.is_some() {
-            return Err(format!("group {k}: unexpected clip"));
+    for (at, (item, want)) in enc.scene.iter().zip(&expected).enumerate() {
+        match (*item, want) {
+            (SceneItem::Begin(g), Expected::Begin { opacity, clipped }) => {
+                let got = enc
+                    .groups
+                    .get(g as usize)
+                    .ok_or(format!("item {at}: group {g} out of range"))?;
+                if got.opacity != *opacity || got.clipped != *clipped {
+                    return Err(format!("item {at}: group {got:?}, expected {want:?}"));
+                }
+            }
+            (SceneItem::End, Expected::End)
+            | (SceneItem::BeginClip, Expected::BeginClip)
+            | (SceneItem::EndClip, Expected::EndClip) => {}
+            (SceneItem::Draw(k), Expected::Path { path, clip }) => {
+                let d = decoded
+                    .get(k as usize)
+                    .ok_or(format!("item {at}: path {k} not decoded"))?;
+                check_path(k as usize, d, &enc.draws[k as usize], path, *clip)?;
+            }
+            _ => return Err(format!("item {at}: {item:?}, expected {want:?}")),
         }
     }
     Ok(())
 }
 
-fn check_clip_paths(
-    root: &usvg::Group,
-    enc: &Encoding,
-    base: usvg::Transform,
+fn check_path(
+    k: usize,
+    d: &strokex_encode::DecodedPath,
+    draw: &strokex_encode::Draw,
+    e: &ExpectedPath,
+    clip: bool,
 ) -> Result<(), String> {
-    fn collect(g: &usvg::Group, base: usvg::Transform, out: &mut Vec<(usvg::Transform, Vec<Sub>)>) {
-        for n in g.children() {
-            match n {
-                usvg::Node::Group(c) => collect(c, base, out),
-                usvg::Node::Text(t) => collect(t.flattened(), base, out),
-                usvg::Node::Path(p) if p.is_visible() && p.fill().is_some() => {
-                    let subs = expected_fill(&source_subpaths(p.data()));
-                    if !subs.is_empty() {
-                        out.push((to_ts(mul(base, p.abs_transform())), subs));
-                    }
-                }
-                _ => {}
-            }
-        }
+    let ctx = format!("path {k} (id {:?})", e.id);
+    if draw.id != e.id {
+        return Err(format!("{ctx}: draw id {:?}", draw.id));
     }
-    let mut want = Vec::new();
-    collect(root, base, &mut want);
-    let got = strokex_encode::decode(enc).map_err(|e| e.to_string())?;
-    if got.len() != want.len() {
-        return Err(format!("{} clip paths, {} expected", got.len(), want.len()));
+    if d.style.is_stroke() != e.stroke {
+        return Err(format!("{ctx}: stroke flag"));
     }
-    for (j, (d, (t, subs))) in got.iter().zip(&want).enumerate() {
-        let close = d
-            .transform
+    let want = ts_array(e.transform);
+    let same = if clip {
+        d.transform
             .0
             .iter()
-            .zip(ts_array(*t))
-            .all(|(a, b)| (a - b).abs() <= 1e-5 * (1.0 + b.abs()));
-        if !close {
+            .zip(want)
+            .all(|(a, b)| (a - b).abs() <= 1e-5 * (1.0 + b.abs()))
+    } else {
+        d.transform.0 == want
+    };
+    if !same {
+        return Err(format!(
+            "{ctx}: transform {:?} vs {:?}",
+            d.transform, e.transform
+        ));
+    }
+    if clip {
+        let black = strokex_encode::Paint::Solid(strokex_encode::Color {
+            r: 0.0,
+            g: 0.0,
+            b: 0.0,
+            a: 1.0,
+        });
+        if draw.paint != black || draw.opacity != 1.0 {
+            return Err(format!("{ctx}: a clip path paints {:?}", draw.paint));
+        }
+    }
+    if d.subpaths.len() != e.subpaths.len() {
+        return Err(format!(
+            "{ctx}: {} subpaths, {} expected",
+            d.subpaths.len(),
+            e.subpaths.len()
+        ));
+    }
+    for (j, (ds, es)) in d.subpaths.iter().zip(&e.subpaths).enumerate() {
+        if ds.segments != es.segs {
             return Err(format!(
-                "clip path {j}: transform {:?} vs {t:?}",
-                d.transform
+                "{ctx} subpath {j}: segments\n{:?}\nvs\n{:?}",
+                ds.segments, es.segs
             ));
         }
-        if d.style.is_stroke() {
-            return Err(format!("clip path {j}: stroke"));
+        if ds.closed != es.closed {
+            return Err(format!("{ctx} subpath {j}: closed {}", ds.closed));
         }
-        let segs: Vec<_> = d.subpaths.iter().map(|s| s.segments.clone()).collect();
-        let want_segs: Vec<_> = subs.iter().map(|s| s.segs.clone()).collect();
-        if segs != want_segs {
-            return Err(format!("clip path {j}: segments differ"));
+        match (&ds.marker, e.stroke) {
+            (None, false) => {}
+            (Some(m), true) => {
+                let first = ds.segments[0].points();
+                let last = *ds.segments.last().unwrap().points().last().unwrap();
+                let want_tangent = strokex_encode::first_tangent(first);
+                if m.start != es.start || m.last != last || m.tangent != want_tangent {
+                    return Err(format!("{ctx} subpath {j}: marker {m:?}"));
+                }
+            }
+            _ => return Err(format!("{ctx} subpath {j}: marker presence")),
         }
     }
     Ok(())

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::invariants::check_structure;
-use crate::model::{check_clips, check_roundtrip, encode_tree};
+use crate::model::{check_roundtrip, encode_tree};
 
 pub fn svg_files(dir: &Path) -> Vec<PathBuf> {
     let mut out = Vec::new();
@@ -45,9 +45,7 @@ fn testdata_roundtrips() {
             .unwrap_or_else(|e| panic!("{}: {e}", f.display()));
         let enc = encode_tree(&tree);
         assert!(!enc.draws.is_empty(), "{}: nothing encoded", f.display());
-        let checked = check_structure(&enc)
-            .and_then(|_| check_roundtrip(&tree, &enc))
-            .and_then(|_| check_clips(tree.root(), &enc, usvg::Transform::identity()));
+        let checked = check_structure(&enc).and_then(|_| check_roundtrip(&tree, &enc));
         if let Err(e) = checked {
             failures.push(format!("{}: {e}", f.display()));
         }

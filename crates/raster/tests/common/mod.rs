@@ -1,11 +1,11 @@
 //! Hand-built encodings for the compositor tests: polygons written into the
-//! streams as line segments (so the stream decoder can flatten clip
-//! encodings), plus the same polygons as line soup.
+//! streams as line segments, in a scene stream written item by item, plus
+//! the same polygons as line soup.
 #![allow(dead_code)]
 
 use strokex_encode::{
-    bits, decode, Clip, Color, Draw, Encoding, FillRule, Gradient, GradientKind, Group, Paint,
-    PathTag, Spread, Stop, Style, Transform,
+    bits, Color, Draw, Encoding, FillRule, Gradient, GradientKind, Group, Paint, PathTag,
+    SceneItem, Spread, Stop, Style, Transform,
 };
 use strokex_raster::{polygon, LineSeg};
 
@@ -50,41 +50,47 @@ pub fn linear(x1: f32, x2: f32, spread: Spread) -> Paint {
 }
 
 impl SceneBuilder {
+    /// A scene with its root group open (opacity 1, no clip).
     pub fn new(width: u32, height: u32) -> SceneBuilder {
-        SceneBuilder {
+        let mut s = SceneBuilder {
             enc: Encoding {
                 width,
                 height,
-                groups: vec![Group {
-                    parent: 0,
-                    opacity: 1.0,
-                    clip: None,
-                    unsupported: Vec::new(),
-                }],
                 ..Encoding::default()
             },
             lines: Vec::new(),
-        }
+        };
+        s.begin(1.0, false);
+        s
     }
 
-    pub fn group(&mut self, parent: u32, opacity: f32, clip: Option<u32>) -> u32 {
+    /// Opens a group; `clipped` when a clip (`begin_clip` … `end_clip`)
+    /// follows its content. Returns its index.
+    pub fn begin(&mut self, opacity: f32, clipped: bool) -> u32 {
+        let g = self.enc.groups.len() as u32;
         self.enc.groups.push(Group {
-            parent,
             opacity,
-            clip,
+            clipped,
             unsupported: Vec::new(),
         });
-        self.enc.groups.len() as u32 - 1
+        self.enc.scene.push(SceneItem::Begin(g));
+        g
     }
 
-    pub fn fill(
-        &mut self,
-        pts: &[[f32; 2]],
-        rule: FillRule,
-        paint: Paint,
-        opacity: f32,
-        group: u32,
-    ) {
+    pub fn end(&mut self) {
+        self.enc.scene.push(SceneItem::End);
+    }
+
+    pub fn begin_clip(&mut self) {
+        self.enc.scene.push(SceneItem::BeginClip);
+    }
+
+    pub fn end_clip(&mut self) {
+        self.enc.scene.push(SceneItem::EndClip);
+    }
+
+    /// Draws a polygon where the stream is.
+    pub fn fill(&mut self, pts: &[[f32; 2]], rule: FillRule, paint: Paint, opacity: f32) {
         let enc = &mut self.enc;
         let first_tag = enc.path_tags.len();
         enc.path_data.push(pts[0]);
@@ -108,43 +114,19 @@ impl SceneBuilder {
                 enc.unsupported.push(what);
             }
         }
+        enc.scene.push(SceneItem::Draw(enc.draws.len() as u32));
         enc.draws.push(Draw {
             paint,
             opacity,
-            group,
             id: String::new(),
         });
         self.lines.push(polygon(pts));
     }
 
-    /// Adds `clip` (built as its own scene, fill-only) to this scene's clips.
-    pub fn clip(&mut self, clip: SceneBuilder, inner: Option<u32>) -> u32 {
-        self.enc.clips.push(Clip {
-            encoding: clip.enc,
-            clip: inner,
-        });
-        self.enc.clips.len() as u32 - 1
+    /// The encoding, with the root group closed.
+    pub fn encoding(&self) -> Encoding {
+        let mut enc = self.enc.clone();
+        enc.scene.push(SceneItem::End);
+        enc
     }
-}
-
-/// A clip flattener for line-only encodings: decodes the streams and maps
-/// the points to pixels.
-pub fn flatten_lines(enc: &Encoding) -> Result<Vec<Vec<LineSeg>>, String> {
-    let paths = decode(enc).map_err(|e| e.to_string())?;
-    let mut out = vec![Vec::new(); enc.draws.len()];
-    for p in paths {
-        for sp in &p.subpaths {
-            for s in &sp.segments {
-                let pts = s.points();
-                if pts.len() != 2 {
-                    return Err("curves are not supported by the test flattener".into());
-                }
-                out[p.path as usize].push(LineSeg::new(
-                    p.transform.apply(pts[0]),
-                    p.transform.apply(pts[1]),
-                ));
-            }
-        }
-    }
-    Ok(out)
 }

@@ -11,7 +11,7 @@ use anyhow::{Context as _, Result};
 
 use crate::cli::args::{ExpandArgs, ExpandFormat};
 use crate::cli::context::Context;
-use crate::cli::pipeline::{read_input, renderer};
+use crate::cli::pipeline::{note_auto_choice, read_input, renderer};
 
 pub fn run(args: &ExpandArgs, ctx: &Context) -> Result<()> {
     let format = ExpandFormat::from_path(&args.output)?;
@@ -33,6 +33,13 @@ pub fn run(args: &ExpandArgs, ctx: &Context) -> Result<()> {
     let outlines = renderer
         .expand_scene(&scene, &options)
         .with_context(|| input.clone())?;
+    note_auto_choice(
+        &renderer,
+        options.backend,
+        scene.encoding.path_tags.len(),
+        outlines.adapter.as_deref(),
+        ctx,
+    );
     ctx.note(format_args!(
         "expanded {} paths into {} lines in {:.1?} (tolerance {} px)",
         outlines.paths.len(),

@@ -117,8 +117,8 @@ pub fn to_text(path: &Path, scene: &Scene, st: &SceneStats) -> String {
     );
     let _ = writeln!(
         s,
-        "paths: {} (fill {}, stroke {})",
-        st.paths, st.fill_paths, st.stroke_paths
+        "paths: {} (fill {}, stroke {}; clip paths {})",
+        st.paths, st.fill_paths, st.stroke_paths, st.clip_paths
     );
     let _ = writeln!(s, "subpaths: {}", st.subpaths);
     let _ = writeln!(
@@ -191,6 +191,7 @@ pub fn to_json(path: &Path, scene: &Scene, st: &SceneStats) -> serde_json::Value
         "output_size": [scene.size.width, scene.size.height],
         "scale": [scene.size.scale_x, scene.size.scale_y],
         "paths": st.paths,
+        "clip_paths": st.clip_paths,
         "fill_paths": st.fill_paths,
         "stroke_paths": st.stroke_paths,
         "subpaths": st.subpaths,

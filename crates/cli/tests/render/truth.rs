@@ -31,7 +31,7 @@
 
 use std::path::Path;
 
-use crate::compare_util::Rgba;
+use crate::util::Rgba;
 
 /// Supersampling factor per axis.
 pub const FACTOR: u32 = 16;
@@ -44,7 +44,7 @@ pub struct Truth {
     pub data: Vec<[f64; 4]>,
 }
 
-/// The output size and scale `compare_util::render_pair` uses for
+/// The output size and scale `crate::util::render_pair` uses for
 /// `Sizing::Width(width)` (resvg's harness: `IntSize::scale_to_width`).
 fn sizing(tree: &usvg::Tree, width: u32) -> Result<(u32, u32, f32, f32), String> {
     let size = tree.size();
@@ -62,7 +62,7 @@ fn sizing(tree: &usvg::Tree, width: u32) -> Result<(u32, u32, f32, f32), String>
 /// with the same options (empty font database), and box-filter it back
 /// down.
 pub fn truth(svg: &Path, width: u32) -> Result<Truth, String> {
-    let tree = crate::compare_util::parse_svg(svg)?;
+    let tree = crate::util::parse_svg(svg)?;
     let (w, h, sx, sy) = sizing(&tree, width)?;
     let f = FACTOR as f32;
     let (big_w, big_h) = (w * FACTOR, h * FACTOR);

@@ -7,9 +7,9 @@
 //!
 //! Truth: resvg's render of the same tree at 16× the output size (the same
 //! viewport, scale transform × 16), each 16 × 16 block averaged in
-//! premultiplied RGBA (`truth_util::truth`). Error: the mean absolute
+//! premultiplied RGBA (`crate::truth::truth`). Error: the mean absolute
 //! difference per channel, 0–255, in premultiplied colour, over the pixels
-//! not transparent in all three images; `truth_util`'s docs give the
+//! not transparent in all three images; `crate::truth`'s docs give the
 //! reasons for these choices. The figure of a folder or group is the mean
 //! of its files' errors (each test weighs the same); the error pooled over
 //! all compared pixels is printed too.
@@ -29,16 +29,13 @@
 //! Snapshots under `snapshots/ground_truth/`: one per folder with the
 //! per-file figures, one (`groups`) with the per-group figures.
 
-mod compare_util;
-mod truth_util;
-
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use compare_util::{render_pair, svgs, workspace, Sizing};
+use crate::truth::{errors, truth, FileError};
+use crate::util::{render_pair, svgs, workspace, Sizing};
 use rayon::prelude::*;
-use truth_util::{errors, truth, FileError};
 
 /// Width at which the corpus is rendered (as in `resvg_compare`).
 const WIDTH: u32 = 300;

@@ -10,7 +10,7 @@
 //! within 1 per channel. Medians of `RUNS` runs after one warm-up run (the
 //! warm-up compiles the pipelines).
 //!
-//! `cargo bench -p strokex-raster --bench gpu_render` (harness = false).
+//! `cargo bench -p strokex --bench gpu_render` (harness = false).
 //! Arguments that do not start with `-` pick files by substring
 //! (`... --bench gpu_render -- tiger`). Without an adapter it prints why and
 //! exits 0.
@@ -18,13 +18,13 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use strokex_encode::{encode, EncodeOptions, Encoding};
+use strokex_encode::{encode, EncodeOptions};
 use strokex_gpu::{Gpu, Preference};
 use strokex_raster::gpu::GpuRasterizer;
 use strokex_raster::render;
 use strokex_stroke::expand_cpu;
 
-const TOL: f32 = strokex_stroke::DEFAULT_TOLERANCE;
+const TOL: f32 = strokex::DEFAULT_TOLERANCE;
 const RUNS: usize = 5;
 
 mod corpus_files;
@@ -71,9 +71,8 @@ fn main() {
         let tree = usvg::Tree::from_data(&data, &usvg::Options::default()).expect("parse");
         let enc = encode(&tree, &EncodeOptions::for_tree(&tree)).expect("encode");
         let soup = expand_cpu(&enc, TOL).expect("expand");
-        let clip = |e: &Encoding| expand_cpu(e, TOL);
-        let (warm, stats) = r.render(&gpu, &enc, &soup, clip, None).expect("GPU render");
-        let cpu_img = render(&enc, &soup, clip, None).expect("CPU render");
+        let (warm, stats) = r.render(&gpu, &enc, &soup, None).expect("GPU render");
+        let cpu_img = render(&enc, &soup, None).expect("CPU render");
         let within = warm
             .image
             .rgba
@@ -84,10 +83,10 @@ fn main() {
         let mut c = Vec::new();
         for _ in 0..RUNS {
             let t = Instant::now();
-            std::hint::black_box(r.render(&gpu, &enc, &soup, clip, None).expect("GPU render"));
+            std::hint::black_box(r.render(&gpu, &enc, &soup, None).expect("GPU render"));
             g.push(t.elapsed().as_secs_f64() * 1e3);
             let t = Instant::now();
-            std::hint::black_box(render(&enc, &soup, clip, None).expect("CPU render"));
+            std::hint::black_box(render(&enc, &soup, None).expect("CPU render"));
             c.push(t.elapsed().as_secs_f64() * 1e3);
         }
         let (g, c) = (median(g), median(c));

@@ -1,6 +1,7 @@
 //! The GPU stroke kernels against their CPU twin, on every SVG in
 //! `testdata/` and in the shared corpus (`../shared/corpus`: resvg's suite,
-//! the nehab timings files, the tiger), clip encodings included:
+//! the nehab timings files, the tiger), clip paths included (they are paths
+//! of the one encoding):
 //!
 //! * every path has the same number of lines within 1 %;
 //! * both soups rasterize (this crate's coverage, the path's own fill rule)
@@ -25,11 +26,9 @@
 //! (a failure under `STROKEX_REQUIRE_GPU=1`). Without the corpus, the
 //! corpus test says so and checks testdata only.
 
-mod compare_util;
-
 use std::path::{Path, PathBuf};
 
-use compare_util::{svgs, TOL};
+use crate::util::{svgs, TOL};
 use strokex_encode::{encode, EncodeOptions, Encoding};
 use strokex_gpu::test_support::gpu_or_skip;
 use strokex_raster::{coverage, path_rules};
@@ -162,22 +161,16 @@ fn check_files(files: &[PathBuf], allow_flips: bool) -> Option<Agreement> {
             continue;
         };
         let what = f.display().to_string();
-        let mut encodings = vec![(what.clone(), &enc)];
-        for (i, c) in enc.clips.iter().enumerate() {
-            encodings.push((format!("{what} clip {i}"), &c.encoding));
-        }
-        for (what, e) in encodings {
-            let cpu = expand_cpu(e, TOL);
-            let gpu = stroker.expand(e, &opts);
-            match (cpu, gpu) {
-                (Ok(c), Ok(g)) => compare_encoding(&what, e, &c, &g, allow_flips, &mut a),
-                (Err(c), Err(g)) if c == g => {}
-                (c, g) => a.failures.push(format!(
-                    "{what}: CPU {:?} but GPU {:?}",
-                    c.map(|s| s.lines.len()),
-                    g.map(|s| s.lines.len())
-                )),
-            }
+        let cpu = expand_cpu(&enc, TOL);
+        let gpu = stroker.expand(&enc, &opts);
+        match (cpu, gpu) {
+            (Ok(c), Ok(g)) => compare_encoding(&what, &enc, &c, &g, allow_flips, &mut a),
+            (Err(c), Err(g)) if c == g => {}
+            (c, g) => a.failures.push(format!(
+                "{what}: CPU {:?} but GPU {:?}",
+                c.map(|s| s.lines.len()),
+                g.map(|s| s.lines.len())
+            )),
         }
     }
     Some(a)

@@ -6,9 +6,11 @@
 //!
 //! Per file, in one criterion group `render/<file>` of one run:
 //!
-//! - `strokex`: usvg parse → `encode` → `expand_cpu` (the default tolerance) →
-//!   `render` (un-premultiplied RGBA8 out). Raster runs tile rows in
-//!   parallel (rayon, all cores); parse, encode and expand are sequential.
+//! - `strokex`: `strokex::render_svg` on the CPU twins at the default
+//!   tolerance (usvg parse → encode → expand → raster, un-premultiplied
+//!   RGBA8 out), what a library user calls. Raster runs tile rows in
+//!   parallel and expansion flattens large scenes in parallel (rayon, all
+//!   cores); parse and encode are sequential.
 //! - `resvg`: usvg parse → `Pixmap::new` → `resvg::render` (premultiplied
 //!   pixmap out, one thread).
 //! - the strokex stages alone: `parse`, `encode` (from the parsed tree),
@@ -30,7 +32,7 @@ use strokex_stroke::expand_cpu;
 
 /// Flattening tolerance in output pixels (as the CLI's default and
 /// `resvg_compare`).
-const TOL: f32 = strokex_stroke::DEFAULT_TOLERANCE;
+const TOL: f32 = strokex::DEFAULT_TOLERANCE;
 
 mod corpus_files;
 use corpus_files::FILES;
@@ -53,15 +55,18 @@ fn strokex_stages(tree: &usvg::Tree) -> Result<(Encoding, strokex_stroke::LineSo
 }
 
 fn raster(enc: &Encoding, soup: &strokex_stroke::LineSoup) -> Result<Vec<u8>, String> {
-    render(enc, soup, |e: &Encoding| expand_cpu(e, TOL), None)
+    render(enc, soup, None)
         .map(|r| r.image.rgba)
         .map_err(|e| e.to_string())
 }
 
-fn strokex_total(data: &[u8]) -> Result<Vec<u8>, String> {
-    let tree = parse(data)?;
-    let (enc, soup) = strokex_stages(&tree)?;
-    raster(&enc, &soup)
+fn strokex_total(data: &[u8]) -> Result<strokex::Image, strokex::Error> {
+    let options = strokex::Options {
+        backend: strokex::Backend::Cpu,
+        tolerance: TOL,
+        ..strokex::Options::default()
+    };
+    strokex::render_svg(data, &options)
 }
 
 fn resvg_render(tree: &usvg::Tree) -> Option<tiny_skia::Pixmap> {

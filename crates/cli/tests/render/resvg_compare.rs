@@ -1,5 +1,6 @@
-//! Image comparison of the strokex CPU pipeline (usvg → strokex-encode →
-//! strokex-stroke `expand_cpu` at tolerance 0.25 → strokex-raster) against
+//! Image comparison of the strokex pipeline (usvg → strokex-encode →
+//! the library's expansion and rasterizing at `strokex::DEFAULT_TOLERANCE`,
+//! the CPU twins unless `*_gpu_*`) against
 //! resvg 0.50 / tiny-skia 0.12, both rendering the same usvg tree at the
 //! same size:
 //!
@@ -18,7 +19,7 @@
 //! A failed file (see [`FAIL_SHARE`]) is written as expected | diff | actual
 //! to `test-failures/` (gitignored) and its path printed.
 //!
-//! The GPU backend (`GpuStroker` and `GpuRasterizer`, what `strokex render
+//! The GPU backend (the GPU stroker and rasterizer, what `strokex render
 //! --backend gpu` runs) is compared the same way by `*_gpu_against_resvg`,
 //! with its own snapshots under `snapshots/compare_gpu/` and the same
 //! failure rule. They run on any wgpu adapter (lavapipe in CI, which made
@@ -35,20 +36,17 @@
 //! in the tree both renderers draw; the figures do not depend on the
 //! machine's fonts (text rendering is not compared here).
 
-mod compare_util;
-
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
-use compare_util::{diff, render_pair_with, side_by_side, svgs, workspace, Backend, Diff, Sizing};
-use strokex_gpu::test_support::gpu_or_skip;
-use strokex_raster::gpu::GpuRasterizer;
-use strokex_stroke::gpu::expand::GpuStroker;
+use crate::util::{
+    diff, gpu_or_skip, render_pair_with, side_by_side, svgs, workspace, Backend, Diff, Sizing,
+};
 
 /// A file fails when more than this share of its compared pixels differ by
 /// more than 16 in some channel *outside the anti-aliasing band*, i.e. at a
-/// pixel that is not on an edge of both images (`compare_util::edge_mask`:
+/// pixel that is not on an edge of both images (`crate::util::edge_mask`:
 /// some 3 x 3 neighbour differs by more than 16). The share is zero: no
 /// such pixel is allowed.
 ///
@@ -196,7 +194,7 @@ fn compare_all(
                     }
                     if std::env::var_os("RESVG_COMPARE_REF").is_some() {
                         let r = image::open(&png).unwrap().to_rgba8();
-                        let r = compare_util::Rgba {
+                        let r = crate::util::Rgba {
                             width: r.width(),
                             height: r.height(),
                             data: r.into_raw(),
@@ -371,34 +369,16 @@ fn corpus_against_resvg() {
     corpus_on(Backend::Cpu, "resvg", "snapshots/compare");
 }
 
-/// The GPU backend's stroker and rasterizer, or `None` after saying why
-/// the test skipped.
-fn gpu_backend() -> Option<(GpuStroker, GpuRasterizer)> {
-    let gpu = gpu_or_skip()?;
-    let raster = GpuRasterizer::new(&gpu).expect("GPU rasterizer pipelines");
-    Some((GpuStroker::new(gpu), raster))
-}
-
 #[test]
 fn testdata_gpu_against_resvg() {
-    let Some((stroker, raster)) = gpu_backend() else {
-        return;
-    };
-    testdata_on(
-        Backend::Gpu(&stroker, &raster),
-        "gpu__testdata",
-        "snapshots/compare_gpu",
-    );
+    if gpu_or_skip() {
+        testdata_on(Backend::Gpu, "gpu__testdata", "snapshots/compare_gpu");
+    }
 }
 
 #[test]
 fn corpus_gpu_against_resvg() {
-    let Some((stroker, raster)) = gpu_backend() else {
-        return;
-    };
-    corpus_on(
-        Backend::Gpu(&stroker, &raster),
-        "gpu__resvg",
-        "snapshots/compare_gpu",
-    );
+    if gpu_or_skip() {
+        corpus_on(Backend::Gpu, "gpu__resvg", "snapshots/compare_gpu");
+    }
 }

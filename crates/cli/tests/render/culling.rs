@@ -3,31 +3,24 @@
 //! `encode_all` (which keeps everything), and at a zoom that pushes most
 //! of each scene out of the output.
 
-mod compare_util;
-
-use std::path::Path;
-
-use compare_util::svgs;
+use crate::util::{renderer, svgs, workspace};
 
 use strokex_encode::{encode, encode_all, EncodeOptions, Encoding, Transform};
-use strokex_raster::render;
-use strokex_stroke::expand_cpu;
 
 fn pixels(enc: &Encoding) -> Vec<u8> {
-    let soup = expand_cpu(enc, 0.25).unwrap();
-    render(enc, &soup, |e: &Encoding| expand_cpu(e, 0.25), None)
-        .unwrap()
-        .image
-        .rgba
+    let options = strokex::Options {
+        tolerance: 0.25,
+        backend: strokex::Backend::Cpu,
+        ..strokex::Options::default()
+    };
+    let image = renderer().render_encoding(enc, &options).unwrap();
+    image.pixels().to_vec()
 }
 
 #[test]
 fn culling_changes_no_pixel() {
     let mut files = Vec::new();
-    svgs(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testdata"),
-        &mut files,
-    );
+    svgs(&workspace().join("testdata"), &mut files);
     assert!(files.len() >= 20);
     let mut culled_total = 0;
     for f in &files {

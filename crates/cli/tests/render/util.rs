@@ -1,17 +1,15 @@
-//! Helpers for `resvg_compare`: rendering one SVG with resvg/tiny-skia and
-//! with the strokex CPU pipeline at the same size, and the per-file
-//! difference figures. Shared by several test binaries, each using part.
-#![allow(dead_code)]
+//! Helpers of the render tests: rendering one SVG with resvg/tiny-skia and
+//! with strokex (the library, on either backend) at the same size, and the
+//! per-file difference figures.
 
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 
-use strokex_encode::{encode, EncodeOptions, Encoding, Transform};
-use strokex_raster::render;
-use strokex_stroke::expand_cpu;
+use strokex_encode::{encode, EncodeOptions, Transform};
 
 /// Flattening tolerance of the strokex pipeline, in output pixels: what
 /// `strokex render` uses by default.
-pub const TOL: f32 = strokex_stroke::DEFAULT_TOLERANCE;
+pub const TOL: f32 = strokex::DEFAULT_TOLERANCE;
 
 /// The workspace root.
 pub fn workspace() -> PathBuf {
@@ -19,6 +17,49 @@ pub fn workspace() -> PathBuf {
         .join("../..")
         .canonicalize()
         .unwrap()
+}
+
+/// The renderer every test of this binary shares, so that the GPU device
+/// and its pipelines are made once.
+pub fn renderer() -> &'static strokex::Renderer {
+    static R: OnceLock<strokex::Renderer> = OnceLock::new();
+    R.get_or_init(strokex::Renderer::new)
+}
+
+/// Whether the GPU backend can run here: the shared renderer's device for
+/// `Backend::Gpu` is made (any adapter, lavapipe included). Without an
+/// adapter the calling test says it skipped and why, or fails under
+/// `STROKEX_REQUIRE_GPU=1`; an adapter whose device cannot be made fails it
+/// either way (`strokex_gpu::test_support`'s policy).
+pub fn gpu_or_skip() -> bool {
+    use strokex_gpu::test_support::{require_gpu, REQUIRE_GPU_ENV};
+    match renderer().prepare(strokex::Backend::Gpu) {
+        Ok(adapter) => {
+            eprintln!("GPU test runs on: {}", adapter.unwrap_or_default());
+            true
+        }
+        Err(strokex::Error::NoAdapter(why)) if !require_gpu() => {
+            let msg = format!(
+                "skipped: no wgpu adapter ({why}); set {REQUIRE_GPU_ENV}=1 to make this a failure"
+            );
+            println!("{msg}");
+            eprintln!("{msg}");
+            false
+        }
+        Err(e) => panic!("the GPU backend cannot run ({e}) and {REQUIRE_GPU_ENV}=1 requires it"),
+    }
+}
+
+/// The library's options for a test render on `backend` at [`TOL`].
+pub fn options(backend: Backend) -> strokex::Options {
+    strokex::Options {
+        tolerance: TOL,
+        backend: match backend {
+            Backend::Cpu => strokex::Backend::Cpu,
+            Backend::Gpu => strokex::Backend::Gpu,
+        },
+        ..strokex::Options::default()
+    }
 }
 
 /// Every `.svg` below `dir`, sorted by path.
@@ -100,13 +141,10 @@ pub fn parse_svg(svg: &Path) -> Result<usvg::Tree, String> {
 
 /// The strokex side of a comparison: the CPU twins, or the GPU stroker and
 /// rasterizer (what `strokex render --backend gpu` runs).
-#[derive(Clone, Copy, Debug)]
-pub enum Backend<'a> {
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Backend {
     Cpu,
-    Gpu(
-        &'a strokex_stroke::gpu::expand::GpuStroker,
-        &'a strokex_raster::gpu::GpuRasterizer,
-    ),
+    Gpu,
 }
 
 /// Parse `svg` ([`parse_svg`]) and render it with both renderers at the
@@ -156,41 +194,27 @@ pub fn render_pair_with(svg: &Path, sizing: Sizing, backend: Backend) -> Result<
         root_transform: Transform([sx, 0.0, 0.0, sy, 0.0, 0.0]),
     };
     let enc = encode(&tree, &opts).map_err(|e| format!("strokex encode: {e}"))?;
-    let r = match backend {
-        Backend::Cpu => {
-            let soup = expand_cpu(&enc, TOL).map_err(|e| format!("strokex stroke: {e}"))?;
-            render(&enc, &soup, |e: &Encoding| expand_cpu(e, TOL), None)
-                .map_err(|e| format!("strokex raster: {e}"))?
-        }
-        Backend::Gpu(stroker, raster) => {
-            let opts = strokex_stroke::ExpandOptions {
-                tol: TOL,
-                max_lines: strokex_stroke::MAX_LINES,
-            };
-            let expand = |e: &Encoding| stroker.expand(e, &opts);
-            let soup = expand(&enc).map_err(|e| format!("strokex GPU stroke: {e}"))?;
-            raster
-                .render(stroker.gpu(), &enc, &soup, expand, None)
-                .map_err(|e| format!("strokex GPU raster: {e}"))?
-                .0
-        }
-    };
-    if (r.image.width, r.image.height) != (w, h) {
+    let img = renderer()
+        .render_encoding(&enc, &options(backend))
+        .map_err(|e| format!("strokex: {e}"))?;
+    if (img.width(), img.height()) != (w, h) {
         return Err(format!(
             "strokex rendered {}x{}, expected {w}x{h}",
-            r.image.width, r.image.height
+            img.width(),
+            img.height()
         ));
     }
-    let mut warnings: Vec<&'static str> = enc.unsupported.clone();
-    warnings.extend(r.warnings.iter().copied());
-    warnings.sort_unstable();
-    warnings.dedup();
+    let mut warnings: Vec<&'static str> = Vec::new();
+    for warning in img.warnings() {
+        let strokex::Warning::NotDrawn(what) = warning;
+        warnings.extend(what.iter().copied());
+    }
     Ok(Pair {
         expected,
         actual: Rgba {
             width: w,
             height: h,
-            data: r.image.rgba,
+            data: img.pixels().to_vec(),
         },
         warnings,
     })

@@ -22,11 +22,9 @@
 //! Runs on lavapipe in CI; without any wgpu adapter it says it skipped
 //! (a failure under `STROKEX_REQUIRE_GPU=1`).
 
-mod compare_util;
-
 use std::path::{Path, PathBuf};
 
-use compare_util::{parse_svg, svgs, workspace, TOL};
+use crate::util::{parse_svg, svgs, workspace, TOL};
 use strokex_encode::{encode, EncodeOptions, Encoding};
 use strokex_gpu::test_support::gpu_or_skip;
 use strokex_raster::gpu::GpuRasterizer;
@@ -55,10 +53,9 @@ fn compare_file(gpu: &strokex_gpu::Gpu, r: &GpuRasterizer, f: &Path, strict: boo
     let Ok(soup) = expand_cpu(&enc, TOL) else {
         return;
     };
-    let clip = |e: &Encoding| expand_cpu(e, TOL);
     let what = f.display().to_string();
-    let cpu = render(&enc, &soup, clip, Some([255, 255, 255, 255]));
-    let gpu_r = r.render(gpu, &enc, &soup, clip, Some([255, 255, 255, 255]));
+    let cpu = render(&enc, &soup, Some([255, 255, 255, 255]));
+    let gpu_r = r.render(gpu, &enc, &soup, Some([255, 255, 255, 255]));
     let (cpu, gpu_img) = match (cpu, gpu_r) {
         (Ok(c), Ok((g, _))) => (c, g),
         (Err(c), Err(g)) if c == g => return,
@@ -178,10 +175,9 @@ fn gpu_output_is_byte_identical_run_to_run() {
         let tree = parse_svg(&f).unwrap();
         let enc = encode(&tree, &EncodeOptions::for_tree(&tree)).unwrap();
         let soup = expand_cpu(&enc, TOL).unwrap();
-        let clip = |e: &Encoding| expand_cpu(e, TOL);
-        let first = r.render(&gpu, &enc, &soup, clip, None).unwrap().0.image;
+        let first = r.render(&gpu, &enc, &soup, None).unwrap().0.image;
         for _ in 0..3 {
-            let again = r.render(&gpu, &enc, &soup, clip, None).unwrap().0.image;
+            let again = r.render(&gpu, &enc, &soup, None).unwrap().0.image;
             assert!(
                 again == first,
                 "{}: GPU output changed between runs",
@@ -201,11 +197,10 @@ fn gpu_errors_are_the_cpus_and_deep_scenes_are_refused() {
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="40" height="40">
            <rect x="5" y="5" width="20" height="20" fill="red"/></svg>"#,
     );
-    let no_clip = |_: &Encoding| -> Result<Vec<Vec<LineSeg>>, String> { Ok(Vec::new()) };
     let mut bad = vec![square(5.0, 5.0, 25.0, 25.0)];
     bad[0][2].p1[0] = f32::NAN;
-    let c = render(&enc, &bad, no_clip, None).unwrap_err();
-    let g = r.render(&gpu, &enc, &bad, no_clip, None).unwrap_err();
+    let c = render(&enc, &bad, None).unwrap_err();
+    let g = r.render(&gpu, &enc, &bad, None).unwrap_err();
     assert_eq!(c, g);
 
     // Nine nested half-transparent groups: nine layers.
@@ -221,11 +216,10 @@ fn gpu_errors_are_the_cpus_and_deep_scenes_are_refused() {
     svg.push_str("</svg>");
     let enc = scene(&svg);
     let soup = expand_cpu(&enc, TOL).unwrap();
-    let clip = |e: &Encoding| expand_cpu(e, TOL);
-    match r.render(&gpu, &enc, &soup, clip, None) {
+    match r.render(&gpu, &enc, &soup, None) {
         Err(RasterError::DeviceLimit(msg)) => assert!(msg.contains("layers"), "{msg}"),
         other => panic!("expected DeviceLimit, got {:?}", other.map(|_| ())),
     }
-    let cpu = render(&enc, &soup, clip, None).unwrap();
+    let cpu = render(&enc, &soup, None).unwrap();
     assert!(cpu.image.pixel(15, 15)[3] > 0, "the CPU twin draws it");
 }
