@@ -1,0 +1,459 @@
+//! feGaussianBlur (Filter Effects 1, §15.17): a separable blur with the x
+//! deviation along rows and the y deviation along columns, on
+//! premultiplied colour, pixels beyond the image transparent black.
+//! The cost is linear in pixels whatever the deviation.
+//!
+//! Two methods, chosen as resvg 0.50 chooses them (its renders are the
+//! suite's references, and a blurred edge's faint tail is where a
+//! different method shows: at alpha 3/255 one level of alpha moves the
+//! un-premultiplied colour by dozens):
+//!
+//! - **Successive box blurs** when either deviation is at least 2 px. The
+//!   specification allows box blurs there; its three boxes of size
+//!   `floor(s · 3√(2π)/4 + 0.5)` have a total variance of about 0.88 s²
+//!   and tails that end too soon. Here the boxes are chosen to have the
+//!   Gaussian's variance exactly: a box of odd width w has variance
+//!   (w² - 1)/12, so n = 5 boxes of widths wl or wl + 2 (wl the odd width
+//!   nearest below √(12 s²/n + 1)) with m of them wl, where m solves
+//!   `m (wl² - 1) + (n - m)((wl + 2)² - 1) = 12 s²`. Five boxes are close
+//!   to a Gaussian in the tails too (measured in the tests). Each box is a
+//!   running sum of integers, rounded to a byte after each pass, columns
+//!   then rows for each box in turn.
+//! - **A recursive (IIR) filter** for smaller deviations, where boxes of
+//!   width 1 or 3 cannot approximate a Gaussian: Alvarez and Mazorra's
+//!   cascade of K = 4 first-order filters (as described by Getreuer,
+//!   "A Survey of Gaussian Convolution Algorithms", 2013). With
+//!   λ = s² / 2K and ν = (1 + 2λ - √(1 + 4λ)) / 2λ, each of the K steps runs
+//!   `y[i] += ν y[i - 1]` forwards then backwards along the line (nothing
+//!   before the first sample); the result is scaled by (ν / λ)^K per
+//!   blurred axis, which makes the DC gain 1 since (1 - ν)² = ν / λ. The
+//!   result is quantised by truncation, as resvg does.
+//!
+//! Deviations under 0.05 px are no blur on that axis (as resvg).
+
+use rayon::prelude::*;
+
+use crate::limits::Problem;
+
+/// From this deviation (px, on either axis) the box method is used.
+pub const BOX_FROM: f64 = 2.0;
+
+/// Boxes per axis in the box method.
+pub const BOXES: usize = 5;
+
+/// Deviations in layer pixels; a zero axis is not blurred.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Deviation {
+    pub x: f64,
+    pub y: f64,
+}
+
+impl Deviation {
+    /// `stdDeviation` (user units) scaled by the layer's (sx, sy); `None`
+    /// when both are zero (the primitive passes its input through).
+    pub fn resolve(dx: f32, dy: f32, sx: f32, sy: f32) -> Option<Deviation> {
+        let x = dx as f64 * sx as f64;
+        let y = dy as f64 * sy as f64;
+        if x == 0.0 && y == 0.0 {
+            return None;
+        }
+        // NaN and tiny deviations are no blur; an infinite one is a huge
+        // finite one (it blurs everything to nothing visible).
+        let clean = |v: f64| {
+            if v.is_nan() || v < 0.05 {
+                0.0
+            } else {
+                v.min(1e15)
+            }
+        };
+        Some(Deviation {
+            x: clean(x),
+            y: clean(y),
+        })
+    }
+}
+
+/// Odd box widths whose variances add up to `s²` (all 1 for s = 0).
+pub fn box_widths(s: f64) -> [u64; BOXES] {
+    if !(s > 0.0) {
+        return [1; BOXES];
+    }
+    let n = BOXES as f64;
+    let ideal = (12.0 * s * s / n + 1.0).sqrt();
+    // Widths past 2^40 blur any image to nothing; the cap keeps the
+    // arithmetic exact.
+    let mut wl = ideal.floor().min((1u64 << 40) as f64) as u64;
+    if wl % 2 == 0 {
+        wl -= 1;
+    }
+    let l = wl as f64;
+    let m = ((n * l * l + 4.0 * n * l + 3.0 * n - 12.0 * s * s) / (4.0 * l + 4.0)).round();
+    let m = m.clamp(0.0, n) as usize;
+    let mut out = [wl + 2; BOXES];
+    for w in out.iter_mut().take(m) {
+        *w = wl;
+    }
+    out
+}
+
+/// Blurs premultiplied `data` (`w` x `h`) in place.
+pub fn apply(dev: Deviation, w: u32, h: u32, data: &mut Vec<u8>) -> Result<(), Problem> {
+    let (w, h) = (w as usize, h as usize);
+    if dev.x >= BOX_FROM || dev.y >= BOX_FROM {
+        boxes(dev, w, h, data)?;
+    } else {
+        iir(dev, w, h, data)?;
+    }
+    // Rounding must not lift a colour above its alpha.
+    data.par_chunks_mut(4 * 1024).for_each(|c| {
+        for p in c.chunks_exact_mut(4) {
+            let a = p[3];
+            for v in &mut p[..3] {
+                *v = (*v).min(a);
+            }
+        }
+    });
+    Ok(())
+}
+
+fn alloc<T: Clone>(len: usize, v: T, bytes: usize) -> Result<Vec<T>, Problem> {
+    let mut out = Vec::new();
+    out.try_reserve_exact(len)
+        .map_err(|_| Problem::AllocationFailed {
+            bytes: bytes as u64,
+        })?;
+    out.resize(len, v);
+    Ok(out)
+}
+
+/// Pixels per column strip in the column passes.
+const STRIP: usize = 64;
+
+/// `data`'s rows (`row` elements each) cut into strips of `STRIP` pixels:
+/// strip j holds the j-th piece of every row, so columns can be worked on
+/// in parallel, strip by strip, while memory stays row-major.
+fn column_strips<T>(data: &mut [T], row: usize) -> Vec<Vec<&mut [T]>> {
+    let n = row.div_ceil(STRIP * 4);
+    let mut strips: Vec<Vec<&mut [T]>> = (0..n).map(|_| Vec::new()).collect();
+    for r in data.chunks_exact_mut(row) {
+        for (j, piece) in r.chunks_mut(STRIP * 4).enumerate() {
+            strips[j].push(piece);
+        }
+    }
+    strips
+}
+
+/// `round(sum / d)` for odd d (no ties), exactly.
+#[inline]
+fn div_round(sum: u64, d: u64) -> u8 {
+    ((sum * 2 + d) / (2 * d)).min(255) as u8
+}
+
+fn boxes(dev: Deviation, w: usize, h: usize, data: &mut [u8]) -> Result<(), Problem> {
+    let bx = box_widths(dev.x);
+    let by = box_widths(dev.y);
+    let mut tmp = alloc(data.len(), 0u8, data.len())?;
+    for i in 0..BOXES {
+        if by[i] > 1 {
+            box_columns(data, &mut tmp, w, h, by[i]);
+            data.copy_from_slice(&tmp);
+        }
+        if bx[i] > 1 {
+            box_rows(data, &mut tmp, w, bx[i]);
+            data.copy_from_slice(&tmp);
+        }
+    }
+    Ok(())
+}
+
+/// One box of odd width `d` along every row: `dst[i] = round(Σ src[i - r
+/// ..= i + r] / d)`, r = (d - 1) / 2, zero beyond the row.
+fn box_rows(src: &[u8], dst: &mut [u8], w: usize, d: u64) {
+    let r = ((d - 1) / 2).min(w as u64) as usize;
+    dst.par_chunks_exact_mut(w * 4)
+        .zip(src.par_chunks_exact(w * 4))
+        .for_each(|(out, row)| {
+            let mut sum = [0u64; 4];
+            for x in 0..=r.min(w - 1) {
+                for c in 0..4 {
+                    sum[c] += row[x * 4 + c] as u64;
+                }
+            }
+            for x in 0..w {
+                for c in 0..4 {
+                    out[x * 4 + c] = div_round(sum[c], d);
+                }
+                if x + r + 1 < w {
+                    for c in 0..4 {
+                        sum[c] += row[(x + r + 1) * 4 + c] as u64;
+                    }
+                }
+                if x >= r {
+                    for c in 0..4 {
+                        sum[c] -= row[(x - r) * 4 + c] as u64;
+                    }
+                }
+            }
+        });
+}
+
+/// The same along every column.
+fn box_columns(src: &[u8], dst: &mut [u8], w: usize, h: usize, d: u64) {
+    let r = ((d - 1) / 2).min(h as u64) as usize;
+    let row = w * 4;
+    column_strips(dst, row)
+        .into_par_iter()
+        .enumerate()
+        .for_each(|(j, mut rows)| {
+            let x0 = j * STRIP * 4;
+            let sw = rows[0].len();
+            let col = |y: usize| &src[y * row + x0..y * row + x0 + sw];
+            let mut sum = vec![0u64; sw];
+            for y in 0..=r.min(h - 1) {
+                for (s, &v) in sum.iter_mut().zip(col(y)) {
+                    *s += v as u64;
+                }
+            }
+            for y in 0..h {
+                for (o, &s) in rows[y].iter_mut().zip(&sum) {
+                    *o = div_round(s, d);
+                }
+                if y + r + 1 < h {
+                    for (s, &v) in sum.iter_mut().zip(col(y + r + 1)) {
+                        *s += v as u64;
+                    }
+                }
+                if y >= r {
+                    for (s, &v) in sum.iter_mut().zip(col(y - r)) {
+                        *s -= v as u64;
+                    }
+                }
+            }
+        });
+}
+
+/// Steps of the recursive filter.
+const IIR_STEPS: i32 = 4;
+
+/// (λ, ν) of the recursive filter for deviation `s` > 0.
+pub fn iir_coefficients(s: f64) -> (f64, f64) {
+    let lambda = s * s / (2.0 * IIR_STEPS as f64);
+    let nu = (1.0 + 2.0 * lambda - (1.0 + 4.0 * lambda).sqrt()) / (2.0 * lambda);
+    (lambda, nu)
+}
+
+/// Forward then backward first-order passes over one line (one channel),
+/// `IIR_STEPS` times.
+fn iir_line(v: &mut [f64], nu: f64) {
+    for _ in 0..IIR_STEPS {
+        for i in 1..v.len() {
+            v[i] += nu * v[i - 1];
+        }
+        for i in (1..v.len()).rev() {
+            v[i - 1] += nu * v[i];
+        }
+    }
+}
+
+fn iir(dev: Deviation, w: usize, h: usize, data: &mut [u8]) -> Result<(), Problem> {
+    let mut buf = alloc(data.len(), 0.0f64, data.len() * 8)?;
+    for (b, &v) in buf.iter_mut().zip(data.iter()) {
+        *b = v as f64 / 255.0;
+    }
+    let mut scale = 1.0;
+    if dev.x > 0.0 {
+        let (lambda, nu) = iir_coefficients(dev.x);
+        scale *= (nu / lambda).powi(IIR_STEPS);
+        buf.par_chunks_exact_mut(w * 4).for_each_init(
+            || vec![0.0f64; w],
+            |line, row| {
+                for c in 0..4 {
+                    for x in 0..w {
+                        line[x] = row[x * 4 + c];
+                    }
+                    iir_line(line, nu);
+                    for x in 0..w {
+                        row[x * 4 + c] = line[x];
+                    }
+                }
+            },
+        );
+    }
+    if dev.y > 0.0 {
+        let (lambda, nu) = iir_coefficients(dev.y);
+        scale *= (nu / lambda).powi(IIR_STEPS);
+        column_strips(&mut buf, w * 4)
+            .into_par_iter()
+            .for_each(|mut rows| {
+                let mut line = vec![0.0f64; h];
+                for k in 0..rows[0].len() {
+                    for (y, r) in rows.iter().enumerate() {
+                        line[y] = r[k];
+                    }
+                    iir_line(&mut line, nu);
+                    for (y, r) in rows.iter_mut().enumerate() {
+                        r[k] = line[y];
+                    }
+                }
+            });
+    }
+    data.par_chunks_mut(4096)
+        .zip(buf.par_chunks(4096))
+        .for_each(|(d, b)| {
+            for (d, &b) in d.iter_mut().zip(b) {
+                // `as` truncates, saturates and maps NaN to 0.
+                *d = (b * scale * 255.0) as u8;
+            }
+        });
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn variance(widths: &[u64]) -> f64 {
+        widths.iter().map(|&w| ((w * w) as f64 - 1.0) / 12.0).sum()
+    }
+
+    #[test]
+    fn box_widths_match_the_variance() {
+        for s in [2.0, 2.5, 3.0, 4.7, 6.0, 10.0, 33.3, 150.0] {
+            let b = box_widths(s);
+            assert!(b.iter().all(|w| w % 2 == 1), "{s}: {b:?}");
+            // The widths differ by 2 between neighbours, so the variance can
+            // miss s² by at most one step's share: (wl + 1) / 3 per box.
+            let err = (variance(&b) - s * s).abs();
+            assert!(err <= (b[0] as f64 + 1.0) / 3.0, "{s}: {b:?} {err}");
+        }
+        // s = 3: ideal width √(12·9/5 + 1) = 4.75 -> wl = 3, m =
+        // round((45 + 60 + 15 - 108) / 16) = round(0.75) = 1: [3, 5, 5, 5, 5],
+        // variance (8 + 4·24) / 12 = 8.67 (s² = 9).
+        assert_eq!(box_widths(3.0), [3, 5, 5, 5, 5]);
+        assert_eq!(box_widths(0.0), [1; 5]);
+    }
+
+    /// The blur of a one-row impulse, as floats (rounding aside).
+    fn impulse_response(s: f64, n: usize) -> Vec<f64> {
+        let mut line = vec![0.0; n];
+        line[n / 2] = 1.0;
+        for &wd in &box_widths(s) {
+            let r = (wd / 2) as usize;
+            let prev = line.clone();
+            for (i, v) in line.iter_mut().enumerate() {
+                let lo = i.saturating_sub(r);
+                let hi = (i + r).min(n - 1);
+                *v = prev[lo..=hi].iter().sum::<f64>() / wd as f64;
+            }
+        }
+        line
+    }
+
+    #[test]
+    fn five_boxes_are_close_to_the_gaussian() {
+        // Against the sampled Gaussian of the same deviation, the largest
+        // error anywhere (tails included) as a share of its peak: 5.2 % at
+        // s = 2 (widths all 3, variance 3.3 instead of 4), 3.5 % at 4, 2.2 %
+        // at 9, 3.1 % at 20. (The specification's three boxes: 12 %, 9.5 %,
+        // 3.2 %, 2.7 %, with variances 1.13, 1.07, 0.89, 0.92 s².)
+        for (s, bound) in [(2.0, 0.055), (4.0, 0.037), (9.0, 0.023), (20.0, 0.032)] {
+            let n = (16.0 * s) as usize | 1;
+            let r = impulse_response(s, n);
+            let g: Vec<f64> = (0..n)
+                .map(|i| {
+                    let x = i as f64 - (n / 2) as f64;
+                    (-x * x / (2.0 * s * s)).exp() / (s * (2.0 * std::f64::consts::PI).sqrt())
+                })
+                .collect();
+            let peak = g[n / 2];
+            let worst = r.iter().zip(&g).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            assert!(worst < bound * peak, "s = {s}: {}", worst / peak);
+        }
+    }
+
+    #[test]
+    fn box_pass_by_hand() {
+        // One row 0 0 0 255 0 0 0 through a box of 3: 85 85 85 at 2..=4.
+        let mut src = vec![0u8; 7 * 4];
+        src[3 * 4..4 * 4].copy_from_slice(&[255; 4]);
+        let mut dst = vec![0u8; src.len()];
+        box_rows(&src, &mut dst, 7, 3);
+        let v: Vec<u8> = dst.chunks(4).map(|p| p[0]).collect();
+        assert_eq!(v, [0, 0, 85, 85, 85, 0, 0]);
+        // The same as a column.
+        let mut col = vec![0u8; src.len()];
+        box_columns(&src, &mut col, 1, 7, 3);
+        assert_eq!(col, dst);
+        // Rounding: 100 / 3 = 33.3 -> 33; 200 / 3 = 66.7 -> 67.
+        assert_eq!((div_round(100, 3), div_round(200, 3)), (33, 67));
+    }
+
+    #[test]
+    fn columns_match_rows_transposed() {
+        let (w, h) = (150usize, 90usize);
+        let mut x = 7u32;
+        let img: Vec<u8> = (0..w * h * 4)
+            .map(|_| {
+                x = x.wrapping_mul(1103515245).wrapping_add(12345);
+                (x >> 16) as u8
+            })
+            .collect();
+        let t = crate::fe::util::transpose(&img, w, h);
+        let mut a = vec![0u8; img.len()];
+        box_columns(&img, &mut a, w, h, 9);
+        let mut b = vec![0u8; img.len()];
+        box_rows(&t, &mut b, h, 9);
+        assert_eq!(a, crate::fe::util::transpose(&b, h, w));
+    }
+
+    #[test]
+    fn iir_has_unit_gain_and_gaussian_spread() {
+        // (1 - ν)² = ν / λ: the cascade's DC gain is 1.
+        for s in [0.5, 1.0, 1.9] {
+            let (lambda, nu) = iir_coefficients(s);
+            assert!(((1.0 - nu).powi(2) - nu / lambda).abs() < 1e-12);
+        }
+        // An impulse: unit mass, variance close to s² (the K = 4 cascade
+        // approximates the Gaussian's spread to within 15 %).
+        let s = 1.5;
+        let (lambda, nu) = iir_coefficients(s);
+        let n = 101;
+        let mut v = vec![0.0; n];
+        v[50] = 1.0;
+        iir_line(&mut v, nu);
+        let scale = (nu / lambda).powi(IIR_STEPS);
+        let v: Vec<f64> = v.iter().map(|x| x * scale).collect();
+        let mass: f64 = v.iter().sum();
+        let var: f64 = v.iter().enumerate().map(|(i, x)| x * ((i as f64 - 50.0).powi(2))).sum();
+        assert!((mass - 1.0).abs() < 1e-9, "{mass}");
+        assert!((var / (s * s) - 1.0).abs() < 0.15, "{var}");
+    }
+
+    #[test]
+    fn mass_is_kept_and_huge_deviation_fades() {
+        let (w, h) = (64u32, 64u32);
+        let mut d = vec![0u8; (w * h * 4) as usize];
+        for y in 24..40 {
+            for x in 24..40 {
+                let i = ((y * w + x) * 4) as usize;
+                d[i..i + 4].copy_from_slice(&[255; 4]);
+            }
+        }
+        let before: u64 = d.iter().skip(3).step_by(4).map(|&v| v as u64).sum();
+        apply(Deviation { x: 3.0, y: 3.0 }, w, h, &mut d).unwrap();
+        let after: u64 = d.iter().skip(3).step_by(4).map(|&v| v as u64).sum();
+        // Ten rounded passes move each pixel by at most five levels.
+        assert!(before.abs_diff(after) < 5 * (w * h) as u64, "{before} {after}");
+        assert!(after > before * 9 / 10, "{before} {after}");
+        let mut e = vec![255u8; 16];
+        apply(Deviation { x: 1e12, y: 1e12 }, 2, 2, &mut e).unwrap();
+        assert!(e.iter().all(|&v| v == 0));
+    }
+
+    #[test]
+    fn resolve() {
+        assert_eq!(Deviation::resolve(0.0, 0.0, 2.0, 2.0), None);
+        let d = Deviation::resolve(1.0, 0.01, 2.0, 2.0).unwrap();
+        assert_eq!((d.x, d.y), (2.0, 0.0));
+    }
+}
