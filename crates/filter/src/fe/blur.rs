@@ -10,15 +10,20 @@
 //!
 //! - **Successive box blurs** when either deviation is at least 2 px. The
 //!   specification allows box blurs there; its three boxes of size
-//!   `floor(s · 3√(2π)/4 + 0.5)` have a total variance of about 0.88 s²
-//!   and tails that end too soon. Here the boxes are chosen to have the
-//!   Gaussian's variance exactly: a box of odd width w has variance
-//!   (w² - 1)/12, so n = 5 boxes of widths wl or wl + 2 (wl the odd width
-//!   nearest below √(12 s²/n + 1)) with m of them wl, where m solves
-//!   `m (wl² - 1) + (n - m)((wl + 2)² - 1) = 12 s²`. Five boxes are close
-//!   to a Gaussian in the tails too (measured in the tests). Each box is a
-//!   running sum of integers, rounded to a byte after each pass, columns
-//!   then rows for each box in turn.
+//!   `floor(s · 3√(2π)/4 + 0.5)` have a variance between 0.89 and 1.13 s²
+//!   (s from 2 to 20) and tails that end early. Here n = 5 boxes of odd
+//!   widths wl and wl + 2 are used: a box of width w has variance
+//!   (w² - 1)/12, and m boxes of wl with n - m of wl + 2 have the
+//!   Gaussian's variance when `m (wl² - 1) + (n - m)((wl + 2)² - 1) =
+//!   12 s²`; m is that solution rounded and held to [0, n]. wl is the odd
+//!   width at or below `√(12 s²/n) + 1` — resvg's starting point, slightly
+//!   wider than the variance-matching `√(12 s²/n + 1)`; the suite's
+//!   references show it (at s = 3 they are five boxes of 5, variance 10,
+//!   not 3 5 5 5 5, variance 8.7). Over s from 2 to 20 the variance is
+//!   0.83 to 1.25 s² and the response is within 2 to 13 % of the
+//!   Gaussian's peak (the tests measure it). Each box is a running sum of integers,
+//!   rounded to a byte after each pass, columns then rows for each box in
+//!   turn, as the references were made.
 //! - **A recursive (IIR) filter** for smaller deviations, where boxes of
 //!   width 1 or 3 cannot approximate a Gaussian: Alvarez and Mazorra's
 //!   cascade of K = 4 first-order filters (as described by Getreuer,
@@ -73,13 +78,14 @@ impl Deviation {
     }
 }
 
-/// Odd box widths whose variances add up to `s²` (all 1 for s = 0).
+/// The five odd box widths for deviation `s` (all 1 for s = 0): m of
+/// width wl and the rest wl + 2, m from the variance equation.
 pub fn box_widths(s: f64) -> [u64; BOXES] {
     if !(s > 0.0) {
         return [1; BOXES];
     }
     let n = BOXES as f64;
-    let ideal = (12.0 * s * s / n + 1.0).sqrt();
+    let ideal = (12.0 * s * s / n).sqrt() + 1.0;
     // Widths past 2^40 blur any image to nothing; the cap keeps the
     // arithmetic exact.
     let mut wl = ideal.floor().min((1u64 << 40) as f64) as u64;
@@ -321,15 +327,18 @@ mod tests {
         for s in [2.0, 2.5, 3.0, 4.7, 6.0, 10.0, 33.3, 150.0] {
             let b = box_widths(s);
             assert!(b.iter().all(|w| w % 2 == 1), "{s}: {b:?}");
-            // The widths differ by 2 between neighbours, so the variance can
-            // miss s² by at most one step's share: (wl + 1) / 3 per box.
+            // Widths step by 2, so the variance can miss s² by about one
+            // step's share, (wl + 1) / 3 a box; the wider start adds up to
+            // one more.
             let err = (variance(&b) - s * s).abs();
-            assert!(err <= (b[0] as f64 + 1.0) / 3.0, "{s}: {b:?} {err}");
+            assert!(err <= 2.0 * (b[0] as f64 + 1.0) / 3.0, "{s}: {b:?} {err}");
         }
-        // s = 3: ideal width √(12·9/5 + 1) = 4.75 -> wl = 3, m =
-        // round((45 + 60 + 15 - 108) / 16) = round(0.75) = 1: [3, 5, 5, 5, 5],
-        // variance (8 + 4·24) / 12 = 8.67 (s² = 9).
-        assert_eq!(box_widths(3.0), [3, 5, 5, 5, 5]);
+        // s = 3: start √(12·9/5) + 1 = 5.65 -> wl = 5; m = round((125 + 100
+        // + 15 - 108) / 24) = round(5.5) = 6, held to 5: five boxes of 5.
+        assert_eq!(box_widths(3.0), [5; 5]);
+        // s = 6: start 10.3 -> wl = 9; m = round((405 + 180 + 15 - 432) /
+        // 40) = round(4.2) = 4: [9, 9, 9, 9, 11], variance 36.67.
+        assert_eq!(box_widths(6.0), [9, 9, 9, 9, 11]);
         assert_eq!(box_widths(0.0), [1; 5]);
     }
 
@@ -351,12 +360,20 @@ mod tests {
 
     #[test]
     fn five_boxes_are_close_to_the_gaussian() {
-        // Against the sampled Gaussian of the same deviation, the largest
-        // error anywhere (tails included) as a share of its peak: 5.2 % at
-        // s = 2 (widths all 3, variance 3.3 instead of 4), 3.5 % at 4, 2.2 %
-        // at 9, 3.1 % at 20. (The specification's three boxes: 12 %, 9.5 %,
-        // 3.2 %, 2.7 %, with variances 1.13, 1.07, 0.89, 0.92 s².)
-        for (s, bound) in [(2.0, 0.055), (4.0, 0.037), (9.0, 0.023), (20.0, 0.032)] {
+        // Against the sampled Gaussian of the same deviation: the largest
+        // error anywhere (tails included) as a share of its peak, and the
+        // variance as a share of s², as measured: resvg's wider start
+        // overshoots most at s = 4 (five boxes of 7: 1.25 s², 13 % error),
+        // the rounding of m undershoots at s = 2 (five boxes of 3).
+        let cases = [
+            (2.0, 0.053, 0.833),
+            (3.0, 0.084, 1.111),
+            (4.0, 0.135, 1.25),
+            (6.0, 0.042, 1.019),
+            (9.0, 0.022, 0.979),
+            (20.0, 0.031, 1.0),
+        ];
+        for (s, max_err, var) in cases {
             let n = (16.0 * s) as usize | 1;
             let r = impulse_response(s, n);
             let g: Vec<f64> = (0..n)
@@ -367,7 +384,16 @@ mod tests {
                 .collect();
             let peak = g[n / 2];
             let worst = r.iter().zip(&g).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-            assert!(worst < bound * peak, "s = {s}: {}", worst / peak);
+            assert!(worst < max_err * peak, "s = {s}: {}", worst / peak);
+            let v = variance(&box_widths(s)) / (s * s);
+            assert!((v - var).abs() < 0.001, "s = {s}: {v}");
+            // The impulse response's own variance is the boxes' sum.
+            let m: f64 = r
+                .iter()
+                .enumerate()
+                .map(|(i, x)| x * (i as f64 - (n / 2) as f64).powi(2))
+                .sum();
+            assert!((m / (s * s) - v).abs() < 1e-6, "s = {s}: {m}");
         }
     }
 
