@@ -6,12 +6,13 @@
 //!   specification (luminance weights 0.213, 0.715, 0.072), alpha kept;
 //! - `luminanceToAlpha`: `A' = 0.2125 R + 0.7154 G + 0.0721 B`, colour 0.
 //!
-//! Results are clamped to [0, 1] and premultiplied again.
+//! Results are clamped to [0, 1], truncated to bytes (as resvg does) and
+//! premultiplied again.
 
 use rayon::prelude::*;
 use usvg::filter::ColorMatrixKind;
 
-use super::util::unit_to_u8;
+use super::util::unit_to_u8_floor;
 use crate::color::{premul, unpremul};
 
 /// The 4 x 5 matrix a `kind` applies (rows R, G, B, A; last column the
@@ -75,7 +76,7 @@ pub fn straight_pixel(m: &[f32; 20], p: [u8; 4]) -> [u8; 4] {
     let mut out = [0u8; 4];
     for (row, o) in out.iter_mut().enumerate() {
         let r = &m[row * 5..row * 5 + 5];
-        *o = unit_to_u8(r[0] * c[0] + r[1] * c[1] + r[2] * c[2] + r[3] * c[3] + r[4]);
+        *o = unit_to_u8_floor(r[0] * c[0] + r[1] * c[1] + r[2] * c[2] + r[3] * c[3] + r[4]);
     }
     out
 }
@@ -125,15 +126,16 @@ mod tests {
         // B' = 0.715 + 0.715 = 1.43 -> 1.
         let mut d = vec![0, 255, 0, 255];
         apply(&K::HueRotate(180.0), &mut d);
-        assert_eq!(d, [255, (0.43f32 * 255.0 + 0.5) as u8, 255, 255]);
+        // 0.43 * 255 = 109.65, truncated.
+        assert_eq!(d, [255, 109, 255, 255]);
     }
 
     #[test]
     fn luminance_to_alpha() {
-        let mut d = vec![255, 255, 255, 255, 0, 255, 0, 255];
+        let mut d = vec![0, 0, 255, 255, 0, 255, 0, 255];
         apply(&K::LuminanceToAlpha, &mut d);
-        // White: 0.2125 + 0.7154 + 0.0721 = 1.0; green: 0.7154 -> 182.4.
-        assert_eq!(d, [0, 0, 0, 255, 0, 0, 0, 182]);
+        // Blue: 0.0721 * 255 = 18.4; green: 0.7154 * 255 = 182.4.
+        assert_eq!(d, [0, 0, 0, 18, 0, 0, 0, 182]);
     }
 
     #[test]
@@ -146,10 +148,10 @@ mod tests {
             1.0, 0.0, 0.0, 0.0, 0.0,
             0.0, 0.0, 0.0, 0.5, 0.0,
         ];
-        // Straight (200, 0, 100) at alpha 255 -> (100, 25.5, 200) at 127.5.
+        // Straight (200, 0, 100) at alpha 255 -> (100, 25.5, 200) at 127.5,
+        // truncated: (100, 25, 200) at 127.
         let mut d = vec![200, 0, 100, 255];
         apply(&K::Matrix(m), &mut d);
-        // alpha 128; colours premultiplied by 128/255.
-        assert_eq!(d, [premul(100, 128), premul(26, 128), premul(200, 128), 128]);
+        assert_eq!(d, [premul(100, 127), premul(25, 127), premul(200, 127), 127]);
     }
 }

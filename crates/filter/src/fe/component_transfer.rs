@@ -8,13 +8,13 @@
 //! - `gamma`: C' = amplitude C^exponent + offset;
 //! - `identity`, or an empty table: C unchanged.
 //!
-//! Since the input is 8-bit, each function becomes a 256-entry lookup
+//! Results are truncated to bytes, as resvg does. Since the input is 8-bit, each function becomes a 256-entry lookup
 //! table per filter, computed once per primitive from these formulas.
 
 use rayon::prelude::*;
 use usvg::filter::{ComponentTransfer, TransferFunction};
 
-use super::util::unit_to_u8;
+use super::util::unit_to_u8_floor;
 use crate::color::{premul, unpremul};
 
 /// The transfer function at `c` in [0, 1], unclamped (may be NaN or
@@ -53,7 +53,7 @@ pub fn eval(f: &TransferFunction, c: f32) -> f32 {
 pub fn lut(f: &TransferFunction) -> [u8; 256] {
     let mut t = [0u8; 256];
     for (i, v) in t.iter_mut().enumerate() {
-        *v = unit_to_u8(eval(f, i as f32 / 255.0));
+        *v = unit_to_u8_floor(eval(f, i as f32 / 255.0));
     }
     t
 }
@@ -110,14 +110,15 @@ mod tests {
             slope: 0.5,
             intercept: 0.25,
         };
-        assert_eq!(lut(&f)[255], unit_to_u8(0.75));
+        // 0.75 * 255 = 191.25 -> 191.
+        assert_eq!(lut(&f)[255], 191);
         let g = F::Gamma {
             amplitude: 2.0,
             exponent: 2.0,
             offset: 0.0,
         };
-        // 2 * 0.5^2 = 0.5 at 8-bit 127.5: check the 128 entry by formula.
-        assert_eq!(lut(&g)[128], unit_to_u8(2.0 * (128.0f32 / 255.0).powi(2)));
+        // 2 * (128/255)^2 = 0.50392 -> 128.5 -> 128.
+        assert_eq!(lut(&g)[128], 128);
         // 0^-1 is infinite: clamped to 1, never NaN.
         let h = F::Gamma {
             amplitude: 1.0,

@@ -12,7 +12,8 @@
 //! | arithmetic | k1 A B + k2 A + k3 B + k4, alpha clamped to [0, 1], colour to [0, alpha] |
 //!
 //! The Porter-Duff operators are computed exactly in integers
-//! (`round(x / 255)`); arithmetic in `f32`.
+//! (`round(x / 255)`); arithmetic in `f32`, truncated to bytes as resvg
+//! does.
 
 use rayon::prelude::*;
 use usvg::filter::CompositeOperator;
@@ -97,14 +98,12 @@ pub fn pixel(op: CompositeOperator, a: &[u8], b: &[u8]) -> [u8; 4] {
             };
             let alpha = clamp_nan(f(3), 0.0, 1.0);
             if alpha > 0.0 {
+                // Truncated to bytes, as resvg does; truncation keeps
+                // colour <= alpha.
                 for (i, v) in o.iter_mut().take(3).enumerate() {
-                    *v = (clamp_nan(f(i), 0.0, alpha) * 255.0 + 0.5) as u8;
+                    *v = (clamp_nan(f(i), 0.0, alpha) * 255.0) as u8;
                 }
-                o[3] = (alpha * 255.0 + 0.5) as u8;
-                // Rounding must not lift a colour above its alpha.
-                for i in 0..3 {
-                    o[i] = o[i].min(o[3]);
-                }
+                o[3] = (alpha * 255.0) as u8;
             }
         }
     }
@@ -156,14 +155,14 @@ mod tests {
             k4: 0.0,
         };
         assert_eq!(pixel(op, &A, &B), [100, 0, 150, 255]);
-        // k4 = 0.5 alone: colour 0.5 clamped to alpha 0.5.
+        // k4 = 0.5 alone: colour 0.5 clamped to alpha 0.5, 127.5 truncated.
         let op = CompositeOperator::Arithmetic {
             k1: 0.0,
             k2: 0.0,
             k3: 0.0,
             k4: 0.5,
         };
-        assert_eq!(pixel(op, &A, &B), [128, 128, 128, 128]);
+        assert_eq!(pixel(op, &A, &B), [127, 127, 127, 127]);
         // Negative alpha: transparent.
         let op = CompositeOperator::Arithmetic {
             k1: 0.0,
@@ -179,7 +178,8 @@ mod tests {
             k3: 0.0,
             k4: 0.0,
         };
-        assert_eq!(pixel(op, &A, &B), [0, 0, 0, r(200.0 * 150.0 / 255.0)]);
+        // 200 * 150 / 255 = 117.6, truncated.
+        assert_eq!(pixel(op, &A, &B), [0, 0, 0, 117]);
     }
 
     #[test]

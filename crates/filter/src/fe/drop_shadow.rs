@@ -9,7 +9,7 @@
 use usvg::filter::{ColorInterpolation, DropShadow};
 
 use super::{blur, composite, flood, offset};
-use crate::color::{self, div255};
+use crate::color;
 use crate::limits::Problem;
 
 /// The drop shadow of `input` (`w` x `h`, premultiplied, already in `cs`).
@@ -29,16 +29,20 @@ pub fn apply(
     {
         blur::apply(dev, w, h, &mut shadow)?;
     }
-    // The flood colour, in the primitive's space, scaled by the blurred alpha.
-    let mut c = flood::pixel(fe.color(), fe.opacity().get());
-    if cs == ColorInterpolation::LinearRGB {
-        color::into_linear(&mut c);
-    }
+    // The flood colour at its opacity times the blurred alpha, premultiplied
+    // in sRGB, then taken to the primitive's space (the order resvg uses;
+    // at low alpha the 8-bit rounding of the two orders differs visibly).
+    let c = fe.color();
+    let opacity = flood::pixel(c, fe.opacity().get())[3] as f32 / 255.0;
     for p in shadow.chunks_exact_mut(4) {
-        let a = p[3] as u32;
-        for i in 0..4 {
-            p[i] = div255(c[i] as u32 * a);
-        }
+        let a = opacity * (p[3] as f32 / 255.0);
+        p[0] = (c.red as f32 * a + 0.5) as u8;
+        p[1] = (c.green as f32 * a + 0.5) as u8;
+        p[2] = (c.blue as f32 * a + 0.5) as u8;
+        p[3] = (a * 255.0 + 0.5) as u8;
+    }
+    if cs == ColorInterpolation::LinearRGB {
+        color::into_linear(&mut shadow);
     }
     let mut out = vec![0u8; input.len()];
     match offset::whole_pixels(fe.dx() * sx, fe.dy() * sy) {

@@ -16,7 +16,7 @@
 //! (azimuth, elevation); for point and spot lights, from the surface point
 //! (x, y, Z) to the light position. A spot light's colour is scaled by
 //! `(-L · S)^specularExponent` inside its cone and is black outside
-//! (S: unit vector from the light to pointsAt).
+//! (S: unit vector from the light to pointsAt), rounded to whole levels.
 //!
 //! - diffuse: `kd · (N · L) · colour`, alpha 1;
 //! - specular: `ks · (N · H)^specularExponent · colour` with H the unit
@@ -128,7 +128,10 @@ impl Light {
                     }
                 }
                 let f = minus_l_dot_s.powf(exponent);
-                base.map(|c| clamp_nan(c * f, 0.0, 255.0))
+                // Rounded to whole levels before the surface term, as resvg
+                // does (specular highlights are low-alpha, where a level
+                // shows after un-premultiplying).
+                base.map(|c| (clamp_nan(c * f, 0.0, 255.0) + 0.5).floor())
             }
         }
     }
@@ -379,7 +382,7 @@ mod tests {
             cos_cone: None,
         };
         let c = wide.color(base, wide.towards([5.0, 0.0, 0.0]));
-        let cos = 10.0 / (125.0f32).sqrt();
-        assert!((c[0] - 255.0 * cos * cos).abs() < 1e-3);
+        // cos² = 100 / 125 = 0.8: 204 exactly.
+        assert_eq!(c, [204.0; 3]);
     }
 }

@@ -41,6 +41,18 @@ pub fn unit_to_u8(v: f32) -> u8 {
     }
 }
 
+/// `v` in [0, 1] to a byte, truncated (`floor(v · 255)`) as resvg
+/// quantises feColorMatrix, feComponentTransfer and arithmetic feComposite
+/// (the suite's references show it at low alpha); NaN gives 0.
+#[inline]
+pub fn unit_to_u8_floor(v: f32) -> u8 {
+    if v.is_nan() {
+        0
+    } else {
+        (v.clamp(0.0, 1.0) * 255.0) as u8
+    }
+}
+
 /// `v` clamped to [lo, hi]; NaN gives `lo`.
 #[inline]
 pub fn clamp_nan(v: f32, lo: f32, hi: f32) -> f32 {
@@ -76,6 +88,9 @@ mod tests {
         assert_eq!(unit_to_u8(2.0), 255);
         assert_eq!(unit_to_u8(-1.0), 0);
         assert_eq!(unit_to_u8(0.5), 128);
+        assert_eq!(unit_to_u8_floor(0.5), 127);
+        assert_eq!(unit_to_u8_floor(f32::NAN), 0);
+        assert_eq!(unit_to_u8_floor(7.0), 255);
         assert_eq!(clamp_nan(f32::NAN, 0.0, 1.0), 0.0);
     }
 }
