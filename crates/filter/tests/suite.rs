@@ -19,9 +19,113 @@
 mod harness;
 
 use std::collections::BTreeMap;
+use std::path::Path;
 
-/// Folder -> least number of files that must pass.
-const FLOORS: &[(&str, usize)] = &[];
+use rayon::prelude::*;
+
+/// One file's result.
+struct Outcome {
+    folder: String,
+    ours: bool,
+    resvg: bool,
+    notes: Vec<String>,
+}
+
+fn evaluate(f: &Path, dir: &Path, fonts: &Path, with_resvg: bool, out_dir: Option<&Path>) -> Outcome {
+    let rel = f.strip_prefix(dir).unwrap();
+    let mut o = Outcome {
+        folder: rel.parent().unwrap().to_string_lossy().into_owned(),
+        ours: false,
+        resvg: false,
+        notes: Vec::new(),
+    };
+    let Some(reference) = harness::load_png(&f.with_extension("png")) else {
+        o.notes.push(format!("{}: no reference PNG", rel.display()));
+        return o;
+    };
+    let tree = match harness::parse(f, fonts) {
+        Ok(t) => t,
+        Err(e) => {
+            // resvg's harness renders nothing for a file usvg rejects; such
+            // a reference is transparent.
+            if reference.data.chunks_exact(4).all(|p| p[3] == 0) {
+                o.ours = true;
+                o.resvg = true;
+            } else {
+                o.notes.push(format!("{}: parse error {e}", rel.display()));
+            }
+            return o;
+        }
+    };
+    let Some((w, h, ts)) = harness::sizing(&tree, reference.width) else {
+        o.notes.push(format!("{}: cannot size", rel.display()));
+        return o;
+    };
+    let (ours, _warnings) = harness::render_engine(&tree, w, h, ts);
+    let ours_rgba = harness::demultiply(&ours);
+    match harness::compare(&ours_rgba, &reference) {
+        Some((over, n)) if harness::passes(over, n) => o.ours = true,
+        r => {
+            o.notes.push(format!("{}: {:?} (over16, compared)", rel.display(), r));
+            if let Some(d) = out_dir {
+                let _ = std::fs::create_dir_all(d);
+                let name = rel.to_string_lossy().replace('/', "__").replace(".svg", ".png");
+                harness::save_pair(&reference, &ours_rgba, &d.join(name));
+            }
+        }
+    }
+    if with_resvg {
+        let theirs = harness::demultiply(&harness::render_resvg(&tree, w, h, ts));
+        match harness::compare(&theirs, &reference) {
+            Some((over, n)) if harness::passes(over, n) => o.resvg = true,
+            r => o.notes.push(format!("{}: resvg fails too: {:?}", rel.display(), r)),
+        }
+    }
+    o
+}
+
+/// Folder -> least number of files that must pass: the counts measured
+/// when they were set (337 of 355; resvg 0.50 itself passes 338). The 18
+/// files below the count:
+///
+/// - 17 that resvg 0.50 fails too: the references were made by a newer
+///   resvg that filters skewed and rotated groups in device space (every
+///   `complex-transform.svg`, `transform-on-shape*`,
+///   `with-multiple-transforms-1`, `subregion-and-primitiveUnits=
+///   objectBoundingBox-*`, feImage `with-subregion-5`, ...), where 0.50
+///   and this engine filter in the rotation-free space of
+///   [`strokex_filter::FilterLayer`]; and feMorphology
+///   `source-with-opacity`;
+/// - feTurbulence `stitchTiles=stitch` (titled "UB" in the suite): resvg
+///   fits the stitching tile in layer pixels while sampling noise in user
+///   units; this engine fits it in user units, as the specification's
+///   code does, so tiles meet without a seam at any zoom.
+const FLOORS: &[(&str, usize)] = &[
+    ("enable-background", 21),
+    ("feBlend", 10),
+    ("feColorMatrix", 16),
+    ("feComponentTransfer", 22),
+    ("feComposite", 19),
+    ("feConvolveMatrix", 25),
+    ("feDiffuseLighting", 21),
+    ("feDisplacementMap", 1),
+    ("feDistantLight", 4),
+    ("feDropShadow", 8),
+    ("feFlood", 7),
+    ("feGaussianBlur", 12),
+    ("feImage", 25),
+    ("feMerge", 2),
+    ("feMorphology", 13),
+    ("feOffset", 8),
+    ("fePointLight", 3),
+    ("feSpecularLighting", 8),
+    ("feSpotLight", 11),
+    ("feTile", 6),
+    ("feTurbulence", 17),
+    ("filter", 69),
+    ("flood-color", 7),
+    ("flood-opacity", 2),
+];
 
 #[test]
 fn filters_suite() {
@@ -36,57 +140,21 @@ fn filters_suite() {
     let files = harness::svgs(&dir);
     assert!(files.len() > 300, "only {} files under {}", files.len(), dir.display());
 
+    // Files in parallel; the results are gathered in file order.
+    let results: Vec<Outcome> = files
+        .par_iter()
+        .map(|f| evaluate(f, &dir, &fonts, with_resvg, out_dir.as_deref()))
+        .collect();
+
     // folder -> (files, ours, resvg's)
     let mut table: BTreeMap<String, (usize, usize, usize)> = BTreeMap::new();
     let mut failures = Vec::new();
-    for f in &files {
-        let rel = f.strip_prefix(&dir).unwrap();
-        let folder = rel.parent().unwrap().to_string_lossy().into_owned();
-        let row = table.entry(folder).or_default();
+    for r in results {
+        let row = table.entry(r.folder).or_default();
         row.0 += 1;
-        let Some(reference) = harness::load_png(&f.with_extension("png")) else {
-            failures.push(format!("{}: no reference PNG", rel.display()));
-            continue;
-        };
-        let tree = match harness::parse(f, &fonts) {
-            Ok(t) => t,
-            Err(e) => {
-                // resvg's harness renders nothing for a file usvg rejects;
-                // such a reference is transparent.
-                let empty = reference.data.chunks_exact(4).all(|p| p[3] == 0);
-                if empty {
-                    row.1 += 1;
-                    row.2 += 1;
-                } else {
-                    failures.push(format!("{}: parse error {e}", rel.display()));
-                }
-                continue;
-            }
-        };
-        let Some((w, h, ts)) = harness::sizing(&tree, reference.width) else {
-            failures.push(format!("{}: cannot size", rel.display()));
-            continue;
-        };
-        let (ours, _warnings) = harness::render_engine(&tree, w, h, ts);
-        let ours_rgba = harness::demultiply(&ours);
-        match harness::compare(&ours_rgba, &reference) {
-            Some((over, n)) if harness::passes(over, n) => row.1 += 1,
-            r => {
-                failures.push(format!("{}: {:?} (over16, compared)", rel.display(), r));
-                if let Some(d) = &out_dir {
-                    let _ = std::fs::create_dir_all(d);
-                    let name = rel.to_string_lossy().replace('/', "__").replace(".svg", ".png");
-                    harness::save_pair(&reference, &ours_rgba, &d.join(name));
-                }
-            }
-        }
-        if with_resvg {
-            let theirs = harness::demultiply(&harness::render_resvg(&tree, w, h, ts));
-            match harness::compare(&theirs, &reference) {
-                Some((over, n)) if harness::passes(over, n) => row.2 += 1,
-                r => failures.push(format!("{}: resvg fails too: {:?}", rel.display(), r)),
-            }
-        }
+        row.1 += r.ours as usize;
+        row.2 += r.resvg as usize;
+        failures.extend(r.notes);
     }
 
     let mut report = String::from("folder                 files  ours");
@@ -123,4 +191,5 @@ fn filters_suite() {
         }
     }
     assert!(below.is_empty(), "folders below their floor: {below:?}\n{report}");
+    assert_eq!(FLOORS.len(), table.len(), "a folder without a floor:\n{report}");
 }
