@@ -147,15 +147,6 @@ pub(crate) fn run(
 
     for (i, prim) in primitives.iter().enumerate() {
         let kind = prim.kind();
-        let work = px.saturating_mul(cost::per_pixel(kind));
-        budget.spent = budget.spent.saturating_add(work);
-        if budget.spent > limits.max_work {
-            return Err(Problem::WorkLimit {
-                primitive: i,
-                kind: cost::name(kind),
-                limit: limits.max_work,
-            });
-        }
         if let Kind::ConvolveMatrix(c) = kind {
             let entries = c.matrix().columns() as u64 * c.matrix().rows() as u64;
             if entries > limits.max_kernel_entries {
@@ -165,6 +156,15 @@ pub(crate) fn run(
                     limit: limits.max_kernel_entries,
                 });
             }
+        }
+        let work = px.saturating_mul(cost::per_pixel(kind));
+        budget.spent = budget.spent.saturating_add(work);
+        if budget.spent > limits.max_work {
+            return Err(Problem::WorkLimit {
+                primitive: i,
+                kind: cost::name(kind),
+                limit: limits.max_work,
+            });
         }
         // The new result plus two temporaries besides the live results.
         if (live + 3).saturating_mul(px) > limits.max_live_pixels {

@@ -26,12 +26,12 @@ pub struct Limits {
 }
 
 impl Default for Limits {
-    /// 2^26 pixels an image (256 MiB of RGBA8: a 8192 x 8192 region), 2^28
-    /// live (1 GiB), 2^34 work units (tens of seconds at worst on one core),
-    /// 2^16 kernel entries (a 256 x 256 kernel).
+    /// 2^25 pixels an image (128 MiB of RGBA8, a 5792 x 5792 region; a 4K
+    /// canvas has 2^23), 2^28 live (1 GiB), 2^34 work units, 2^16 kernel
+    /// entries (a 256 x 256 kernel).
     fn default() -> Self {
         Limits {
-            max_image_pixels: 1 << 26,
+            max_image_pixels: 1 << 25,
             max_live_pixels: 1 << 28,
             max_work: 1 << 34,
             max_kernel_entries: 1 << 16,

@@ -135,15 +135,17 @@ fn alloc<T: Clone>(len: usize, v: T, bytes: usize) -> Result<Vec<T>, Problem> {
 /// Pixels per column strip in the column passes.
 const STRIP: usize = 64;
 
-/// `data`'s rows (`row` elements each) cut into strips of `STRIP` pixels:
-/// strip j holds the j-th piece of every row, so columns can be worked on
-/// in parallel, strip by strip, while memory stays row-major.
-fn column_strips<T>(data: &mut [T], row: usize) -> Vec<Vec<&mut [T]>> {
-    let n = row.div_ceil(STRIP * 4);
+/// `data`'s rows (`row` elements each, `per_px` elements a pixel) cut into
+/// strips of `STRIP` pixels: strip j holds the j-th piece of every row, so
+/// columns can be worked on in parallel, strip by strip, while memory
+/// stays row-major.
+fn column_strips<T>(data: &mut [T], row: usize, per_px: usize) -> Vec<Vec<&mut [T]>> {
+    let piece = STRIP * per_px;
+    let n = row.div_ceil(piece);
     let mut strips: Vec<Vec<&mut [T]>> = (0..n).map(|_| Vec::new()).collect();
     for r in data.chunks_exact_mut(row) {
-        for (j, piece) in r.chunks_mut(STRIP * 4).enumerate() {
-            strips[j].push(piece);
+        for (j, p) in r.chunks_mut(piece).enumerate() {
+            strips[j].push(p);
         }
     }
     strips
@@ -207,7 +209,7 @@ fn box_rows(src: &[u8], dst: &mut [u8], w: usize, d: u64) {
 fn box_columns(src: &[u8], dst: &mut [u8], w: usize, h: usize, d: u64) {
     let r = ((d - 1) / 2).min(h as u64) as usize;
     let row = w * 4;
-    column_strips(dst, row)
+    column_strips(dst, row, 4)
         .into_par_iter()
         .enumerate()
         .for_each(|(j, mut rows)| {
@@ -262,55 +264,56 @@ fn iir_line(v: &mut [f64], nu: f64) {
 }
 
 fn iir(dev: Deviation, w: usize, h: usize, data: &mut [u8]) -> Result<(), Problem> {
-    let mut buf = alloc(data.len(), 0.0f64, data.len() * 8)?;
-    for (b, &v) in buf.iter_mut().zip(data.iter()) {
-        *b = v as f64 / 255.0;
-    }
-    let mut scale = 1.0;
-    if dev.x > 0.0 {
-        let (lambda, nu) = iir_coefficients(dev.x);
-        scale *= (nu / lambda).powi(IIR_STEPS);
-        buf.par_chunks_exact_mut(w * 4).for_each_init(
-            || vec![0.0f64; w],
-            |line, row| {
-                for c in 0..4 {
-                    for x in 0..w {
-                        line[x] = row[x * 4 + c];
-                    }
-                    iir_line(line, nu);
-                    for x in 0..w {
-                        row[x * 4 + c] = line[x];
-                    }
+    // One channel at a time in an f64 plane: twice the image's bytes.
+    let mut plane = alloc(w * h, 0.0f64, w * h * 8)?;
+    let x = (dev.x > 0.0).then(|| iir_coefficients(dev.x));
+    let y = (dev.y > 0.0).then(|| iir_coefficients(dev.y));
+    let scale: f64 = [x, y]
+        .iter()
+        .flatten()
+        .map(|&(lambda, nu)| (nu / lambda).powi(IIR_STEPS))
+        .product();
+    for c in 0..4 {
+        plane
+            .par_chunks_mut(4096)
+            .zip(data.par_chunks(4096 * 4))
+            .for_each(|(p, d)| {
+                for (p, px) in p.iter_mut().zip(d.chunks_exact(4)) {
+                    *p = px[c] as f64 / 255.0;
                 }
-            },
-        );
-    }
-    if dev.y > 0.0 {
-        let (lambda, nu) = iir_coefficients(dev.y);
-        scale *= (nu / lambda).powi(IIR_STEPS);
-        column_strips(&mut buf, w * 4)
-            .into_par_iter()
-            .for_each(|mut rows| {
-                let mut line = vec![0.0f64; h];
-                for k in 0..rows[0].len() {
-                    for (y, r) in rows.iter().enumerate() {
-                        line[y] = r[k];
-                    }
-                    iir_line(&mut line, nu);
-                    for (y, r) in rows.iter_mut().enumerate() {
-                        r[k] = line[y];
-                    }
+            });
+        if let Some((_, nu)) = x {
+            plane
+                .par_chunks_exact_mut(w)
+                .for_each(|row| iir_line(row, nu));
+        }
+        if let Some((_, nu)) = y {
+            column_strips(&mut plane, w, 1)
+                .into_par_iter()
+                .for_each_init(
+                    || vec![0.0f64; h],
+                    |line, mut rows| {
+                        for k in 0..rows[0].len() {
+                            for (y, r) in rows.iter().enumerate() {
+                                line[y] = r[k];
+                            }
+                            iir_line(line, nu);
+                            for (y, r) in rows.iter_mut().enumerate() {
+                                r[k] = line[y];
+                            }
+                        }
+                    },
+                );
+        }
+        data.par_chunks_mut(4096 * 4)
+            .zip(plane.par_chunks(4096))
+            .for_each(|(d, p)| {
+                for (px, &v) in d.chunks_exact_mut(4).zip(p) {
+                    // `as` truncates, saturates and maps NaN to 0.
+                    px[c] = (v * scale * 255.0) as u8;
                 }
             });
     }
-    data.par_chunks_mut(4096)
-        .zip(buf.par_chunks(4096))
-        .for_each(|(d, b)| {
-            for (d, &b) in d.iter_mut().zip(b) {
-                // `as` truncates, saturates and maps NaN to 0.
-                *d = (b * scale * 255.0) as u8;
-            }
-        });
     Ok(())
 }
 

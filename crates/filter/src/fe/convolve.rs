@@ -41,31 +41,17 @@ pub fn apply(fe: &ConvolveMatrix, w: u32, h: u32, src: &[u8], out: &mut [u8]) {
     let mode = fe.edge_mode();
     let (wi, hi) = (w as i64, h as i64);
 
-    // Straight colour for preserveAlpha, in [0, 1] floats either way.
-    let mut values: Vec<[f32; 4]> = src
-        .chunks_exact(4)
-        .map(|p| {
-            if preserve {
-                let a = p[3];
-                [
-                    unpremul(p[0], a) as f32 / 255.0,
-                    unpremul(p[1], a) as f32 / 255.0,
-                    unpremul(p[2], a) as f32 / 255.0,
-                    a as f32 / 255.0,
-                ]
-            } else {
-                [
-                    p[0] as f32 / 255.0,
-                    p[1] as f32 / 255.0,
-                    p[2] as f32 / 255.0,
-                    p[3] as f32 / 255.0,
-                ]
-            }
-        })
-        .collect();
-    if values.len() != (w as usize) * (h as usize) {
-        values.resize(w as usize * h as usize, [0.0; 4]);
-    }
+    // Straight colour for preserveAlpha, premultiplied otherwise.
+    let straight: Vec<u8>;
+    let values: &[u8] = if preserve {
+        straight = src
+            .chunks_exact(4)
+            .flat_map(|p| [unpremul(p[0], p[3]), unpremul(p[1], p[3]), unpremul(p[2], p[3]), p[3]])
+            .collect();
+        &straight
+    } else {
+        src
+    };
     // The kernel flipped, so that tap (j, i) weighs SOURCE(x - tx + j, y - ty + i).
     let k: Vec<f32> = (0..rows)
         .flat_map(|i| (0..cols).map(move |j| (j, i)))
@@ -82,20 +68,22 @@ pub fn apply(fe: &ConvolveMatrix, w: u32, h: u32, src: &[u8], out: &mut [u8]) {
                     let Some(sy) = edge(y - ty + i, hi, mode) else {
                         continue;
                     };
-                    let line = &values[sy * w as usize..(sy + 1) * w as usize];
+                    let line = &values[sy * w as usize * 4..(sy + 1) * w as usize * 4];
                     let krow = &k[(i * cols) as usize..((i + 1) * cols) as usize];
                     for (j, &kv) in krow.iter().enumerate() {
                         let Some(sx) = edge(x - tx + j as i64, wi, mode) else {
                             continue;
                         };
-                        let p = line[sx];
-                        sum[0] += p[0] * kv;
-                        sum[1] += p[1] * kv;
-                        sum[2] += p[2] * kv;
-                        sum[3] += p[3] * kv;
+                        let p = &line[sx * 4..sx * 4 + 4];
+                        sum[0] += p[0] as f32 * kv;
+                        sum[1] += p[1] as f32 * kv;
+                        sum[2] += p[2] as f32 * kv;
+                        sum[3] += p[3] as f32 * kv;
                     }
                 }
-                let src_alpha = values[(y * wi + x) as usize][3];
+                // Sums are of bytes: scale to [0, 1] once.
+                let sum = sum.map(|v| v / 255.0);
+                let src_alpha = values[(y * wi + x) as usize * 4 + 3] as f32 / 255.0;
                 let alpha = if preserve {
                     src_alpha
                 } else {
