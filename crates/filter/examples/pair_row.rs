@@ -9,7 +9,15 @@ fn main() {
     for x in x0..x1 {
         let p = img.get_pixel(x, y).0;
         let q = img.get_pixel(x + half, y).0;
-        let d = p.iter().zip(q.iter()).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
-        println!("{x:4} ref {p:?} ours {q:?} {}", if d > 16 { "<<" } else { "" });
+        let d = p
+            .iter()
+            .zip(q.iter())
+            .map(|(a, b)| a.abs_diff(*b))
+            .max()
+            .unwrap();
+        println!(
+            "{x:4} ref {p:?} ours {q:?} {}",
+            if d > 16 { "<<" } else { "" }
+        );
     }
 }

@@ -17,7 +17,12 @@ fn main() {
     let theirs = harness::demultiply(&harness::render_resvg(&tree, w, h, ts));
     let px = |img: &harness::Rgba, x: u32| {
         let i = ((y * img.width + x) * 4) as usize;
-        [img.data[i], img.data[i + 1], img.data[i + 2], img.data[i + 3]]
+        [
+            img.data[i],
+            img.data[i + 1],
+            img.data[i + 2],
+            img.data[i + 3],
+        ]
     };
     if a.len() > 4 {
         // `suite_row FILE.svg 0 0 0 diffs`: the first pixels off by > 16.
@@ -28,7 +33,10 @@ fn main() {
                 let (p, q) = (&ours.data[i..i + 4], &reference.data[i..i + 4]);
                 if (p[3] > 0 || q[3] > 0) && p.iter().zip(q).any(|(a, b)| a.abs_diff(*b) > 16) {
                     if n < 30 {
-                        println!("{xx},{yy} ref {q:?} resvg {:?} ours {p:?}", &theirs.data[i..i + 4]);
+                        println!(
+                            "{xx},{yy} ref {q:?} resvg {:?} ours {p:?}",
+                            &theirs.data[i..i + 4]
+                        );
                     }
                     n += 1;
                 }
@@ -38,6 +46,11 @@ fn main() {
         return;
     }
     for x in x0..x1 {
-        println!("{x:4} ref {:?} resvg {:?} ours {:?}", px(&reference, x), px(&theirs, x), px(&ours, x));
+        println!(
+            "{x:4} ref {:?} resvg {:?} ours {:?}",
+            px(&reference, x),
+            px(&theirs, x),
+            px(&ours, x)
+        );
     }
 }

@@ -417,8 +417,7 @@ fn primitive(
         }
         Kind::GaussianBlur(fe) => {
             let img = input(fe.input(), ctx, results)?;
-            match fe::blur::Deviation::resolve(fe.std_dev_x().get(), fe.std_dev_y().get(), sx, sy)
-            {
+            match fe::blur::Deviation::resolve(fe.std_dev_x().get(), fe.std_dev_y().get(), sx, sy) {
                 // A zero deviation passes the input through (§15.17).
                 None => img,
                 Some(dev) => {

@@ -40,7 +40,8 @@ impl FilterLayer {
     /// Layer pixels to device pixels: `rest` after the shift by the rect's
     /// origin.
     pub fn layer_to_device(&self) -> Transform {
-        self.rest.pre_translate(self.rect.x as f32, self.rect.y as f32)
+        self.rest
+            .pre_translate(self.rect.x as f32, self.rect.y as f32)
     }
 }
 

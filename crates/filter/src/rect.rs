@@ -70,9 +70,8 @@ impl IntRect {
     /// Floor the origin, round the size up (at least 1): how resvg 0.50
     /// turns filter regions and subregions into pixels.
     pub fn from_rect_size_ceil(r: usvg::Rect) -> Option<IntRect> {
-        if !(r.x().is_finite() && r.y().is_finite() && r.width().is_finite())
-            || !r.height().is_finite()
-        {
+        let finite = [r.x(), r.y(), r.width(), r.height()];
+        if !finite.iter().all(|v| v.is_finite()) {
             return None;
         }
         let w = r.width().ceil().max(1.0);
@@ -80,14 +79,18 @@ impl IntRect {
         if w > i32::MAX as f32 || h > i32::MAX as f32 {
             return None;
         }
-        IntRect::from_xywh(to_i32(r.x().floor()), to_i32(r.y().floor()), w as u32, h as u32)
+        IntRect::from_xywh(
+            to_i32(r.x().floor()),
+            to_i32(r.y().floor()),
+            w as u32,
+            h as u32,
+        )
     }
 
     /// Floor the near edges, ceil the far ones (saturating), at least 1 px.
     pub fn round_out(r: usvg::Rect) -> Option<IntRect> {
-        if !(r.left().is_finite() && r.top().is_finite() && r.right().is_finite())
-            || !r.bottom().is_finite()
-        {
+        let finite = [r.left(), r.top(), r.right(), r.bottom()];
+        if !finite.iter().all(|v| v.is_finite()) {
             return None;
         }
         let l = to_i32(r.left().floor());

@@ -58,7 +58,10 @@ fn huge_deviations_blur_to_nothing() {
     assert!(w.is_empty(), "{w:?}");
     // The shadow is gone; the source stays.
     assert_eq!(alpha_sum(&p), 255 * 100 * 100);
-    let s = svg("", r#"<rect width="100" height="100" style="filter: blur(1e25px)"/>"#);
+    let s = svg(
+        "",
+        r#"<rect width="100" height="100" style="filter: blur(1e25px)"/>"#,
+    );
     let (p, _) = render(&s);
     assert_eq!(alpha_sum(&p), 0);
 }
@@ -74,8 +77,9 @@ fn billion_pixel_region_is_cut_to_the_canvas_bound() {
     let tree = usvg::Tree::from_str(&s, &usvg::Options::default()).unwrap();
     let g = find_filtered(tree.root()).unwrap();
     let limits = Limits::default();
-    let layer = strokex_filter::filter_layer(g, tiny_skia::Transform::identity(), (200, 200), &limits)
-        .unwrap();
+    let layer =
+        strokex_filter::filter_layer(g, tiny_skia::Transform::identity(), (200, 200), &limits)
+            .unwrap();
     // -2 .. +3 canvas sizes: at most 1000 x 1000.
     assert_eq!((layer.rect.x, layer.rect.y), (-400, -400));
     assert_eq!((layer.rect.width, layer.rect.height), (1000, 1000));
@@ -93,7 +97,17 @@ fn billion_pixel_region_is_cut_to_the_canvas_bound() {
         &limits,
     )
     .unwrap_err();
-    assert!(matches!(e, Problem::ImageTooLarge { width: 100000, height: 10000, .. }), "{e:?}");
+    assert!(
+        matches!(
+            e,
+            Problem::ImageTooLarge {
+                width: 100000,
+                height: 10000,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
     assert!(e.to_string().contains("100000 x 10000"), "{e}");
 }
 
@@ -110,12 +124,21 @@ fn million_entry_kernel_is_refused() {
     let (p, w) = render(&s);
     assert_eq!(w.len(), 1, "{w:?}");
     assert!(
-        matches!(w[0].problem, Problem::KernelTooLarge { entries: 1_000_000, .. }),
+        matches!(
+            w[0].problem,
+            Problem::KernelTooLarge {
+                entries: 1_000_000,
+                ..
+            }
+        ),
         "{:?}",
         w[0]
     );
     let msg = w[0].to_string();
-    assert!(msg.contains("filter 'f'") && msg.contains("1000000 kernel entries"), "{msg}");
+    assert!(
+        msg.contains("filter 'f'") && msg.contains("1000000 kernel entries"),
+        "{msg}"
+    );
     // The element is not drawn, as resvg clears a layer whose filter fails.
     assert_eq!(alpha_sum(&p), 0);
 }
@@ -155,7 +178,9 @@ fn long_chains_run_in_bounded_memory_or_stop_at_the_work_limit() {
     let (p, w) = render_with(&s, limits);
     assert_eq!(w.len(), 1, "{w:?}");
     match w[0].problem {
-        Problem::WorkLimit { primitive, kind, .. } => {
+        Problem::WorkLimit {
+            primitive, kind, ..
+        } => {
             assert_eq!(kind, "feGaussianBlur");
             // 2^28 units / (32 400 px x 46 units a pixel) = 180.
             assert_eq!(primitive, 180);
@@ -174,7 +199,9 @@ fn long_chains_run_in_bounded_memory_or_stop_at_the_work_limit() {
         merge.push_str(&format!(r#"<feMergeNode in="r{i}"/>"#));
     }
     let s = svg(
-        &format!(r#"<filter id="f" x="0" y="0" width="1" height="1">{prims}<feMerge>{merge}</feMerge></filter>"#),
+        &format!(
+            r#"<filter id="f" x="0" y="0" width="1" height="1">{prims}<feMerge>{merge}</feMerge></filter>"#
+        ),
         r#"<rect x="10" y="10" width="180" height="180" filter="url(#f)"/>"#,
     );
     let limits = Limits {
@@ -199,7 +226,10 @@ fn circular_references_end() {
         r##"<filter id="f" xlink:href="#f"/>"##,
         r##"<filter id="f" xlink:href="#g"/><filter id="g" xlink:href="#f"/>"##,
     ] {
-        let s = svg(filters, r#"<rect width="100" height="100" filter="url(#f)"/>"#);
+        let s = svg(
+            filters,
+            r#"<rect width="100" height="100" filter="url(#f)"/>"#,
+        );
         let _ = render(&s);
     }
     // feImage pointing at the element that has the filter, directly and
@@ -239,7 +269,10 @@ fn hostile_parameters_stay_finite() {
         let (p, w) = render(&s);
         // Premultiplied output stays valid: no colour above its alpha.
         for px in p.data().chunks_exact(4) {
-            assert!(px[0] <= px[3] && px[1] <= px[3] && px[2] <= px[3], "{prim}: {px:?}");
+            assert!(
+                px[0] <= px[3] && px[1] <= px[3] && px[2] <= px[3],
+                "{prim}: {px:?}"
+            );
         }
         // Only the turbulence with a billion octaves is expensive, and it
         // costs at most 32 octaves.
@@ -268,7 +301,10 @@ fn tight_limits_stop_filters_with_a_warning() {
     assert_eq!(w.len(), 1);
     assert_eq!(w[0].filter_id, "shadow");
     let msg = w[0].to_string();
-    assert!(msg.starts_with("filter 'shadow': primitive #0 (feGaussianBlur)"), "{msg}");
+    assert!(
+        msg.starts_with("filter 'shadow': primitive #0 (feGaussianBlur)"),
+        "{msg}"
+    );
     assert!(layer.data().iter().all(|&b| b == 0));
 
     // A layer whose bytes do not match its size is refused, not read.

@@ -31,7 +31,13 @@ struct Outcome {
     notes: Vec<String>,
 }
 
-fn evaluate(f: &Path, dir: &Path, fonts: &Path, with_resvg: bool, out_dir: Option<&Path>) -> Outcome {
+fn evaluate(
+    f: &Path,
+    dir: &Path,
+    fonts: &Path,
+    with_resvg: bool,
+    out_dir: Option<&Path>,
+) -> Outcome {
     let rel = f.strip_prefix(dir).unwrap();
     let mut o = Outcome {
         folder: rel.parent().unwrap().to_string_lossy().into_owned(),
@@ -66,10 +72,14 @@ fn evaluate(f: &Path, dir: &Path, fonts: &Path, with_resvg: bool, out_dir: Optio
     match harness::compare(&ours_rgba, &reference) {
         Some((over, n)) if harness::passes(over, n) => o.ours = true,
         r => {
-            o.notes.push(format!("{}: {:?} (over16, compared)", rel.display(), r));
+            o.notes
+                .push(format!("{}: {:?} (over16, compared)", rel.display(), r));
             if let Some(d) = out_dir {
                 let _ = std::fs::create_dir_all(d);
-                let name = rel.to_string_lossy().replace('/', "__").replace(".svg", ".png");
+                let name = rel
+                    .to_string_lossy()
+                    .replace('/', "__")
+                    .replace(".svg", ".png");
                 harness::save_pair(&reference, &ours_rgba, &d.join(name));
             }
         }
@@ -78,7 +88,9 @@ fn evaluate(f: &Path, dir: &Path, fonts: &Path, with_resvg: bool, out_dir: Optio
         let theirs = harness::demultiply(&harness::render_resvg(&tree, w, h, ts));
         match harness::compare(&theirs, &reference) {
             Some((over, n)) if harness::passes(over, n) => o.resvg = true,
-            r => o.notes.push(format!("{}: resvg fails too: {:?}", rel.display(), r)),
+            r => o
+                .notes
+                .push(format!("{}: resvg fails too: {:?}", rel.display(), r)),
         }
     }
     o
@@ -138,7 +150,12 @@ fn filters_suite() {
     let with_resvg = std::env::var_os("STROKEX_FILTER_SUITE_RESVG").is_some();
     let out_dir = std::env::var_os("STROKEX_FILTER_SUITE_OUT").map(std::path::PathBuf::from);
     let files = harness::svgs(&dir);
-    assert!(files.len() > 300, "only {} files under {}", files.len(), dir.display());
+    assert!(
+        files.len() > 300,
+        "only {} files under {}",
+        files.len(),
+        dir.display()
+    );
 
     // Files in parallel; the results are gathered in file order.
     let results: Vec<Outcome> = files
@@ -190,6 +207,13 @@ fn filters_suite() {
             below.push(format!("{folder}: {got} < {floor}"));
         }
     }
-    assert!(below.is_empty(), "folders below their floor: {below:?}\n{report}");
-    assert_eq!(FLOORS.len(), table.len(), "a folder without a floor:\n{report}");
+    assert!(
+        below.is_empty(),
+        "folders below their floor: {below:?}\n{report}"
+    );
+    assert_eq!(
+        FLOORS.len(),
+        table.len(),
+        "a folder without a floor:\n{report}"
+    );
 }

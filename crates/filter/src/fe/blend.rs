@@ -201,10 +201,18 @@ mod tests {
     #[test]
     fn multiply_and_screen_by_hand() {
         // Opaque 0.4 grey (102) and 0.50196 grey (128).
-        let m = pixel(BlendMode::Multiply, &[102, 102, 102, 255], &[128, 128, 128, 255]);
+        let m = pixel(
+            BlendMode::Multiply,
+            &[102, 102, 102, 255],
+            &[128, 128, 128, 255],
+        );
         // 0.4 * 0.50196 = 0.20078 -> 51.2 -> 51.
         assert_eq!(m, [51, 51, 51, 255]);
-        let s = pixel(BlendMode::Screen, &[102, 102, 102, 255], &[128, 128, 128, 255]);
+        let s = pixel(
+            BlendMode::Screen,
+            &[102, 102, 102, 255],
+            &[128, 128, 128, 255],
+        );
         // 0.4 + 0.50196 - 0.20078 = 0.70118 -> 178.8 -> 179.
         assert_eq!(s, [179, 179, 179, 255]);
     }
@@ -226,8 +234,14 @@ mod tests {
             BlendMode::Hue,
             BlendMode::SoftLight,
         ] {
-            assert_eq!(pixel(mode, &[40, 80, 120, 200], &[0; 4]), [40, 80, 120, 200]);
-            assert_eq!(pixel(mode, &[0; 4], &[40, 80, 120, 200]), [40, 80, 120, 200]);
+            assert_eq!(
+                pixel(mode, &[40, 80, 120, 200], &[0; 4]),
+                [40, 80, 120, 200]
+            );
+            assert_eq!(
+                pixel(mode, &[0; 4], &[40, 80, 120, 200]),
+                [40, 80, 120, 200]
+            );
         }
     }
 
@@ -235,7 +249,11 @@ mod tests {
     fn luminosity_keeps_backdrop_hue() {
         // Luminosity of a white source onto opaque red: SetLum(red, 1)
         // = red + 0.7 -> (1.7, 0.7, 0.7), clipped towards lum 1 -> white.
-        let p = pixel(BlendMode::Luminosity, &[255, 255, 255, 255], &[255, 0, 0, 255]);
+        let p = pixel(
+            BlendMode::Luminosity,
+            &[255, 255, 255, 255],
+            &[255, 0, 0, 255],
+        );
         assert_eq!(p, [255, 255, 255, 255]);
         // Colour of pure green onto mid grey: SetLum(green, 0.50196):
         // d = 0.50196 - 0.59 = -0.088 -> (-0.088, 0.912, -0.088), then
@@ -249,7 +267,11 @@ mod tests {
 
     #[test]
     fn plus_lighter_clamps() {
-        let p = pixel(BlendMode::PlusLighter, &[200, 10, 0, 200], &[100, 10, 0, 100]);
+        let p = pixel(
+            BlendMode::PlusLighter,
+            &[200, 10, 0, 200],
+            &[100, 10, 0, 100],
+        );
         assert_eq!(p, [255, 20, 0, 255]);
     }
 }

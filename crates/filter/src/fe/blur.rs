@@ -89,7 +89,7 @@ pub fn box_widths(s: f64) -> [u64; BOXES] {
     // Widths past 2^40 blur any image to nothing; the cap keeps the
     // arithmetic exact.
     let mut wl = ideal.floor().min((1u64 << 40) as f64) as u64;
-    if wl % 2 == 0 {
+    if wl & 1 == 0 {
         wl -= 1;
     }
     let l = wl as f64;
@@ -103,7 +103,7 @@ pub fn box_widths(s: f64) -> [u64; BOXES] {
 }
 
 /// Blurs premultiplied `data` (`w` x `h`) in place.
-pub fn apply(dev: Deviation, w: u32, h: u32, data: &mut Vec<u8>) -> Result<(), Problem> {
+pub fn apply(dev: Deviation, w: u32, h: u32, data: &mut [u8]) -> Result<(), Problem> {
     let (w, h) = (w as usize, h as usize);
     if dev.x >= BOX_FROM || dev.y >= BOX_FROM {
         boxes(dev, w, h, data)?;
@@ -222,8 +222,8 @@ fn box_columns(src: &[u8], dst: &mut [u8], w: usize, h: usize, d: u64) {
                     *s += v as u64;
                 }
             }
-            for y in 0..h {
-                for (o, &s) in rows[y].iter_mut().zip(&sum) {
+            for (y, out) in rows.iter_mut().enumerate() {
+                for (o, &s) in out.iter_mut().zip(&sum) {
                     *o = div_round(s, d);
                 }
                 if y + r + 1 < h {
@@ -386,7 +386,11 @@ mod tests {
                 })
                 .collect();
             let peak = g[n / 2];
-            let worst = r.iter().zip(&g).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            let worst = r
+                .iter()
+                .zip(&g)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
             assert!(worst < max_err * peak, "s = {s}: {}", worst / peak);
             let v = variance(&box_widths(s)) / (s * s);
             assert!((v - var).abs() < 0.001, "s = {s}: {v}");
@@ -453,7 +457,11 @@ mod tests {
         let scale = (nu / lambda).powi(IIR_STEPS);
         let v: Vec<f64> = v.iter().map(|x| x * scale).collect();
         let mass: f64 = v.iter().sum();
-        let var: f64 = v.iter().enumerate().map(|(i, x)| x * ((i as f64 - 50.0).powi(2))).sum();
+        let var: f64 = v
+            .iter()
+            .enumerate()
+            .map(|(i, x)| x * ((i as f64 - 50.0).powi(2)))
+            .sum();
         assert!((mass - 1.0).abs() < 1e-9, "{mass}");
         assert!((var / (s * s) - 1.0).abs() < 0.15, "{var}");
     }
@@ -472,7 +480,10 @@ mod tests {
         apply(Deviation { x: 3.0, y: 3.0 }, w, h, &mut d).unwrap();
         let after: u64 = d.iter().skip(3).step_by(4).map(|&v| v as u64).sum();
         // Ten rounded passes move each pixel by at most five levels.
-        assert!(before.abs_diff(after) < 5 * (w * h) as u64, "{before} {after}");
+        assert!(
+            before.abs_diff(after) < 5 * (w * h) as u64,
+            "{before} {after}"
+        );
         assert!(after > before * 9 / 10, "{before} {after}");
         let mut e = vec![255u8; 16];
         apply(Deviation { x: 1e12, y: 1e12 }, 2, 2, &mut e).unwrap();

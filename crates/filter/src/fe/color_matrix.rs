@@ -89,7 +89,12 @@ pub fn apply(kind: &ColorMatrixKind, data: &mut [u8]) {
             let a = p[3];
             let s = [unpremul(p[0], a), unpremul(p[1], a), unpremul(p[2], a), a];
             let o = straight_pixel(&m, s);
-            p.copy_from_slice(&[premul(o[0], o[3]), premul(o[1], o[3]), premul(o[2], o[3]), o[3]]);
+            p.copy_from_slice(&[
+                premul(o[0], o[3]),
+                premul(o[1], o[3]),
+                premul(o[2], o[3]),
+                o[3],
+            ]);
         }
     });
 }
@@ -152,6 +157,9 @@ mod tests {
         // truncated: (100, 25, 200) at 127.
         let mut d = vec![200, 0, 100, 255];
         apply(&K::Matrix(m), &mut d);
-        assert_eq!(d, [premul(100, 127), premul(25, 127), premul(200, 127), 127]);
+        assert_eq!(
+            d,
+            [premul(100, 127), premul(25, 127), premul(200, 127), 127]
+        );
     }
 }

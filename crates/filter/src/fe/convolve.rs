@@ -46,7 +46,14 @@ pub fn apply(fe: &ConvolveMatrix, w: u32, h: u32, src: &[u8], out: &mut [u8]) {
     let values: &[u8] = if preserve {
         straight = src
             .chunks_exact(4)
-            .flat_map(|p| [unpremul(p[0], p[3]), unpremul(p[1], p[3]), unpremul(p[2], p[3]), p[3]])
+            .flat_map(|p| {
+                [
+                    unpremul(p[0], p[3]),
+                    unpremul(p[1], p[3]),
+                    unpremul(p[2], p[3]),
+                    p[3],
+                ]
+            })
             .collect();
         &straight
     } else {

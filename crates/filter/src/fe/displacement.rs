@@ -31,7 +31,10 @@ pub fn apply(
     map: &[u8],
     out: &mut [u8],
 ) {
-    let (cx, cy) = (channel(fe.x_channel_selector()), channel(fe.y_channel_selector()));
+    let (cx, cy) = (
+        channel(fe.x_channel_selector()),
+        channel(fe.y_channel_selector()),
+    );
     let row_len = w as usize * 4;
     out.par_chunks_exact_mut(row_len)
         .enumerate()
@@ -74,9 +77,13 @@ mod tests {
 
     #[test]
     fn displaces_by_the_selected_channel() {
-        let fe = parse(r#"<feDisplacementMap scale="4" xChannelSelector="R" yChannelSelector="A"/>"#);
+        let fe =
+            parse(r#"<feDisplacementMap scale="4" xChannelSelector="R" yChannelSelector="A"/>"#);
         // 4 x 1 source: values 10, 20, 30, 40 in red, opaque.
-        let src: Vec<u8> = [10, 20, 30, 40].iter().flat_map(|&v| [v, 0, 0, 255]).collect();
+        let src: Vec<u8> = [10, 20, 30, 40]
+            .iter()
+            .flat_map(|&v| [v, 0, 0, 255])
+            .collect();
         // Map: red straight 1.0 at x = 0 -> dx = 4 * 0.5 = 2 -> reads x = 2;
         // red 0.5 (128) at x = 1 -> dx = 4 * 0.00196 -> 1; red 0 at x = 2 ->
         // -2 -> x = 0; red 1.0 at x = 3 -> x = 5: outside, transparent.

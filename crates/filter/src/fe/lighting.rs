@@ -209,7 +209,11 @@ pub fn apply(s: &Surface, model: Model, light: &Light, w: u32, h: u32, src: &[u8
                         let len = dot(hv, hv).sqrt();
                         if len > 0.0 {
                             let nh = dot(n, hv) / len;
-                            ks * if exponent == 1.0 { nh } else { nh.powf(exponent) }
+                            ks * if exponent == 1.0 {
+                                nh
+                            } else {
+                                nh.powf(exponent)
+                            }
                         } else {
                             0.0
                         }
@@ -294,8 +298,14 @@ mod tests {
                     conv(spec_ky(e.0, e.1, e.2, e.3)),
                 ];
                 let got = normal_xy(&alpha, w, h, x, y);
-                assert!((got[0] - want[0]).abs() < 1e-6, "{x},{y} x: {got:?} {want:?}");
-                assert!((got[1] - want[1]).abs() < 1e-6, "{x},{y} y: {got:?} {want:?}");
+                assert!(
+                    (got[0] - want[0]).abs() < 1e-6,
+                    "{x},{y} x: {got:?} {want:?}"
+                );
+                assert!(
+                    (got[1] - want[1]).abs() < 1e-6,
+                    "{x},{y} y: {got:?} {want:?}"
+                );
             }
         }
     }

@@ -57,9 +57,19 @@ struct Scratch {
 #[inline]
 fn pick(dilate: bool, a: [u8; 4], b: [u8; 4]) -> [u8; 4] {
     if dilate {
-        [a[0].max(b[0]), a[1].max(b[1]), a[2].max(b[2]), a[3].max(b[3])]
+        [
+            a[0].max(b[0]),
+            a[1].max(b[1]),
+            a[2].max(b[2]),
+            a[3].max(b[3]),
+        ]
     } else {
-        [a[0].min(b[0]), a[1].min(b[1]), a[2].min(b[2]), a[3].min(b[3])]
+        [
+            a[0].min(b[0]),
+            a[1].min(b[1]),
+            a[2].min(b[2]),
+            a[3].min(b[3]),
+        ]
     }
 }
 
@@ -105,16 +115,31 @@ mod tests {
     use super::*;
 
     /// Brute force: extremum over the clipped rectangle.
-    fn naive(op: MorphologyOperator, rx: usize, ry: usize, w: usize, h: usize, d: &[u8]) -> Vec<u8> {
+    fn naive(
+        op: MorphologyOperator,
+        rx: usize,
+        ry: usize,
+        w: usize,
+        h: usize,
+        d: &[u8],
+    ) -> Vec<u8> {
         let mut out = vec![0; d.len()];
         for y in 0..h {
             for x in 0..w {
                 for c in 0..4 {
-                    let mut v = if op == MorphologyOperator::Dilate { 0 } else { 255 };
+                    let mut v = if op == MorphologyOperator::Dilate {
+                        0
+                    } else {
+                        255
+                    };
                     for yy in y.saturating_sub(ry)..=(y + ry).min(h - 1) {
                         for xx in x.saturating_sub(rx)..=(x + rx).min(w - 1) {
                             let s = d[(yy * w + xx) * 4 + c];
-                            v = if op == MorphologyOperator::Dilate { v.max(s) } else { v.min(s) };
+                            v = if op == MorphologyOperator::Dilate {
+                                v.max(s)
+                            } else {
+                                v.min(s)
+                            };
                         }
                     }
                     out[(y * w + x) * 4 + c] = v;
@@ -138,7 +163,14 @@ mod tests {
         for op in [MorphologyOperator::Erode, MorphologyOperator::Dilate] {
             for (rx, ry) in [(1, 1), (2, 5), (7, 0), (30, 30)] {
                 let mut d = img.clone();
-                apply(op, rx as f32 + 0.2, ry as f32 + 0.4, w as u32, h as u32, &mut d);
+                apply(
+                    op,
+                    rx as f32 + 0.2,
+                    ry as f32 + 0.4,
+                    w as u32,
+                    h as u32,
+                    &mut d,
+                );
                 let (crx, cry) = (rx.min(w - 1), ry.min(h - 1));
                 assert_eq!(d, naive(op, crx, cry, w, h, &img), "{op:?} {rx} {ry}");
             }

@@ -28,7 +28,8 @@ pub fn apply(src: &[u8], w: u32, h: u32, tile: IntRect, out: &mut [u8]) {
             let src_row = &src[sy * row_len..(sy + 1) * row_len];
             for x in 0..w as i64 {
                 let sx = (tx + (x - tx).rem_euclid(tw)) as usize;
-                row[x as usize * 4..x as usize * 4 + 4].copy_from_slice(&src_row[sx * 4..sx * 4 + 4]);
+                row[x as usize * 4..x as usize * 4 + 4]
+                    .copy_from_slice(&src_row[sx * 4..sx * 4 + 4]);
             }
         });
 }
@@ -42,7 +43,13 @@ mod tests {
         // 5 x 1 image; tile = pixels 2..4 (values 2, 3).
         let src: Vec<u8> = (0..5).flat_map(|i| [i, 0, 0, 255]).collect();
         let mut out = vec![0; 20];
-        apply(&src, 5, 1, IntRect::from_xywh(2, 0, 2, 1).unwrap(), &mut out);
+        apply(
+            &src,
+            5,
+            1,
+            IntRect::from_xywh(2, 0, 2, 1).unwrap(),
+            &mut out,
+        );
         let px: Vec<u8> = out.chunks(4).map(|p| p[0]).collect();
         // x = 0 -> 2 + (0 - 2) mod 2 = 2; x = 1 -> 3; ...
         assert_eq!(px, [2, 3, 2, 3, 2]);

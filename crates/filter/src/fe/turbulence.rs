@@ -296,7 +296,11 @@ pub fn render(
                 let mut rgba = [0u8; 4];
                 for (ch, v) in rgba.iter_mut().enumerate() {
                     let n = turbulence(&lattice, &p, ch, ux, uy);
-                    let n = if p.fractal { (n * 255.0 + 255.0) / 2.0 } else { n * 255.0 };
+                    let n = if p.fractal {
+                        (n * 255.0 + 255.0) / 2.0
+                    } else {
+                        n * 255.0
+                    };
                     *v = (clamp_nan(n as f32, 0.0, 255.0) + 0.5) as u8;
                 }
                 let o = &mut row[x as usize * 4..x as usize * 4 + 4];

@@ -49,7 +49,12 @@ impl Compositor {
         self.render_nodes(tree.root(), ts, pixmap);
     }
 
-    pub fn render_nodes(&self, parent: &usvg::Group, ts: Transform, pixmap: &mut tiny_skia::Pixmap) {
+    pub fn render_nodes(
+        &self,
+        parent: &usvg::Group,
+        ts: Transform,
+        pixmap: &mut tiny_skia::Pixmap,
+    ) {
         for node in parent.children() {
             self.render_node(node, ts, pixmap);
         }
@@ -240,8 +245,12 @@ fn draw_layer(
         anti_alias: true,
         ..tiny_skia::Paint::default()
     };
-    let Some(r) = tiny_skia::Rect::from_xywh(x as f32, y as f32, layer.width() as f32, layer.height() as f32)
-    else {
+    let Some(r) = tiny_skia::Rect::from_xywh(
+        x as f32,
+        y as f32,
+        layer.width() as f32,
+        layer.height() as f32,
+    ) else {
         return;
     };
     pixmap.fill_path(
@@ -371,7 +380,9 @@ pub fn svgs(dir: &Path) -> Vec<PathBuf> {
     let mut out = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
-        let Ok(rd) = std::fs::read_dir(&d) else { continue };
+        let Ok(rd) = std::fs::read_dir(&d) else {
+            continue;
+        };
         for e in rd.flatten() {
             let p = e.path();
             if p.is_dir() {
@@ -418,7 +429,12 @@ pub fn sizing(tree: &usvg::Tree, width: u32) -> Option<(u32, u32, Transform)> {
 
 /// Renders `tree` with the engine at (w, h, ts); returns the image and the
 /// engine's warnings.
-pub fn render_engine(tree: &usvg::Tree, w: u32, h: u32, ts: Transform) -> (tiny_skia::Pixmap, Vec<Warning>) {
+pub fn render_engine(
+    tree: &usvg::Tree,
+    w: u32,
+    h: u32,
+    ts: Transform,
+) -> (tiny_skia::Pixmap, Vec<Warning>) {
     let mut p = tiny_skia::Pixmap::new(w, h).unwrap();
     let c = Compositor::new((w, h));
     c.render_tree(tree, ts, &mut p);
