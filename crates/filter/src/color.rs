@@ -78,17 +78,40 @@ pub fn div255(v: u32) -> u8 {
     ((v + 127) / 255) as u8
 }
 
+/// `unpremul(c, a)` for every (a, c), indexed `[a][c]`: a division saved
+/// per channel in the conversions.
+pub fn unpremul_table() -> &'static [[u8; 256]; 256] {
+    static T: OnceLock<Box<[[u8; 256]; 256]>> = OnceLock::new();
+    T.get_or_init(|| {
+        let mut t = Box::new([[0u8; 256]; 256]);
+        for (a, row) in t.iter_mut().enumerate() {
+            for (c, v) in row.iter_mut().enumerate() {
+                *v = unpremul(c as u8, a as u8);
+            }
+        }
+        t
+    })
+}
+
 /// Maps every premultiplied pixel's colour through `t` (straight values).
 fn convert(data: &mut [u8], t: &[u8; 256]) {
+    let un = unpremul_table();
     data.par_chunks_mut(4 * 1024).for_each(|chunk| {
         for p in chunk.chunks_exact_mut(4) {
             let a = p[3];
-            if a == 0 {
-                p[..3].fill(0);
-                continue;
-            }
-            for c in &mut p[..3] {
-                *c = premul(t[unpremul(*c, a) as usize], a);
+            match a {
+                0 => p[..3].fill(0),
+                255 => {
+                    for c in &mut p[..3] {
+                        *c = t[*c as usize];
+                    }
+                }
+                _ => {
+                    let row = &un[a as usize];
+                    for c in &mut p[..3] {
+                        *c = premul(t[row[*c as usize] as usize], a);
+                    }
+                }
             }
         }
     });
@@ -160,5 +183,20 @@ mod tests {
         assert_eq!(&px, &[128, 128, 128, 255, 0, 0, 0, 0]);
         into_srgb(&mut px);
         assert_eq!(&px, &[188, 188, 188, 255, 0, 0, 0, 0]);
+        // Half-transparent: unpremultiply (64 -> 128), map (128 -> 55),
+        // premultiply (55 * 128 / 255 = 27.6 -> 28).
+        let mut px = vec![64, 64, 64, 128];
+        into_linear(&mut px);
+        assert_eq!(&px, &[28, 28, 28, 128]);
+    }
+
+    #[test]
+    fn unpremultiply_table_matches_the_division() {
+        let t = unpremul_table();
+        for a in 0..=255u8 {
+            for c in 0..=255u8 {
+                assert_eq!(t[a as usize][c as usize], unpremul(c, a));
+            }
+        }
     }
 }

@@ -151,63 +151,141 @@ fn column_strips<T>(data: &mut [T], row: usize, per_px: usize) -> Vec<Vec<&mut [
     strips
 }
 
-/// `round(sum / d)` for odd d (no ties), exactly.
-#[inline]
+/// `round(sum / d)` for odd d (no ties), exactly, by integer division.
+#[cfg(test)]
 fn div_round(sum: u64, d: u64) -> u8 {
     ((sum * 2 + d) / (2 * d)).min(255) as u8
+}
+
+/// A running sum of bytes and its rounded division by the box width d.
+///
+/// `round(sum / d)` is computed by one multiplication with 1/d, which
+/// gives the same bytes as exact division (tested against it): for odd d,
+/// sum/d lies at least 1/(2d) from any k + 1/2 (2·sum is even, (2k + 1)·d
+/// odd), and the product's error is smaller than that.
+/// - `u32` with `f32`, for d <= 8191: sums stay below 2^24 (exact in
+///   f32), and the error, at most 255 · 2^-23 plus half an ulp of 256
+///   (4.6e-5), is below 1/(2 · 8191) = 6.1e-5. Four lanes a vector.
+/// - `u64` with `f64`, for wider boxes up to 2^40: the error is at most
+///   255 · 2^-51 + 2^-45 ≈ 3e-14, below 1/(2 · 2^40).
+trait Acc: Copy + Default + Send + Sync + std::ops::AddAssign + std::ops::SubAssign {
+    type Inv: Copy + Send + Sync;
+    fn of(v: u8) -> Self;
+    fn inv(d: u64) -> Self::Inv;
+    fn round(self, inv: Self::Inv) -> u8;
+}
+
+/// Widest box for the `u32`/`f32` path.
+const NARROW_MAX: u64 = 8191;
+
+impl Acc for u32 {
+    type Inv = f32;
+    #[inline]
+    fn of(v: u8) -> u32 {
+        v as u32
+    }
+    fn inv(d: u64) -> f32 {
+        1.0 / d as f32
+    }
+    #[inline]
+    fn round(self, inv: f32) -> u8 {
+        (self as f32 * inv + 0.5) as u8
+    }
+}
+
+impl Acc for u64 {
+    type Inv = f64;
+    #[inline]
+    fn of(v: u8) -> u64 {
+        v as u64
+    }
+    fn inv(d: u64) -> f64 {
+        1.0 / d as f64
+    }
+    #[inline]
+    fn round(self, inv: f64) -> u8 {
+        // Through i64: a signed conversion is one instruction, and sums
+        // stay far below 2^63.
+        (self as i64 as f64 * inv + 0.5) as u8
+    }
 }
 
 fn boxes(dev: Deviation, w: usize, h: usize, data: &mut [u8]) -> Result<(), Problem> {
     let bx = box_widths(dev.x);
     let by = box_widths(dev.y);
     let mut tmp = alloc(data.len(), 0u8, data.len())?;
+    // Ping-pong: each pass reads one buffer and writes the other.
+    let mut in_data = true;
     for i in 0..BOXES {
-        if by[i] > 1 {
-            box_columns(data, &mut tmp, w, h, by[i]);
-            data.copy_from_slice(&tmp);
+        for (d, columns) in [(by[i], true), (bx[i], false)] {
+            if d <= 1 {
+                continue;
+            }
+            let (src, dst): (&[u8], &mut [u8]) = if in_data {
+                (data, &mut tmp)
+            } else {
+                (&tmp, data)
+            };
+            match (columns, d <= NARROW_MAX) {
+                (true, true) => box_columns::<u32>(src, dst, w, h, d),
+                (true, false) => box_columns::<u64>(src, dst, w, h, d),
+                (false, true) => box_rows::<u32>(src, dst, w, d),
+                (false, false) => box_rows::<u64>(src, dst, w, d),
+            }
+            in_data = !in_data;
         }
-        if bx[i] > 1 {
-            box_rows(data, &mut tmp, w, bx[i]);
-            data.copy_from_slice(&tmp);
-        }
+    }
+    if !in_data {
+        data.copy_from_slice(&tmp);
     }
     Ok(())
 }
 
 /// One box of odd width `d` along every row: `dst[i] = round(Σ src[i - r
 /// ..= i + r] / d)`, r = (d - 1) / 2, zero beyond the row.
-fn box_rows(src: &[u8], dst: &mut [u8], w: usize, d: u64) {
+fn box_rows<S: Acc>(src: &[u8], dst: &mut [u8], w: usize, d: u64) {
     let r = ((d - 1) / 2).min(w as u64) as usize;
+    let q = S::inv(d);
     dst.par_chunks_exact_mut(w * 4)
         .zip(src.par_chunks_exact(w * 4))
         .for_each(|(out, row)| {
-            let mut sum = [0u64; 4];
+            let px = |x: usize| -> [S; 4] {
+                let p = &row[x * 4..x * 4 + 4];
+                [S::of(p[0]), S::of(p[1]), S::of(p[2]), S::of(p[3])]
+            };
+            let mut sum = [S::default(); 4];
             for x in 0..=r.min(w - 1) {
+                let p = px(x);
                 for c in 0..4 {
-                    sum[c] += row[x * 4 + c] as u64;
+                    sum[c] += p[c];
                 }
             }
             for x in 0..w {
+                let o = &mut out[x * 4..x * 4 + 4];
                 for c in 0..4 {
-                    out[x * 4 + c] = div_round(sum[c], d);
+                    o[c] = sum[c].round(q);
                 }
                 if x + r + 1 < w {
+                    let p = px(x + r + 1);
                     for c in 0..4 {
-                        sum[c] += row[(x + r + 1) * 4 + c] as u64;
+                        sum[c] += p[c];
                     }
                 }
                 if x >= r {
+                    let p = px(x - r);
                     for c in 0..4 {
-                        sum[c] -= row[(x - r) * 4 + c] as u64;
+                        sum[c] -= p[c];
                     }
                 }
             }
         });
 }
 
-/// The same along every column.
-fn box_columns(src: &[u8], dst: &mut [u8], w: usize, h: usize, d: u64) {
+/// The same along every column, a strip of columns at a time (the sums of
+/// a strip's columns advance together, row by row).
+fn box_columns<S: Acc>(src: &[u8], dst: &mut [u8], w: usize, h: usize, d: u64) {
     let r = ((d - 1) / 2).min(h as u64) as usize;
+    let q = S::inv(d);
     let row = w * 4;
     column_strips(dst, row, 4)
         .into_par_iter()
@@ -216,24 +294,24 @@ fn box_columns(src: &[u8], dst: &mut [u8], w: usize, h: usize, d: u64) {
             let x0 = j * STRIP * 4;
             let sw = rows[0].len();
             let col = |y: usize| &src[y * row + x0..y * row + x0 + sw];
-            let mut sum = vec![0u64; sw];
+            let mut sum = vec![S::default(); sw];
             for y in 0..=r.min(h - 1) {
                 for (s, &v) in sum.iter_mut().zip(col(y)) {
-                    *s += v as u64;
+                    *s += S::of(v);
                 }
             }
             for (y, out) in rows.iter_mut().enumerate() {
                 for (o, &s) in out.iter_mut().zip(&sum) {
-                    *o = div_round(s, d);
+                    *o = s.round(q);
                 }
                 if y + r + 1 < h {
                     for (s, &v) in sum.iter_mut().zip(col(y + r + 1)) {
-                        *s += v as u64;
+                        *s += S::of(v);
                     }
                 }
                 if y >= r {
                     for (s, &v) in sum.iter_mut().zip(col(y - r)) {
-                        *s -= v as u64;
+                        *s -= S::of(v);
                     }
                 }
             }
@@ -288,22 +366,28 @@ fn iir(dev: Deviation, w: usize, h: usize, data: &mut [u8]) -> Result<(), Proble
                 .for_each(|row| iir_line(row, nu));
         }
         if let Some((_, nu)) = y {
+            // The recursion runs down all columns of a strip at once: row
+            // y depends on row y - 1 only, column by column.
             column_strips(&mut plane, w, 1)
                 .into_par_iter()
-                .for_each_init(
-                    || vec![0.0f64; h],
-                    |line, mut rows| {
-                        for k in 0..rows[0].len() {
-                            for (y, r) in rows.iter().enumerate() {
-                                line[y] = r[k];
-                            }
-                            iir_line(line, nu);
-                            for (y, r) in rows.iter_mut().enumerate() {
-                                r[k] = line[y];
+                .for_each(|mut rows| {
+                    for _ in 0..IIR_STEPS {
+                        for y in 1..rows.len() {
+                            let (above, below) = rows.split_at_mut(y);
+                            let prev = &above[y - 1];
+                            for (v, &p) in below[0].iter_mut().zip(prev.iter()) {
+                                *v += nu * p;
                             }
                         }
-                    },
-                );
+                        for y in (1..rows.len()).rev() {
+                            let (above, below) = rows.split_at_mut(y);
+                            let next = &below[0];
+                            for (v, &n) in above[y - 1].iter_mut().zip(next.iter()) {
+                                *v += nu * n;
+                            }
+                        }
+                    }
+                });
         }
         data.par_chunks_mut(4096 * 4)
             .zip(plane.par_chunks(4096))
@@ -410,15 +494,48 @@ mod tests {
         let mut src = vec![0u8; 7 * 4];
         src[3 * 4..4 * 4].copy_from_slice(&[255; 4]);
         let mut dst = vec![0u8; src.len()];
-        box_rows(&src, &mut dst, 7, 3);
+        box_rows::<u32>(&src, &mut dst, 7, 3);
         let v: Vec<u8> = dst.chunks(4).map(|p| p[0]).collect();
         assert_eq!(v, [0, 0, 85, 85, 85, 0, 0]);
         // The same as a column.
         let mut col = vec![0u8; src.len()];
-        box_columns(&src, &mut col, 1, 7, 3);
+        box_columns::<u32>(&src, &mut col, 1, 7, 3);
         assert_eq!(col, dst);
         // Rounding: 100 / 3 = 33.3 -> 33; 200 / 3 = 66.7 -> 67.
         assert_eq!((div_round(100, 3), div_round(200, 3)), (33, 67));
+    }
+
+    #[test]
+    fn reciprocal_rounding_is_exact() {
+        // Every sum for the narrow path's small and largest widths.
+        for d in (1..400)
+            .step_by(2)
+            .chain((NARROW_MAX - 40..=NARROW_MAX).step_by(2))
+        {
+            let q = u32::inv(d);
+            for sum in 0..=255 * d {
+                assert_eq!((sum as u32).round(q), div_round(sum, d), "{sum} / {d}");
+            }
+        }
+        // The wide path: every sum near each rounding boundary, and
+        // pseudo-random sums.
+        let mut x = 1u64;
+        for d in [NARROW_MAX + 2, 1_000_001, (1 << 31) + 1, (1 << 40) - 1] {
+            let q = u64::inv(d);
+            for k in 0..255u64 {
+                let edge = (2 * k + 1) * d / 2;
+                for sum in edge.saturating_sub(3)..=edge + 3 {
+                    assert_eq!(sum.round(q), div_round(sum, d), "{sum} / {d}");
+                }
+            }
+            for _ in 0..100_000 {
+                x = x
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                let sum = (x >> 11) % (255 * d + 1);
+                assert_eq!(sum.round(q), div_round(sum, d), "{sum} / {d}");
+            }
+        }
     }
 
     #[test]
@@ -433,9 +550,9 @@ mod tests {
             .collect();
         let t = crate::fe::util::transpose(&img, w, h);
         let mut a = vec![0u8; img.len()];
-        box_columns(&img, &mut a, w, h, 9);
+        box_columns::<u32>(&img, &mut a, w, h, 9);
         let mut b = vec![0u8; img.len()];
-        box_rows(&t, &mut b, h, 9);
+        box_rows::<u64>(&t, &mut b, h, 9);
         assert_eq!(a, crate::fe::util::transpose(&b, h, w));
     }
 

@@ -13,7 +13,7 @@ use rayon::prelude::*;
 use usvg::filter::ColorMatrixKind;
 
 use super::util::unit_to_u8_floor;
-use crate::color::{premul, unpremul};
+use crate::color::{premul, unpremul_table};
 
 /// The 4 x 5 matrix a `kind` applies (rows R, G, B, A; last column the
 /// offset).
@@ -84,10 +84,12 @@ pub fn straight_pixel(m: &[f32; 20], p: [u8; 4]) -> [u8; 4] {
 /// Applies `kind` to premultiplied `data` in place.
 pub fn apply(kind: &ColorMatrixKind, data: &mut [u8]) {
     let m = matrix(kind);
+    let un = unpremul_table();
     data.par_chunks_mut(4 * 512).for_each(|chunk| {
         for p in chunk.chunks_exact_mut(4) {
             let a = p[3];
-            let s = [unpremul(p[0], a), unpremul(p[1], a), unpremul(p[2], a), a];
+            let un = &un[a as usize];
+            let s = [un[p[0] as usize], un[p[1] as usize], un[p[2] as usize], a];
             let o = straight_pixel(&m, s);
             p.copy_from_slice(&[
                 premul(o[0], o[3]),

@@ -15,7 +15,7 @@ use rayon::prelude::*;
 use usvg::filter::{ComponentTransfer, TransferFunction};
 
 use super::util::unit_to_u8_floor;
-use crate::color::{premul, unpremul};
+use crate::color::{premul, unpremul_table};
 
 /// The transfer function at `c` in [0, 1], unclamped (may be NaN or
 /// infinite for hostile parameters; the caller clamps).
@@ -66,10 +66,12 @@ pub fn apply(fe: &ComponentTransfer, data: &mut [u8]) {
         lut(fe.func_b()),
         lut(fe.func_a()),
     ];
+    let un = unpremul_table();
     data.par_chunks_mut(4 * 512).for_each(|chunk| {
         for p in chunk.chunks_exact_mut(4) {
             let a = p[3];
-            let s = [unpremul(p[0], a), unpremul(p[1], a), unpremul(p[2], a)];
+            let un = &un[a as usize];
+            let s = [un[p[0] as usize], un[p[1] as usize], un[p[2] as usize]];
             let na = t[3][a as usize];
             for i in 0..3 {
                 p[i] = premul(t[i][s[i] as usize], na);
