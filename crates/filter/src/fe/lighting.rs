@@ -127,11 +127,15 @@ impl Light {
                         return [0.0; 3];
                     }
                 }
-                let f = minus_l_dot_s.powf(exponent);
+                let f = if exponent == 1.0 {
+                    minus_l_dot_s
+                } else {
+                    minus_l_dot_s.powf(exponent)
+                };
                 // Rounded to whole levels before the surface term, as resvg
                 // does (specular highlights are low-alpha, where a level
                 // shows after un-premultiplying).
-                base.map(|c| (clamp_nan(c * f, 0.0, 255.0) + 0.5).floor())
+                base.map(|c| ((clamp_nan(c * f, 0.0, 255.0) + 0.5) as u8) as f32)
             }
         }
     }
@@ -156,6 +160,15 @@ pub struct Surface {
 /// `-FACTOR · (K ∗ A)` with A in [0, 1], edge kernels included.
 pub fn normal_xy(alpha: &[u8], w: usize, h: usize, x: usize, y: usize) -> [f32; 2] {
     let a = |xx: usize, yy: usize| alpha[yy * w + xx] as f32 / 255.0;
+    if x > 0 && y > 0 && x + 1 < w && y + 1 < h {
+        // Interior: the full Sobel kernels, FACTOR 1/4.
+        let (tl, t, tr) = (a(x - 1, y - 1), a(x, y - 1), a(x + 1, y - 1));
+        let (l, r) = (a(x - 1, y), a(x + 1, y));
+        let (bl, b, br) = (a(x - 1, y + 1), a(x, y + 1), a(x + 1, y + 1));
+        let kx = (tr - tl) + 2.0 * (r - l) + (br - bl);
+        let ky = (bl - tl) + 2.0 * (b - t) + (br - tr);
+        return [-0.25 * kx, -0.25 * ky];
+    }
     let (xl, xr) = (x.saturating_sub(1), (x + 1).min(w - 1));
     let (yt, yb) = (y.saturating_sub(1), (y + 1).min(h - 1));
     // Kx: rows y-1, y, y+1 (those that exist) weighted 1, 2, 1.
