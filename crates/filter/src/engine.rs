@@ -157,7 +157,8 @@ pub(crate) fn run(
                 });
             }
         }
-        let work = px.saturating_mul(cost::per_pixel(kind));
+        let (sx, sy) = ctx.ts.get_scale();
+        let work = px.saturating_mul(cost::per_pixel(kind, sx, sy));
         budget.spent = budget.spent.saturating_add(work);
         if budget.spent > limits.max_work {
             return Err(Problem::WorkLimit {

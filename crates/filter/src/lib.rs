@@ -3,7 +3,8 @@
 //!
 //! Specification: W3C Filter Effects Module Level 1
 //! (<https://www.w3.org/TR/filter-effects-1/>). Every primitive usvg 0.50
-//! exposes ([`usvg::filter::Kind`]) is implemented in [`fe`]; the CSS filter
+//! exposes ([`usvg::filter::Kind`]) is implemented, one module each under
+//! `src/fe/`; the CSS filter
 //! functions (`blur()`, `drop-shadow()`, `grayscale()`, ...) arrive already
 //! lowered to primitives by usvg.
 //!

@@ -18,8 +18,8 @@ pub struct Limits {
     pub max_image_pixels: u64,
     /// Most pixels all intermediate images alive at once may have.
     pub max_live_pixels: u64,
-    /// Most estimated work units (about one pixel touched once) for all the
-    /// filters of one group together.
+    /// Most estimated work units (about a nanosecond of one core each) for
+    /// all the filters of one group together.
     pub max_work: u64,
     /// Most entries of a feConvolveMatrix kernel (`orderX * orderY`).
     pub max_kernel_entries: u64,
@@ -27,13 +27,14 @@ pub struct Limits {
 
 impl Default for Limits {
     /// 2^25 pixels an image (128 MiB of RGBA8, a 5792 x 5792 region; a 4K
-    /// canvas has 2^23), 2^28 live (1 GiB), 2^34 work units, 2^16 kernel
-    /// entries (a 256 x 256 kernel).
+    /// canvas has 2^23), 2^28 live (1 GiB), 2^33 work units (about 8.6 s
+    /// of one core where they were measured), 2^16
+    /// kernel entries (a 256 x 256 kernel).
     fn default() -> Self {
         Limits {
             max_image_pixels: 1 << 25,
             max_live_pixels: 1 << 28,
-            max_work: 1 << 34,
+            max_work: 1 << 33,
             max_kernel_entries: 1 << 16,
         }
     }

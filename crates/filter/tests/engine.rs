@@ -224,7 +224,7 @@ fn a_failing_filter_clears_the_layer_and_the_next_one_still_runs() {
 
 #[test]
 fn the_work_budget_is_shared_by_a_groups_filters() {
-    // A blur (46 units a pixel), then a flood (5 units a pixel).
+    // A blur (96 units a pixel), then a flood (10 units a pixel).
     let t = tree(
         r#"<filter id="a"><feGaussianBlur stdDeviation="2"/></filter>
            <filter id="b"><feFlood flood-color="lime" flood-opacity="0.5"/></filter>
@@ -248,7 +248,7 @@ fn the_work_budget_is_shared_by_a_groups_filters() {
     assert!(px.data().iter().all(|&b| b == 0));
     // Budget for both.
     let loose = Limits {
-        max_work: area * 51,
+        max_work: area * 106,
         ..limits
     };
     let w = strokex_filter::apply(g.filters(), fl.layer_transform, &mut px, &c, &loose);

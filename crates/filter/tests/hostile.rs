@@ -182,8 +182,9 @@ fn long_chains_run_in_bounded_memory_or_stop_at_the_work_limit() {
             primitive, kind, ..
         } => {
             assert_eq!(kind, "feGaussianBlur");
-            // 2^28 units / (32 400 px x 46 units a pixel) = 180.
-            assert_eq!(primitive, 180);
+            // 2^27 units / (32 400 px x 96 units a pixel) = 43.2: the 44th
+            // blur would pass the limit.
+            assert_eq!(primitive, 43);
         }
         ref p => panic!("{p:?}"),
     }
