@@ -4,14 +4,20 @@
 //! Specification: W3C Filter Effects Module Level 1
 //! (<https://www.w3.org/TR/filter-effects-1/>). Every primitive usvg 0.50
 //! exposes ([`usvg::filter::Kind`]) is implemented, one module each under
-//! `src/fe/`; the CSS filter
-//! functions (`blur()`, `drop-shadow()`, `grayscale()`, ...) arrive already
-//! lowered to primitives by usvg.
+//! `src/fe/`; the CSS filter functions (`blur()`, `drop-shadow()`,
+//! `grayscale()`, ...) arrive already lowered to primitives by usvg, and
+//! the inputs usvg does not support (BackgroundImage, FillPaint, ...) as
+//! SourceGraphic.
 //!
 //! Where the specification leaves a choice (pixel rounding of regions,
 //! which colour space a result is in, how a fractional offset lands), this
 //! crate does what resvg 0.50 does, since resvg's renders are the reference
-//! images strokex is measured against; the module docs say where.
+//! images strokex is measured against; the module docs say where. It
+//! departs from resvg 0.50 where resvg departs from the specification and
+//! no reference depends on it, or the specification's way is plainly
+//! better: feTurbulence fits its stitching tile in user units (resvg mixes
+//! layer pixels into it), and `lighting-color` is converted to linearRGB
+//! when a lighting primitive works there.
 //!
 //! Use, from a renderer that meets a group with filters:
 //!
@@ -19,8 +25,10 @@
 //!    the group's children into it with;
 //! 2. draw the children into a transparent [`Pixmap`] of `rect`'s size;
 //! 3. [`apply`] runs the filters over it in place;
-//! 4. clip, mask and composite the layer as for any group, drawing it
-//!    through [`FilterLayer::layer_to_device`].
+//! 4. clip and mask the layer (in layer space, with the layer transform),
+//!    then composite it with the group's opacity and blend mode through
+//!    [`FilterLayer::layer_to_device`] (resvg fills the layer's rectangle
+//!    with the layer as a bilinear pattern, through `rest`).
 //!
 //! Everything is bounded by [`Limits`]; a filter that would pass them, or
 //! that cannot run, leaves the layer transparent and returns a [`Warning`].

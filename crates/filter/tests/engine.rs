@@ -300,3 +300,43 @@ fn bytes_are_the_same_on_every_run_and_thread_count() {
         assert!(p[0] <= p[3] && p[1] <= p[3] && p[2] <= p[3], "{p:?}");
     }
 }
+
+#[test]
+fn lighting_colour_is_taken_to_the_working_space() {
+    // A flat opaque surface under a light from straight above: N · L = 1,
+    // so the result is the lighting colour itself. In linearRGB the colour
+    // is converted there first (Filter Effects 1, §17.8), so after the
+    // final conversion back it is seagreen (46, 139, 87) again, to within
+    // the 8-bit round trip.
+    let body = r#"<filter id="f" x="0" y="0" width="1" height="1">
+          <feDiffuseLighting lighting-color="seagreen"><feDistantLight elevation="90"/></feDiffuseLighting></filter>
+        <rect x="10" y="10" width="80" height="80" filter="url(#f)"/>"#;
+    let (_, p) = filtered(body, Transform::identity());
+    let got = pixel(&p, 40, 40);
+    for (g, want) in got.iter().zip([46u8, 139, 87, 255]) {
+        assert!(g.abs_diff(want) <= 2, "{got:?}");
+    }
+}
+
+#[test]
+fn css_filter_functions_arrive_as_primitives() {
+    // grayscale(100%) on opaque red, in sRGB (CSS functions' default):
+    // 0.2126 * 255 = 54.2 -> 54 for every channel.
+    let body = r#"<rect x="10" y="10" width="80" height="80" fill="red" style="filter: grayscale(100%)"/>"#;
+    let (fl, p) = filtered(body, Transform::identity());
+    let at = |x: i32, y: i32| pixel(&p, (x - fl.rect.x) as u32, (y - fl.rect.y) as u32);
+    assert_eq!(at(50, 50), [54, 54, 54, 255]);
+    // opacity(50%): alpha through the table (0, 0.5): 127.5 -> 127.
+    let body =
+        r#"<rect x="10" y="10" width="80" height="80" fill="blue" style="filter: opacity(50%)"/>"#;
+    let (fl, p) = filtered(body, Transform::identity());
+    let at = |x: i32, y: i32| pixel(&p, (x - fl.rect.x) as u32, (y - fl.rect.y) as u32);
+    assert_eq!(at(50, 50), [0, 0, 127, 127]);
+    // drop-shadow(5px 0 0 lime): the shadow is a lime copy 5 px right.
+    let body = r#"<rect x="10" y="10" width="30" height="30" fill="blue" style="filter: drop-shadow(5px 0 0 lime)"/>"#;
+    let (fl, p) = filtered(body, Transform::identity());
+    let at = |x: i32, y: i32| pixel(&p, (x - fl.rect.x) as u32, (y - fl.rect.y) as u32);
+    assert_eq!(at(20, 20), [0, 0, 255, 255]);
+    assert_eq!(at(42, 20), [0, 255, 0, 255]);
+    assert_eq!(at(46, 20), [0; 4]);
+}

@@ -27,7 +27,9 @@
 //! (x, y) and z scales by √((sx² + sy²) / 2); the surface is sampled at
 //! pixel corners; `kernelUnitLength` is not in usvg's tree (one pixel).
 //! The lighting colour is converted to linearRGB when the primitive works
-//! there (§17.8 applies `color-interpolation-filters` to `lighting-color`).
+//! there (§17.8 applies `color-interpolation-filters` to `lighting-color`;
+//! Chromium does the same, resvg 0.50 uses the sRGB value unconverted; every
+//! suite file with a lighting colour works in sRGB, where the two agree).
 //! Images smaller than 3 x 3 give a transparent result, as in resvg.
 
 use rayon::prelude::*;
