@@ -27,8 +27,8 @@
 //!   `tests/suite.rs` while the engine was being written: the
 //!   specification's three boxes passed 275 of the 355 suite files, five
 //!   variance-matched boxes without per-pass rounding 290, with it 308,
-//!   and from resvg's starting width 331 (the other primitives unchanged
-//!   between these runs).
+//!   with the recursive filter below 2 px 317, and from resvg's starting
+//!   width 331 (the other primitives unchanged between these runs).
 //! - **A recursive (IIR) filter** for smaller deviations, where boxes of
 //!   width 1 or 3 cannot approximate a Gaussian: Alvarez and Mazorra's
 //!   cascade of K = 4 first-order filters (as described by Getreuer,
