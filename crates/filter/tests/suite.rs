@@ -100,14 +100,15 @@ fn evaluate(
 /// when they were set (337 of 355; resvg 0.50 itself passes 338). The 18
 /// files below the count:
 ///
-/// - 17 that resvg 0.50 fails too: the references were made by a newer
-///   resvg that filters skewed and rotated groups in device space (every
-///   `complex-transform.svg`, `transform-on-shape*`,
-///   `with-multiple-transforms-1`, `subregion-and-primitiveUnits=
-///   objectBoundingBox-*`, feImage `with-subregion-5`, ...), where 0.50
-///   and this engine filter in the rotation-free space of
-///   [`strokex_filter::FilterLayer`]; and feMorphology
-///   `source-with-opacity`;
+/// - 17 that resvg 0.50 fails too (the references come from a newer
+///   resvg): the nine `complex-transform.svg` files, feImage
+///   `link-on-an-element-with-complex-transform`, `transform-on-shape*`
+///   and `with-multiple-transforms-1`, whose references look filtered in
+///   device space (feFlood's flood is an axis-aligned rectangle under a
+///   skew), where 0.50 and this engine filter in the rotation-free space
+///   of [`strokex_filter::FilterLayer`]; and feImage `with-subregion-5`,
+///   feMorphology `source-with-opacity`, `subregion-and-primitiveUnits=
+///   objectBoundingBox-1/2`;
 /// - feTurbulence `stitchTiles=stitch` (titled "UB" in the suite): resvg
 ///   fits the stitching tile in layer pixels while sampling noise in user
 ///   units; this engine fits it in user units, as the specification's
