@@ -56,5 +56,6 @@ pub use options::{
     Backend, FontOptions, Options, DEFAULT_MAX_PIXELS, DEFAULT_PARSE_TIMEOUT, DEFAULT_TOLERANCE,
 };
 pub use outlines::{OutlinePath, Outlines};
+pub use parse::parse_svg;
 pub use renderer::{expand_svg, render_svg, render_tree, Renderer, Scene};
 pub use size::OutputSize;

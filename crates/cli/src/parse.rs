@@ -132,6 +132,14 @@ pub(crate) fn usvg_options(
     (opt, faces, took)
 }
 
+/// Parses SVG bytes (or gzip-compressed SVGZ) into a usvg tree as `options`
+/// say (fonts, resources folder, languages, defaults, time limit): the tree
+/// [`crate::render_svg`] would draw, for [`crate::render_tree`] or for
+/// inspection.
+pub fn parse_svg(data: &[u8], options: &Options) -> Result<usvg::Tree, Error> {
+    parse(data, options).map(|p| p.tree)
+}
+
 /// What a parse gave, with the figures of [`crate::RenderStats`] it fills.
 pub(crate) struct Parsed {
     pub tree: usvg::Tree,
