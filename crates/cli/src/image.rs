@@ -5,18 +5,38 @@ use std::time::Duration;
 use image::ImageEncoder as _;
 
 /// Something the renderer did not do as the file asks, reported with the
-/// result rather than printed.
+/// result rather than printed. Parser warnings (the variants after
+/// `NotDrawn`) come from usvg through [`crate::log_capture`].
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Warning {
     /// Features of the file that are not drawn yet, sorted, each once
     /// (`"mask"`, `"filter"`, `"pattern"`, …).
     NotDrawn(Vec<&'static str>),
+    /// No loaded font matches a text's `font-family` list (as usvg wrote
+    /// it), so that text is not drawn.
+    NoFont { families: String },
+    /// An image the file refers to was not drawn: `href` as written,
+    /// `problem` why (no such file, unreadable, not an image format usvg
+    /// reads).
+    Image { href: String, problem: String },
+    /// An element in the SVG namespace that SVG does not define (ignored).
+    UnknownElement(String),
+    /// Any other warning of the parser or of a library it uses, in its
+    /// words.
+    Parser(String),
 }
 
 impl std::fmt::Display for Warning {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Warning::NotDrawn(what) => write!(f, "not drawn yet: {}", what.join(", ")),
+            Warning::NoFont { families } => write!(
+                f,
+                "no loaded font matches font-family {families}: that text is not drawn"
+            ),
+            Warning::Image { href, problem } => write!(f, "image {href:?} not drawn: {problem}"),
+            Warning::UnknownElement(name) => write!(f, "unknown element <{name}> ignored"),
+            Warning::Parser(msg) => write!(f, "usvg: {msg}"),
         }
     }
 }

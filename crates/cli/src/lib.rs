@@ -19,9 +19,12 @@
 //! [`render_svg`] and [`render_tree`] render with a renderer the process
 //! shares; a [`Renderer`] of one's own holds its GPU devices and compiled
 //! pipelines for the renders made through it (a batch shares one).
-//! [`Options`] say how large, on what background, at what tolerance and on
-//! which [`Backend`]; what was not drawn as the file asks comes back as
-//! [`Image::warnings`], never printed. [`expand_svg`] gives the outlines
+//! [`Options`] say how large, which [`Area`], on what background, at what
+//! tolerance and on which [`Backend`]; what was not drawn as the file asks
+//! (features not drawn yet, and usvg's warnings: text with no matching font,
+//! images not loaded, unknown elements) comes back as [`Image::warnings`],
+//! never printed ([`log_capture`] says how usvg's log is caught, and what
+//! happens when the application installed a logger of its own). [`expand_svg`] gives the outlines
 //! `strokex expand` writes.
 //!
 //! # Stages
@@ -38,17 +41,24 @@
 //! ([`backend`]), parses with the fonts asked for ([`parse`]) and computes
 //! the output size as resvg does ([`size`]).
 
+pub mod area;
 pub mod backend;
 mod error;
 mod image;
+pub mod log_capture;
 mod options;
 pub mod outlines;
 pub mod parse;
+pub mod query;
 pub mod renderer;
 pub mod size;
+pub mod sniff;
+pub mod svg_elements;
+mod warnings;
 
 pub use usvg;
 
+pub use area::Area;
 pub use backend::AUTO_GPU_MIN_SEGMENTS;
 pub use error::Error;
 pub use image::{encode_png, Image, RenderStats, Warning};
@@ -56,6 +66,6 @@ pub use options::{
     Backend, FontOptions, Options, DEFAULT_MAX_PIXELS, DEFAULT_PARSE_TIMEOUT, DEFAULT_TOLERANCE,
 };
 pub use outlines::{OutlinePath, Outlines};
-pub use parse::parse_svg;
+pub use parse::{parse_svg, parse_svg_with_warnings};
 pub use renderer::{expand_svg, render_svg, render_tree, Renderer, Scene};
 pub use size::OutputSize;

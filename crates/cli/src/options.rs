@@ -150,6 +150,9 @@ pub struct Options {
     pub shape_rendering: usvg::ShapeRendering,
     pub text_rendering: usvg::TextRendering,
     pub image_rendering: usvg::ImageRendering,
+    /// Which part of the picture to render: the page, the drawing's
+    /// bounding box, or one element ([`crate::Area`]).
+    pub area: crate::Area,
 }
 
 impl Default for Options {
@@ -170,6 +173,7 @@ impl Default for Options {
             shape_rendering: usvg::ShapeRendering::default(),
             text_rendering: usvg::TextRendering::default(),
             image_rendering: usvg::ImageRendering::default(),
+            area: crate::Area::Page,
         }
     }
 }

@@ -1,33 +1,56 @@
 //! Outlines: the line soup of every painted path, the output of
 //! `strokex expand`, and its two file formats.
 //!
-//! Every painted path (fills included, in paint order; clip paths are not
-//! painted and left out) is a list of directed lines in output pixels that
-//! form closed loops under the nonzero rule.
+//! Outlines are geometry, not pixels: the scene is encoded at the output
+//! size with no raster limit (`--max-pixels` and the 65,536-pixel side are
+//! for rendering; [`crate::size::outline_size`]) and nothing is culled
+//! (paths outside the viewBox or invisible are expanded like any other;
+//! `strokex_encode::encode_all`): [`crate::Renderer::encode_outline_svg`]. Every painted path (fills included, in
+//! paint order; clip paths are not painted and left out) is a list of
+//! directed lines in output pixels that form closed loops under the
+//! nonzero rule.
 //!
-//! * JSON: `{"tolerance": T, "paths": [{"id": ID, "segments":
-//!   [[x0, y0, x1, y1], ...]}, ...]}`, one entry per painted path; `ID` is
-//!   the element id, or the path's number among the painted paths when it
-//!   has none. Numbers are the f32 values, written in their shortest
-//!   round-trip form.
+//! * JSON: `{"tolerance": T, "width": W, "height": H, "paths": [{"id": ID,
+//!   "kind": "fill"|"stroke", "fill_rule": "nonzero"|"evenodd", "opacity":
+//!   O, "paint": PAINT, "segments": [[x0, y0, x1, y1], ...]}, ...]}`, one
+//!   entry per painted path. `ID` is the written id (below), or the path's
+//!   number among the painted paths when the element has none. `fill_rule`
+//!   is the rule the outline is filled with: the fill's own for fills,
+//!   `nonzero` for stroke outlines. `PAINT` is `{"type": "solid", "rgba":
+//!   [r, g, b, a]}` (0..1, straight), `{"type": "linear", "x1", "y1", "x2",
+//!   "y2", ...}` or `{"type": "radial", "cx", "cy", "r", "fx", "fy", "fr",
+//!   ...}` with `"transform": [a, b, c, d, e, f]` (gradient space to output
+//!   pixels, SVG matrix order), `"spread"` and `"stops": [{"offset",
+//!   "rgba"}]`, or `{"type": NAME}` for a paint not drawn yet (`pattern`).
+//!   Numbers are the f32 values in their shortest round-trip form.
 //! * SVG ("stroke to path"): the lines of each path chained into contours
 //!   (a line follows another when its start point equals, bit for bit, the
 //!   other's end point), one `<path>` per painted path, filled with the
-//!   path's solid colour (black for gradients and other paints) and its
-//!   opacity. Stroke outlines and non-zero fills use `nonzero`; even-odd
-//!   fills keep `evenodd`, so the result renders like the original (group
-//!   opacity, clips, masks and gradients aside). Lines that do not chain
-//!   into closed loops are written as open subpaths, and counted.
+//!   path's paint: its solid colour or its gradient (written into `<defs>`
+//!   in output pixels, `gradientUnits="userSpaceOnUse"`), and its opacity.
+//!   Stroke outlines and non-zero fills use `nonzero`; even-odd fills keep
+//!   `evenodd`. Lines that do not chain into closed loops are written as
+//!   open subpaths, and counted.
+//!
+//! Ids are unique in both formats: an element with a fill and a stroke
+//! gives `ID` (the fill) and `ID-stroke`; an id taken already gets `-2`,
+//! `-3`, … ; gradients are `gradient-N`, also kept apart from element ids.
+//!
+//! What neither format keeps is listed in [`Outlines::dropped`] (group
+//! opacity, clips, and the features not drawn yet: masks, filters,
+//! patterns, images, …), so that a caller can warn: the SVG renders like
+//! the input exactly when that list is empty.
 
-use std::borrow::Cow;
-use std::collections::HashMap;
+use std::collections::{BTreeSet, HashMap};
 use std::fmt::Write as _;
 use std::time::Duration;
 
 use serde::Serialize;
-use strokex_encode::{Encoding, FillRule, Line, LineSoup, Paint, Style};
+use strokex_encode::{
+    Color, Encoding, FillRule, Gradient, GradientKind, Line, LineSoup, Paint, Spread, Style,
+};
 
-use crate::Error;
+use crate::{Error, Warning};
 
 /// One painted path's outline.
 #[derive(Clone, Debug, PartialEq)]
@@ -58,6 +81,11 @@ pub struct Outlines {
     /// Features of the scene that are not drawn yet (masks, filters, …),
     /// sorted, each once.
     pub not_drawn: Vec<&'static str>,
+    /// What the outlines leave out (module docs): `"group opacity"`,
+    /// `"clip-path"`, then [`Outlines::not_drawn`]; sorted, each once.
+    pub dropped: Vec<&'static str>,
+    /// What the parser warned about.
+    pub warnings: Vec<Warning>,
 }
 
 impl Outlines {
@@ -98,6 +126,18 @@ impl Outlines {
                 lines: lines.to_vec(),
             });
         }
+        let mut dropped: BTreeSet<&'static str> = enc.unsupported.iter().copied().collect();
+        if enc.groups.iter().any(|g| g.opacity < 1.0) {
+            dropped.insert("group opacity");
+        }
+        if enc.groups.iter().any(|g| g.clipped) {
+            dropped.insert("clip-path");
+        }
+        for p in &paths {
+            if let Paint::Unsupported(what) = p.paint {
+                dropped.insert(what);
+            }
+        }
         Ok(Outlines {
             width: enc.width,
             height: enc.height,
@@ -107,7 +147,34 @@ impl Outlines {
             adapter,
             took,
             not_drawn: enc.unsupported.clone(),
+            dropped: dropped.into_iter().collect(),
+            warnings: Vec::new(),
         })
+    }
+
+    /// The id each path is written with (module docs), empty for none.
+    pub fn ids(&self) -> Vec<String> {
+        let filled: BTreeSet<&str> = self
+            .paths
+            .iter()
+            .filter(|p| !p.style.is_stroke() && !p.id.is_empty())
+            .map(|p| p.id.as_str())
+            .collect();
+        let mut taken = BTreeSet::new();
+        self.paths
+            .iter()
+            .map(|p| {
+                if p.id.is_empty() {
+                    return String::new();
+                }
+                let base = if p.style.is_stroke() && filled.contains(p.id.as_str()) {
+                    format!("{}-stroke", p.id)
+                } else {
+                    p.id.clone()
+                };
+                unique(base, &mut taken)
+            })
+            .collect()
     }
 
     /// Lines over all paths.
@@ -117,12 +184,22 @@ impl Outlines {
 
     /// The JSON document (module docs), with a final newline.
     pub fn to_json(&self) -> String {
+        let ids = self.ids();
         let paths = self
             .paths
             .iter()
+            .zip(ids)
             .enumerate()
-            .map(|(i, p)| JsonPath {
-                id: path_id(p, i),
+            .map(|(i, (p, id))| JsonPath {
+                id: if id.is_empty() { i.to_string() } else { id },
+                kind: if p.style.is_stroke() {
+                    "stroke"
+                } else {
+                    "fill"
+                },
+                fill_rule: fill_rule(&p.style),
+                opacity: p.opacity,
+                paint: PaintJson(&p.paint),
                 segments: p
                     .lines
                     .iter()
@@ -130,9 +207,13 @@ impl Outlines {
                     .collect(),
             })
             .collect();
-        // Finite numbers and strings always serialize.
+        // Finite numbers and strings always serialize (`new` refuses
+        // non-finite coordinates; paint values come from usvg, which keeps
+        // them finite, and a non-finite one would serialize as null).
         let mut s = serde_json::to_string(&JsonOut {
             tolerance: self.tolerance,
+            width: self.width,
+            height: self.height,
             paths,
         })
         .expect("outlines serialize as JSON");
@@ -143,23 +224,22 @@ impl Outlines {
     /// The SVG document (module docs).
     pub fn to_svg(&self) -> SvgOut {
         let (w, h) = (self.width, self.height);
-        let mut text = String::new();
+        let ids = self.ids();
+        let mut taken: BTreeSet<String> = ids.iter().filter(|i| !i.is_empty()).cloned().collect();
+        let mut defs = String::new();
+        let mut body = String::new();
         let mut open_lines = 0;
-        // Writing to a String cannot fail.
-        let _ = writeln!(
-            text,
-            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">"#
-        );
-        for p in &self.paths {
-            let (rgb, alpha) = match &p.paint {
-                Paint::Solid(c) => ([c.r, c.g, c.b].map(channel), c.a),
-                _ => ([0, 0, 0], 1.0),
+        for (p, id) in self.paths.iter().zip(&ids) {
+            let (fill, alpha) = match &p.paint {
+                Paint::Solid(c) => (hex(c), c.a),
+                Paint::Gradient(g) => {
+                    let gid = unique("gradient-1".into(), &mut taken);
+                    write_gradient(&mut defs, &gid, g);
+                    (format!("url(#{gid})"), 1.0)
+                }
+                _ => ("#000000".into(), 1.0),
             };
             let opacity = (p.opacity * alpha).clamp(0.0, 1.0);
-            let rule = match p.style {
-                Style::Fill(FillRule::EvenOdd) => "evenodd",
-                _ => "nonzero",
-            };
             let mut d = String::new();
             for c in chain(&p.lines) {
                 for (k, q) in c.points.iter().enumerate() {
@@ -171,31 +251,209 @@ impl Outlines {
                     open_lines += c.points.len() - 1;
                 }
             }
-            text.push_str("  <path");
-            if !p.id.is_empty() {
-                let _ = write!(text, r#" id="{}""#, escape_attr(&p.id));
+            body.push_str("  <path");
+            if !id.is_empty() {
+                let _ = write!(body, r#" id="{}""#, escape_attr(id));
             }
             let _ = writeln!(
-                text,
-                r##" fill="#{:02x}{:02x}{:02x}" fill-opacity="{opacity}" fill-rule="{rule}" d="{d}"/>"##,
-                rgb[0], rgb[1], rgb[2]
+                body,
+                r#" fill="{fill}" fill-opacity="{opacity}" fill-rule="{}" d="{d}"/>"#,
+                fill_rule(&p.style)
             );
         }
+        // Writing to a String cannot fail.
+        let mut text = String::new();
+        let _ = writeln!(
+            text,
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">"#
+        );
+        if !defs.is_empty() {
+            let _ = write!(text, "  <defs>\n{defs}  </defs>\n");
+        }
+        text.push_str(&body);
         text.push_str("</svg>\n");
         SvgOut { text, open_lines }
     }
 }
 
+/// `base`, or `base-2`, `base-3`, … : the first not in `taken` (taken now).
+/// A base ending in `-1` counts from there instead (`gradient-1`,
+/// `gradient-2`, …).
+fn unique(base: String, taken: &mut BTreeSet<String>) -> String {
+    let (stem, mut n) = match base.strip_suffix("-1") {
+        Some(stem) => (stem.to_string(), 1),
+        None => (base.clone(), 1),
+    };
+    let mut cand = base;
+    while taken.contains(&cand) {
+        n += 1;
+        cand = format!("{stem}-{n}");
+    }
+    taken.insert(cand.clone());
+    cand
+}
+
+/// The rule an outline is filled with.
+fn fill_rule(style: &Style) -> &'static str {
+    match style {
+        Style::Fill(FillRule::EvenOdd) => "evenodd",
+        _ => "nonzero",
+    }
+}
+
+/// `#rrggbb` of a straight colour.
+fn hex(c: &Color) -> String {
+    let [r, g, b] = [c.r, c.g, c.b].map(channel);
+    format!("#{r:02x}{g:02x}{b:02x}")
+}
+
+fn spread_name(s: Spread) -> &'static str {
+    match s {
+        Spread::Pad => "pad",
+        Spread::Reflect => "reflect",
+        Spread::Repeat => "repeat",
+    }
+}
+
+/// A gradient element for `<defs>`, in output pixels.
+fn write_gradient(out: &mut String, id: &str, g: &Gradient) {
+    let m = g.transform.0;
+    let common = format!(
+        r#"id="{id}" gradientUnits="userSpaceOnUse" spreadMethod="{}" gradientTransform="matrix({} {} {} {} {} {})""#,
+        spread_name(g.spread),
+        m[0],
+        m[1],
+        m[2],
+        m[3],
+        m[4],
+        m[5]
+    );
+    let end = match g.kind {
+        GradientKind::Linear { x1, y1, x2, y2 } => {
+            let _ = writeln!(
+                out,
+                r#"    <linearGradient {common} x1="{x1}" y1="{y1}" x2="{x2}" y2="{y2}">"#
+            );
+            "linearGradient"
+        }
+        GradientKind::Radial {
+            cx,
+            cy,
+            r,
+            fx,
+            fy,
+            fr,
+        } => {
+            let _ = write!(
+                out,
+                r#"    <radialGradient {common} cx="{cx}" cy="{cy}" r="{r}" fx="{fx}" fy="{fy}""#
+            );
+            if fr != 0.0 {
+                let _ = write!(out, r#" fr="{fr}""#);
+            }
+            out.push_str(">\n");
+            "radialGradient"
+        }
+    };
+    for s in &g.stops {
+        let _ = writeln!(
+            out,
+            r#"      <stop offset="{}" stop-color="{}" stop-opacity="{}"/>"#,
+            s.offset,
+            hex(&s.color),
+            s.color.a.clamp(0.0, 1.0)
+        );
+    }
+    let _ = writeln!(out, "    </{end}>");
+}
+
 #[derive(Serialize)]
 struct JsonOut<'a> {
     tolerance: f32,
+    width: u32,
+    height: u32,
     paths: Vec<JsonPath<'a>>,
 }
 
 #[derive(Serialize)]
 struct JsonPath<'a> {
-    id: Cow<'a, str>,
+    id: String,
+    kind: &'static str,
+    fill_rule: &'static str,
+    opacity: f32,
+    paint: PaintJson<'a>,
     segments: Vec<[f32; 4]>,
+}
+
+fn rgba(c: &Color) -> [f32; 4] {
+    [c.r, c.g, c.b, c.a]
+}
+
+/// A paint as JSON (module docs). Written by hand so that numbers stay
+/// f32 (shortest round-trip form), as everywhere else in the document.
+struct PaintJson<'a>(&'a Paint);
+
+/// A gradient stop as JSON.
+#[derive(Serialize)]
+struct StopJson {
+    offset: f32,
+    rgba: [f32; 4],
+}
+
+impl Serialize for PaintJson<'_> {
+    fn serialize<S: serde::Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap as _;
+        let mut m = ser.serialize_map(None)?;
+        match self.0 {
+            Paint::Solid(c) => {
+                m.serialize_entry("type", "solid")?;
+                m.serialize_entry("rgba", &rgba(c))?;
+            }
+            Paint::Gradient(g) => {
+                match g.kind {
+                    GradientKind::Linear { x1, y1, x2, y2 } => {
+                        m.serialize_entry("type", "linear")?;
+                        for (k, v) in [("x1", x1), ("y1", y1), ("x2", x2), ("y2", y2)] {
+                            m.serialize_entry(k, &v)?;
+                        }
+                    }
+                    GradientKind::Radial {
+                        cx,
+                        cy,
+                        r,
+                        fx,
+                        fy,
+                        fr,
+                    } => {
+                        m.serialize_entry("type", "radial")?;
+                        for (k, v) in [
+                            ("cx", cx),
+                            ("cy", cy),
+                            ("r", r),
+                            ("fx", fx),
+                            ("fy", fy),
+                            ("fr", fr),
+                        ] {
+                            m.serialize_entry(k, &v)?;
+                        }
+                    }
+                }
+                m.serialize_entry("transform", &g.transform.0)?;
+                m.serialize_entry("spread", spread_name(g.spread))?;
+                let stops: Vec<StopJson> = g
+                    .stops
+                    .iter()
+                    .map(|s| StopJson {
+                        offset: s.offset,
+                        rgba: rgba(&s.color),
+                    })
+                    .collect();
+                m.serialize_entry("stops", &stops)?;
+            }
+            Paint::Unsupported(what) => m.serialize_entry("type", what)?,
+        }
+        m.end()
+    }
 }
 
 /// One chained contour: its points in order, and whether the last line
@@ -282,15 +540,6 @@ fn escape_attr(s: &str) -> String {
 fn channel(v: f32) -> u8 {
     // NaN clamps to 0 through the saturating cast.
     (v.clamp(0.0, 1.0) * 255.0).round() as u8
-}
-
-/// The id written for painted path `i`: its element id, else its number.
-fn path_id(p: &OutlinePath, i: usize) -> Cow<'_, str> {
-    if p.id.is_empty() {
-        Cow::Owned(i.to_string())
-    } else {
-        Cow::Borrowed(&p.id)
-    }
 }
 
 #[cfg(test)]

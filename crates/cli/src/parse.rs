@@ -1,14 +1,23 @@
-//! SVG bytes to a usvg tree, with the options of [`crate::Options`].
+//! SVG bytes to a usvg tree, with the options of [`crate::Options`], and
+//! the warnings of the parse.
+//!
+//! Order: a file that starts like another format ([`crate::sniff`]: a PNG
+//! renamed `.svg`) is refused as "not an SVG (PNG data)"; SVGZ is
+//! decompressed; the XML is parsed once (roxmltree, with usvg's options),
+//! checked for elements SVG does not define ([`crate::svg_elements`]) and
+//! for text, and handed to usvg (`Tree::from_xmltree`). What usvg logs
+//! meanwhile comes back as [`Warning`]s ([`crate::log_capture`],
+//! [`crate::warnings`]).
 //!
 //! Fonts: usvg turns text into paths at parse time, so the font database
 //! must be ready before parsing. Loading the system fonts is slow (tens to
 //! hundreds of milliseconds), so it happens at most once per process and
-//! only when the bytes contain `<text` (which every SVG text element needs:
-//! `<text`, and `<textPath`/`<tspan` only occur inside one). A file without
-//! it parses with an empty database. A false positive (the bytes in a
-//! comment) only costs the load; a namespaced `<svg:text` is not detected
-//! and renders no text. Font databases built from files and folders are
-//! kept per process too, keyed by the font options that made them.
+//! only for documents with an SVG `text` element (`<text>`, or a prefixed
+//! `<svg:text>`; `textPath` and `tspan` only occur inside one). A file
+//! without one parses with an empty database. Font databases built from
+//! files and folders are kept per process too, keyed by the font options
+//! that made them ([`font_database`]). What fontdb logs while loading fonts
+//! is not attributed to the file that happened to trigger the load.
 //!
 //! Parsing has a time limit ([`crate::Options::parse_timeout`], 30 s by
 //! default). usvg's path parser (svgtypes 0.16) takes time quadratic in the
@@ -22,9 +31,11 @@ use std::sync::{Arc, Mutex, OnceLock};
 use std::time::{Duration, Instant};
 
 use crate::options::{FontOptions, Options};
-use crate::Error;
+use crate::svg_elements::SVG_NS;
+use crate::{Error, Warning};
 
-/// Whether the bytes may hold an SVG text element.
+/// Whether the bytes may hold an SVG text element (`<text` somewhere): a
+/// quick test for callers that have not parsed the XML.
 pub fn may_have_text(bytes: &[u8]) -> bool {
     bytes.windows(5).any(|w| w == b"<text")
 }
@@ -41,9 +52,16 @@ fn system_fonts() -> Arc<usvg::fontdb::Database> {
         .clone()
 }
 
-/// The font database `fonts` asks for, and how many faces it had to load
-/// now (0 when it was ready) in what time.
-pub(crate) fn font_database(fonts: &FontOptions) -> (Arc<usvg::fontdb::Database>, usize, Duration) {
+/// The font database `fonts` asks for (built once per process for each
+/// distinct `FontOptions`): what text is laid out with, e.g. to list its
+/// faces and generic families.
+pub fn font_database(fonts: &FontOptions) -> Arc<usvg::fontdb::Database> {
+    load_font_database(fonts).0
+}
+
+/// [`font_database`], and how many faces it had to load now (0 when it was
+/// ready) in what time.
+fn load_font_database(fonts: &FontOptions) -> (Arc<usvg::fontdb::Database>, usize, Duration) {
     static BUILT: Mutex<Vec<(FontOptions, Arc<usvg::fontdb::Database>)>> = Mutex::new(Vec::new());
     let mut built = BUILT.lock().unwrap_or_else(|e| e.into_inner());
     if let Some((_, db)) = built.iter().find(|(o, _)| o == fonts) {
@@ -125,7 +143,7 @@ pub(crate) fn usvg_options(
     }
     let (mut faces, mut took) = (0, Duration::ZERO);
     if text {
-        let (db, n, t) = font_database(&options.fonts);
+        let (db, n, t) = load_font_database(&options.fonts);
         opt.fontdb = db;
         (faces, took) = (n, t);
     }
@@ -140,9 +158,19 @@ pub fn parse_svg(data: &[u8], options: &Options) -> Result<usvg::Tree, Error> {
     parse(data, options).map(|p| p.tree)
 }
 
+/// [`parse_svg`], with the warnings of the parse (text without a matching
+/// font, images not loaded, unknown elements, anything else usvg logged).
+pub fn parse_svg_with_warnings(
+    data: &[u8],
+    options: &Options,
+) -> Result<(usvg::Tree, Vec<Warning>), Error> {
+    parse(data, options).map(|p| (p.tree, p.warnings))
+}
+
 /// What a parse gave, with the figures of [`crate::RenderStats`] it fills.
 pub(crate) struct Parsed {
     pub tree: usvg::Tree,
+    pub warnings: Vec<Warning>,
     pub took: Duration,
     pub fonts_loaded: usize,
     pub font_load: Duration,
@@ -154,36 +182,74 @@ pub(crate) fn parse(data: &[u8], options: &Options) -> Result<Parsed, Error> {
     if data.iter().all(u8::is_ascii_whitespace) {
         return Err(Error::Parse("the file is empty".into()));
     }
+    if let Some(format) = crate::sniff::foreign_format(data) {
+        return Err(Error::Parse(format!("not an SVG ({format} data)")));
+    }
     let t = Instant::now();
-    let (opt, fonts_loaded, font_load) = usvg_options(options, may_have_text(data));
-    let tree = match options.parse_timeout {
-        None => usvg::Tree::from_data(data, &opt).map_err(|e| Error::Parse(e.to_string()))?,
-        Some(limit) => parse_with_timeout(data.to_vec(), opt, limit)?,
+    let mut parsed = match options.parse_timeout {
+        None => parse_here(data, options)?,
+        Some(limit) => parse_with_timeout(data.to_vec(), options.clone(), limit)?,
     };
+    parsed.took = t.elapsed();
+    Ok(parsed)
+}
+
+/// The XML options usvg's own `Tree::from_str` parses with.
+fn xml_options<'a>() -> usvg::roxmltree::ParsingOptions<'a> {
+    usvg::roxmltree::ParsingOptions {
+        allow_dtd: true,
+        ..usvg::roxmltree::ParsingOptions::default()
+    }
+}
+
+/// Parses on the calling thread, catching what usvg logs.
+fn parse_here(data: &[u8], options: &Options) -> Result<Parsed, Error> {
+    let unzipped;
+    let bytes = if data.starts_with(&[0x1f, 0x8b]) {
+        unzipped = usvg::decompress_svgz(data).map_err(|e| Error::Parse(e.to_string()))?;
+        if let Some(format) = crate::sniff::foreign_format(&unzipped) {
+            return Err(Error::Parse(format!(
+                "not an SVG ({format} data, gzip-compressed)"
+            )));
+        }
+        &unzipped[..]
+    } else {
+        data
+    };
+    let text = std::str::from_utf8(bytes)
+        .map_err(|_| Error::Parse(usvg::Error::NotAnUtf8Str.to_string()))?;
+    let (doc, mut records) = crate::log_capture::capture(|| {
+        usvg::roxmltree::Document::parse_with_options(text, xml_options())
+    });
+    let doc = doc.map_err(|e| Error::Parse(usvg::Error::ParsingFailed(e).to_string()))?;
+    let has_text = doc.descendants().any(|n| n.has_tag_name((SVG_NS, "text")));
+    let unknown = crate::svg_elements::unknown_elements(&doc);
+    // Outside the capture: see the module docs on font loading.
+    let (opt, fonts_loaded, font_load) = usvg_options(options, has_text);
+    let (tree, more) = crate::log_capture::capture(|| usvg::Tree::from_xmltree(&doc, &opt));
+    records.extend(more);
+    let tree = tree.map_err(|e| Error::Parse(e.to_string()))?;
     Ok(Parsed {
         tree,
-        took: t.elapsed(),
+        warnings: crate::warnings::collect(unknown, &records),
+        took: Duration::ZERO,
         fonts_loaded,
         font_load,
     })
 }
 
 /// Parses on its own thread, giving up after `limit`.
-fn parse_with_timeout(
-    data: Vec<u8>,
-    opt: usvg::Options<'static>,
-    limit: Duration,
-) -> Result<usvg::Tree, Error> {
+fn parse_with_timeout(data: Vec<u8>, options: Options, limit: Duration) -> Result<Parsed, Error> {
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::Builder::new()
         .name("strokex-parse".into())
         .spawn(move || {
             // The receiver may have given up; then nobody needs the tree.
-            let _ = tx.send(usvg::Tree::from_data(&data, &opt).map_err(|e| e.to_string()));
+            let _ = tx.send(parse_here(&data, &options));
         })
         .map_err(|e| Error::Parse(format!("cannot start the parser thread: {e}")))?;
     match rx.recv_timeout(limit) {
-        Ok(result) => result.map_err(Error::Parse),
+        Ok(result) => result,
         Err(std::sync::mpsc::RecvTimeoutError::Timeout) => Err(Error::Parse(format!(
             "parsing took longer than {limit:.0?} and was abandoned (usvg is very slow on some \
              path data, e.g. an arc far from the origin; the limit is the `parse_timeout` option, \
@@ -214,6 +280,130 @@ mod tests {
             let e = parse(bytes, &Options::default()).err().unwrap();
             assert_eq!(e.to_string(), "the file is empty");
         }
+    }
+
+    #[test]
+    fn other_formats_are_named() {
+        let png = crate::encode_png(1, 1, &[0, 0, 0, 0]);
+        let e = parse(&png, &Options::default()).err().unwrap();
+        assert_eq!(e.to_string(), "not an SVG (PNG data)");
+        // The same PNG inside gzip, as an SVGZ would be.
+        let mut gz = Vec::new();
+        {
+            use std::io::Write as _;
+            let mut enc = flate2_like_gzip(&mut gz);
+            enc.write_all(&png).unwrap();
+        }
+        let e = parse(&gz, &Options::default()).err().unwrap();
+        assert_eq!(e.to_string(), "not an SVG (PNG data, gzip-compressed)");
+    }
+
+    /// A gzip stream of stored (uncompressed) deflate blocks, written by
+    /// hand (RFC 1952 header and trailer, RFC 1951 stored blocks), so the
+    /// test needs no compressor.
+    fn flate2_like_gzip(out: &mut Vec<u8>) -> GzipStored<'_> {
+        GzipStored {
+            out,
+            data: Vec::new(),
+        }
+    }
+
+    struct GzipStored<'a> {
+        out: &'a mut Vec<u8>,
+        data: Vec<u8>,
+    }
+
+    impl std::io::Write for GzipStored<'_> {
+        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+            self.data.extend_from_slice(b);
+            Ok(b.len())
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+
+    impl Drop for GzipStored<'_> {
+        fn drop(&mut self) {
+            let d = &self.data;
+            self.out
+                .extend_from_slice(&[0x1f, 0x8b, 8, 0, 0, 0, 0, 0, 0, 255]);
+            let chunks: Vec<&[u8]> = if d.is_empty() {
+                vec![&[]]
+            } else {
+                d.chunks(65535).collect()
+            };
+            for (i, c) in chunks.iter().enumerate() {
+                self.out.push(u8::from(i + 1 == chunks.len()));
+                let n = c.len() as u16;
+                self.out.extend_from_slice(&n.to_le_bytes());
+                self.out.extend_from_slice(&(!n).to_le_bytes());
+                self.out.extend_from_slice(c);
+            }
+            self.out.extend_from_slice(&crc32(d).to_le_bytes());
+            self.out.extend_from_slice(&(d.len() as u32).to_le_bytes());
+        }
+    }
+
+    /// CRC-32 (ISO 3309, reflected polynomial 0xEDB88320), bit by bit.
+    fn crc32(d: &[u8]) -> u32 {
+        let mut c = !0u32;
+        for &b in d {
+            c ^= u32::from(b);
+            for _ in 0..8 {
+                c = if c & 1 != 0 {
+                    (c >> 1) ^ 0xEDB8_8320
+                } else {
+                    c >> 1
+                };
+            }
+        }
+        !c
+    }
+
+    #[test]
+    fn svgz_with_prefixed_elements_parses() {
+        let svg = br#"<s:svg xmlns:s="http://www.w3.org/2000/svg" width="10" height="10"><s:rect width="5" height="5"/></s:svg>"#;
+        let mut gz = Vec::new();
+        {
+            use std::io::Write as _;
+            flate2_like_gzip(&mut gz).write_all(svg).unwrap();
+        }
+        let p = parse(&gz, &Options::default()).unwrap();
+        assert_eq!(p.tree.root().children().len(), 1);
+        assert!(p.warnings.is_empty());
+    }
+
+    #[test]
+    fn unknown_elements_are_warned_about() {
+        let svg = br#"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10"><rectt/><rect width="5" height="5"/></svg>"#;
+        let p = parse(svg, &Options::default()).unwrap();
+        assert_eq!(p.warnings, [Warning::UnknownElement("rectt".into())]);
+    }
+
+    /// dpi, languages and the rendering hints reach usvg.
+    #[test]
+    fn options_reach_usvg() {
+        let svg = br#"<svg xmlns="http://www.w3.org/2000/svg" width="1in" height="1in"><switch><rect systemLanguage="ru" width="5" height="5"/><circle r="2"/></switch></svg>"#;
+        let opts = Options {
+            dpi: 300.0,
+            languages: Some(vec!["ru".into()]),
+            shape_rendering: usvg::ShapeRendering::CrispEdges,
+            ..Options::default()
+        };
+        let tree = parse(svg, &opts).unwrap().tree;
+        assert_eq!(tree.size().width(), 300.0);
+        fn first_path(g: &usvg::Group) -> Option<&usvg::Path> {
+            g.children().iter().find_map(|n| match n {
+                usvg::Node::Path(p) => Some(&**p),
+                usvg::Node::Group(g) => first_path(g),
+                _ => None,
+            })
+        }
+        let p = first_path(tree.root()).expect("a path");
+        // The rect (5 wide), not the circle, and crisp edges.
+        assert_eq!(p.bounding_box().map(|b| b.width()), Some(5.0));
+        assert_eq!(p.rendering_mode(), usvg::ShapeRendering::CrispEdges);
     }
 
     #[test]

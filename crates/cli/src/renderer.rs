@@ -13,7 +13,7 @@ use strokex_encode::Encoding;
 use crate::backend::Devices;
 use crate::image::{Image, RenderStats, Warning};
 use crate::outlines::Outlines;
-use crate::size::{output_size, OutputSize};
+use crate::size::OutputSize;
 use crate::{Backend, Error, Options};
 
 /// A parsed and encoded scene: what the pipeline draws.
@@ -31,6 +31,9 @@ pub struct Scene {
     /// they were ready), and how long that took.
     pub fonts_loaded: usize,
     pub font_load: Duration,
+    /// What the parser warned about (text without a font, images not
+    /// loaded, unknown elements); renders add theirs.
+    pub warnings: Vec<Warning>,
 }
 
 /// Renders SVGs, keeping the GPU devices and compiled pipelines for every
@@ -71,15 +74,18 @@ impl Renderer {
         scene.parse = parsed.took;
         scene.fonts_loaded = parsed.fonts_loaded;
         scene.font_load = parsed.font_load;
+        scene.warnings = parsed.warnings;
         Ok(scene)
     }
 
-    /// Encodes a usvg tree at the size `options` ask for.
+    /// Encodes a usvg tree at the size and area `options` ask for.
     pub fn encode_tree(&self, tree: &usvg::Tree, options: &Options) -> Result<Scene, Error> {
         let svg_size = (tree.size().width(), tree.size().height());
-        let size = output_size(svg_size, options)?;
         let t = Instant::now();
-        let encoding = strokex_encode::encode(tree, &size.encode_options())?;
+        let placed = crate::area::place(tree, options)?;
+        let size = placed.size;
+        let encoding =
+            strokex_encode::encode(placed.tree.as_ref().unwrap_or(tree), &size.encode_options())?;
         Ok(Scene {
             svg_size,
             size,
@@ -88,6 +94,7 @@ impl Renderer {
             encode: t.elapsed(),
             fonts_loaded: 0,
             font_load: Duration::ZERO,
+            warnings: Vec::new(),
         })
     }
 
@@ -112,6 +119,8 @@ impl Renderer {
         s.encode = scene.encode;
         s.fonts_loaded = scene.fonts_loaded;
         s.font_load = scene.font_load;
+        image.warnings =
+            crate::warnings::merge(&scene.warnings, std::mem::take(&mut image.warnings));
         Ok(image)
     }
 
@@ -158,10 +167,33 @@ impl Renderer {
         })
     }
 
+    /// Parses `data` and encodes it for outlines ([`crate::outlines`]): at
+    /// the output size `options` ask for with no raster limit, nothing
+    /// culled.
+    pub fn encode_outline_svg(&self, data: &[u8], options: &Options) -> Result<Scene, Error> {
+        let parsed = crate::parse::parse(data, options)?;
+        let tree = &parsed.tree;
+        let svg_size = (tree.size().width(), tree.size().height());
+        let size = crate::size::outline_size(svg_size, options)?;
+        let t = Instant::now();
+        let encoding = strokex_encode::encode_all(tree, &size.encode_options())?;
+        Ok(Scene {
+            svg_size,
+            size,
+            encoding,
+            parse: parsed.took,
+            encode: t.elapsed(),
+            fonts_loaded: parsed.fonts_loaded,
+            font_load: parsed.font_load,
+            warnings: parsed.warnings,
+        })
+    }
+
     /// The outlines of SVG bytes: every painted path (fills and strokes,
-    /// clip paths left out) as closed loops of lines in output pixels.
+    /// clip paths left out) as closed loops of lines in output pixels, with
+    /// no raster size limit and nothing culled ([`crate::outlines`]).
     pub fn expand_svg(&self, data: &[u8], options: &Options) -> Result<Outlines, Error> {
-        let scene = self.encode_svg(data, options)?;
+        let scene = self.encode_outline_svg(data, options)?;
         self.expand_scene(&scene, options)
     }
 
@@ -173,14 +205,16 @@ impl Renderer {
         let t = Instant::now();
         let soup = target.expand(enc, options.tolerance)?;
         let took = t.elapsed();
-        Outlines::new(
+        let mut outlines = Outlines::new(
             enc,
             &soup,
             options.tolerance,
             target.name(),
             target.adapter(),
             took,
-        )
+        )?;
+        outlines.warnings = scene.warnings.clone();
+        Ok(outlines)
     }
 }
 

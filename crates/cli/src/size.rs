@@ -25,13 +25,17 @@ fn size_err(msg: String) -> Error {
 /// buffer (tiles, coverage, the PNG) bounded for any input.
 pub const MAX_DIMENSION: u32 = 1 << 16;
 
-/// The pixel size of the output and the scale from the SVG's size to it.
+/// The pixel size of the output, the scale from the SVG's size to it, and
+/// where the SVG's origin lands (in output pixels: 0 for the whole page;
+/// negative when the output shows a part of it, see [`crate::Area`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OutputSize {
     pub width: u32,
     pub height: u32,
     pub scale_x: f32,
     pub scale_y: f32,
+    pub offset_x: f32,
+    pub offset_y: f32,
 }
 
 impl OutputSize {
@@ -44,8 +48,8 @@ impl OutputSize {
                 0.0,
                 0.0,
                 self.scale_y,
-                0.0,
-                0.0,
+                self.offset_x,
+                self.offset_y,
             ]),
         }
     }
@@ -66,6 +70,17 @@ pub fn default_size(args: &Options) -> (f32, f32) {
 /// positive finite values; checked again so any input gives an error, never
 /// a bad size).
 pub fn output_size(svg: (f32, f32), args: &Options) -> Result<OutputSize, Error> {
+    sized(svg, args, true)
+}
+
+/// [`output_size`] without the raster limits (pixels per side,
+/// `max_pixels`): the size of outlines, which are geometry and allocate
+/// nothing per pixel. The size must still be finite and fit in `u32`.
+pub fn outline_size(svg: (f32, f32), args: &Options) -> Result<OutputSize, Error> {
+    sized(svg, args, false)
+}
+
+fn sized(svg: (f32, f32), args: &Options, raster: bool) -> Result<OutputSize, Error> {
     let (w, h) = svg;
     if args.zoom.is_some() && (args.width.is_some() || args.height.is_some()) {
         return Err(Error::Options(
@@ -100,25 +115,32 @@ pub fn output_size(svg: (f32, f32), args: &Options) -> Result<OutputSize, Error>
         )));
     }
     let (pw, ph) = (tw.ceil(), th.ceil());
-    let max = MAX_DIMENSION as f32;
-    if pw > max || ph > max {
-        return Err(size_err(format!(
-            "output size {pw} x {ph} pixels is larger than the limit of {MAX_DIMENSION} pixels per side \
-             (use --width, --height or --zoom to make it smaller)"
-        )));
-    }
-    let limit = args.max_pixels;
-    let pixels = pw as u64 * ph as u64;
-    if pixels > limit {
-        return Err(size_err(format!(
-            "output size {pw} x {ph} = {pixels} pixels is above the limit of {limit} pixels \
-             (raise it with --max-pixels, or use --width, --height or --zoom)"
-        )));
-    }
     let (scale_x, scale_y) = (tw / w, th / h);
     if !(scale_x.is_finite() && scale_y.is_finite() && scale_x > 0.0 && scale_y > 0.0) {
         return Err(size_err(format!(
             "scale {scale_x} x {scale_y} from SVG size {w} x {h} is not positive and finite"
+        )));
+    }
+    if raster {
+        let max = MAX_DIMENSION as f32;
+        if pw > max || ph > max {
+            return Err(size_err(format!(
+                "output size {pw} x {ph} pixels is larger than the limit of {MAX_DIMENSION} pixels per side \
+                 (use --width, --height or --zoom to make it smaller)"
+            )));
+        }
+        let limit = args.max_pixels;
+        let pixels = pw as u64 * ph as u64;
+        if pixels > limit {
+            return Err(size_err(format!(
+                "output size {pw} x {ph} = {pixels} pixels is above the limit of {limit} pixels \
+                 (raise it with --max-pixels, or use --width, --height or --zoom)"
+            )));
+        }
+    } else if pw > 4_294_967_040.0 || ph > 4_294_967_040.0 {
+        // 2^32 - 256 is the largest f32 below 2^32, so the casts are exact.
+        return Err(size_err(format!(
+            "output size {pw} x {ph} is too large to express in pixels"
         )));
     }
     Ok(OutputSize {
@@ -126,6 +148,8 @@ pub fn output_size(svg: (f32, f32), args: &Options) -> Result<OutputSize, Error>
         height: ph as u32,
         scale_x,
         scale_y,
+        offset_x: 0.0,
+        offset_y: 0.0,
     })
 }
 
@@ -221,6 +245,16 @@ mod tests {
         let o = s.encode_options();
         assert_eq!((o.width, o.height), (200, 160));
         assert_eq!(o.root_transform.0, [2.0, 0.0, 0.0, 2.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn outline_size_has_no_raster_limit() {
+        let big = (100_000.0, 80_000.0);
+        assert!(output_size(big, &Options::default()).is_err());
+        let s = outline_size(big, &Options::default()).unwrap();
+        assert_eq!((s.width, s.height), (100_000, 80_000));
+        assert!(outline_size((3e38, 1.0), &Options::default()).is_err());
+        assert!(outline_size((f32::NAN, 1.0), &Options::default()).is_err());
     }
 
     #[test]

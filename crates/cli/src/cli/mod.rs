@@ -1,16 +1,19 @@
 //! The command line: parse arguments ([`args`]), turn them into library
 //! [`strokex::Options`], run the command ([`cmd`]), print any error as
-//! `strokex: <file>: <problem>` and exit 1. Usage errors are clap's and
-//! exit 2.
+//! `strokex: <file>: <problem>` and exit 1 (2 for comparisons that could
+//! not be made, [`exit`]). Usage errors are clap's and exit 2.
 //!
 //! Modules, leaves first: [`args`] (clap definitions and their conversion
 //! to options), [`context`] (verbosity), [`output`] (atomic writes, stdout),
 //! [`pipeline`] (one file rendered and written, shared by single-file and
-//! batch rendering), [`cmd`] (one module per subcommand).
+//! batch rendering), [`golden`] (`render --expect`), [`exit`] (exit
+//! codes), [`cmd`] (one module per subcommand).
 
 mod args;
 mod cmd;
 mod context;
+mod exit;
+mod golden;
 mod output;
 mod pipeline;
 
@@ -39,7 +42,7 @@ pub fn main() -> ExitCode {
         Err(e) => {
             // `{:#}` prints the whole context chain: "file: problem: cause".
             eprintln!("strokex: {e:#}");
-            ExitCode::from(1)
+            ExitCode::from(exit::code_of(&e))
         }
     }
 }

@@ -7,7 +7,12 @@
 //!
 //! Output files are written with [`write_atomic`]: the bytes go to a
 //! temporary file in the output's directory, which is then renamed over the
-//! output, so a failed or interrupted run never leaves a half-written file.
+//! output, so a failed or interrupted run never leaves a half-written file
+//! under the output's name. The file is not synced to disk first: a rename
+//! is what keeps outputs whole when the process dies, and an `fsync` per
+//! file made batches wait on the disk for every PNG (BENCHMARKS.md, batch
+//! conversion). After a power loss the latest outputs may be missing or
+//! empty, as with any program that leaves writing back to the OS.
 
 use std::ffi::OsString;
 use std::io::Write;
@@ -77,7 +82,6 @@ fn write_atomic_inner(out: &Path, bytes: &[u8]) -> Result<()> {
     let written = (|| -> std::io::Result<()> {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
-        f.sync_all()?;
         drop(f);
         std::fs::rename(&tmp, out)
     })();

@@ -1,8 +1,8 @@
 //! One file rendered and written: the one code path of single-file and
 //! batch rendering, so both give the same bytes. The library renders
-//! ([`strokex::Renderer`]); this reads the input, prints the `-v` notes and
-//! the warnings' text, and writes the PNG atomically
-//! ([`crate::cli::output::write_atomic`]).
+//! ([`strokex::Renderer`]); this reads the input (a file, or standard input
+//! for `-`), prints the `-v` notes, words the warnings, and writes the PNG
+//! atomically ([`crate::cli::output::write_atomic`]) or to standard output.
 
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -10,11 +10,35 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use anyhow::{anyhow, Context as _, Result};
 use strokex::{Backend, Image, Renderer, AUTO_GPU_MIN_SEGMENTS};
 
-use crate::cli::args::RenderOptions;
+use crate::cli::args::{is_stdio, RenderOptions};
 use crate::cli::context::Context;
 
-/// The bytes of an input file. Errors name no file (the caller adds it).
+/// How an input is named in messages: its path, or `<stdin>`.
+pub fn shown(path: &Path) -> String {
+    if is_stdio(path) {
+        "<stdin>".to_string()
+    } else {
+        path.display().to_string()
+    }
+}
+
+/// The warnings of one file as one line, `FILE: w1; w2`, or `None`.
+pub fn warning_line(shown: &str, warnings: &[strokex::Warning]) -> Option<String> {
+    (!warnings.is_empty()).then(|| {
+        let all: Vec<String> = warnings.iter().map(|w| w.to_string()).collect();
+        format!("{shown}: {}", all.join("; "))
+    })
+}
+
+/// The bytes of an input file, or of standard input for `-`. Errors name
+/// no file (the caller adds it).
 pub fn read_input(path: &Path) -> Result<Vec<u8>> {
+    if is_stdio(path) {
+        let mut buf = Vec::new();
+        std::io::Read::read_to_end(&mut std::io::stdin().lock(), &mut buf)
+            .map_err(|e| anyhow!("cannot read standard input: {e}"))?;
+        return Ok(buf);
+    }
     if path.is_dir() {
         return Err(anyhow!("is a directory, not an SVG file"));
     }
@@ -104,20 +128,17 @@ fn note_render(image: &Image, tol: f32, ctx: &Context) {
     ));
 }
 
-/// Renders `input` to `output` and writes the PNG atomically. Returns the
-/// warnings' text, if any, for the caller to print ("FILE: not drawn yet:
-/// …"). Errors name the input (or the output, for writing errors).
-pub fn render_file(
+/// Renders `input` (warnings worded for the caller to print: "FILE: not
+/// drawn yet: …"). Errors name the input.
+pub fn render_input(
     input: &Path,
-    output: &Path,
     opts: &RenderOptions,
     ctx: &Context,
     renderer: &Renderer,
-) -> Result<Option<String>> {
-    crate::cli::output::check_output_path(output)?;
-    let shown = input.display().to_string();
+) -> Result<(Image, Option<String>)> {
+    let shown = shown(input);
     let data = read_input(input).with_context(|| shown.clone())?;
-    let options = opts.options_for(input);
+    let options = opts.options_for(input).with_context(|| shown.clone())?;
     let image = renderer
         .render_svg(&data, &options)
         .with_context(|| shown.clone())?;
@@ -130,11 +151,39 @@ pub fn render_file(
         s.adapter.as_deref(),
         ctx,
     );
-    let warning = (!image.warnings().is_empty()).then(|| {
-        let all: Vec<String> = image.warnings().iter().map(|w| w.to_string()).collect();
-        format!("{shown}: {}", all.join("; "))
-    });
-    crate::cli::output::write_atomic(output, &image.to_png())?;
+    let warning = warning_line(&shown, image.warnings());
+    Ok((image, warning))
+}
+
+/// Writes a PNG to `output` atomically, or to standard output for `-`.
+pub fn write_output(output: &Path, png: &[u8], ctx: &Context) -> Result<()> {
+    if is_stdio(output) {
+        use std::io::Write as _;
+        let mut out = std::io::stdout().lock();
+        return out
+            .write_all(png)
+            .and_then(|()| out.flush())
+            .map_err(|e| anyhow!("writing the PNG to standard output: {e}"));
+    }
+    crate::cli::output::write_atomic(output, png)?;
     ctx.note(format_args!("wrote {}", output.display()));
+    Ok(())
+}
+
+/// Renders `input` to `output` and writes the PNG. Returns the warnings'
+/// text, if any, for the caller to print. Errors name the input (or the
+/// output, for writing errors).
+pub fn render_file(
+    input: &Path,
+    output: &Path,
+    opts: &RenderOptions,
+    ctx: &Context,
+    renderer: &Renderer,
+) -> Result<Option<String>> {
+    if !is_stdio(output) {
+        crate::cli::output::check_output_path(output)?;
+    }
+    let (image, warning) = render_input(input, opts, ctx, renderer)?;
+    write_output(output, &image.to_png(), ctx)?;
     Ok(warning)
 }

@@ -91,23 +91,13 @@ fn folder_batch_mirrors_paths_and_reports_the_bad_file() {
         "{}",
         failure[0]
     );
-    // Not a terminal: one plain line per file on stdout.
+    // Not a terminal: one plain line per rendered file on stdout; the
+    // failure only on stderr, once.
     let mut stdout: Vec<&str> = r.stdout.lines().collect();
     stdout.sort();
-    assert_eq!(stdout.len(), 4, "{}", r.stdout);
-    assert!(
-        stdout.iter().filter(|l| l.starts_with("ok ")).count() == 3,
-        "{}",
-        r.stdout
-    );
-    assert!(
-        stdout.iter().any(|l| l.starts_with(&format!(
-            "FAILED {}: SVG data parsing failed",
-            bad.display()
-        ))),
-        "{}",
-        r.stdout
-    );
+    assert_eq!(stdout.len(), 3, "{}", r.stdout);
+    assert!(stdout.iter().all(|l| l.starts_with("ok ")), "{}", r.stdout);
+    assert_eq!(r.stderr.matches("bad.svg").count(), 1, "{}", r.stderr);
     // The inputs are untouched.
     assert_eq!(all_files(&t.path().join("src")).len(), 5);
 }
@@ -372,4 +362,227 @@ fn gpu_batch_matches_single_gpu_renders() {
             "{n}"
         );
     }
+}
+
+#[test]
+fn svgz_files_are_found_in_folders() {
+    let t = TempDir::new();
+    std::fs::create_dir_all(t.path().join("in/sub")).unwrap();
+    t.write("in/a.svg", SCENE);
+    t.write("in/sub/b.svgz", crate::util::gzip_stored(CIRCLE.as_bytes()));
+    t.write("in/sub/c.SVGZ", crate::util::gzip_stored(SCENE.as_bytes()));
+    let r = strokex_in(t.path(), &["render", "in", "-o", "out"]);
+    r.expect_code(0);
+    assert_eq!(
+        all_files(&t.path().join("out")),
+        vec!["a.png", "sub/b.png", "sub/c.png"]
+    );
+    assert_eq!(Png::read(&t.path().join("out/sub/b.png")).width, 40);
+}
+
+#[test]
+fn a_folder_without_svgs_is_an_error() {
+    let t = TempDir::new();
+    std::fs::create_dir_all(t.path().join("empty/deeper")).unwrap();
+    t.write("empty/readme.txt", "no svg here");
+    let r = strokex_in(t.path(), &["render", "empty", "-o", "out"]);
+    r.expect_code(1);
+    assert!(
+        r.stderr.contains(
+            "strokex: FAILED empty: no SVG files in this folder (searched for *.svg and *.svgz)"
+        ),
+        "{}",
+        r.stderr
+    );
+    assert!(r.stderr.contains("0 rendered, 1 failed"), "{}", r.stderr);
+}
+
+/// An output folder that exists but cannot be written fails before any
+/// rendering (`/proc/self` refuses new files, even to root).
+#[cfg(target_os = "linux")]
+#[test]
+fn an_unwritable_output_folder_fails_first() {
+    let t = TempDir::new();
+    t.write("a.svg", SCENE);
+    let r = strokex_in(t.path(), &["render", "a.svg", "-o", "/proc/self"]);
+    r.expect_code(1);
+    let lines = r.strokex_lines();
+    assert_eq!(lines.len(), 1, "{}", r.stderr);
+    assert!(
+        lines[0].starts_with("strokex: /proc/self: cannot write in the output folder"),
+        "{}",
+        lines[0]
+    );
+    assert!(r.stdout.is_empty(), "rendered anyway: {}", r.stdout);
+}
+
+#[test]
+fn folders_with_the_same_relative_names_keep_apart() {
+    let t = TempDir::new();
+    for d in ["a", "b", "x/icons", "y/icons"] {
+        std::fs::create_dir_all(t.path().join(d)).unwrap();
+    }
+    t.write("a/same.svg", SCENE);
+    t.write("b/same.svg", CIRCLE);
+    t.write("x/icons/i.svg", SCENE);
+    t.write("y/icons/i.svg", CIRCLE);
+    let r = strokex_in(
+        t.path(),
+        &["render", "a", "b", "x/icons", "y/icons", "-o", "out"],
+    );
+    r.expect_code(0);
+    let out = t.path().join("out");
+    assert_eq!(
+        all_files(&out),
+        vec!["a/same.png", "b/same.png", "x/icons/i.png", "y/icons/i.png"]
+    );
+    assert_eq!(Png::read(&out.join("a/same.png")).width, 100);
+    assert_eq!(Png::read(&out.join("b/same.png")).width, 40);
+}
+
+#[test]
+fn a_png_named_svg_is_not_an_svg() {
+    let t = TempDir::new();
+    std::fs::create_dir(t.path().join("in")).unwrap();
+    t.write("in/good.svg", SCENE);
+    let png = strokex::encode_png(1, 1, &[1, 2, 3, 4]);
+    t.write("in/photo.svg", &png);
+    let r = strokex_in(t.path(), &["render", "in", "-o", "out"]);
+    r.expect_code(1);
+    let photo = Path::new("in").join("photo.svg");
+    assert!(
+        r.stderr.contains(&format!(
+            "strokex: FAILED {}: not an SVG (PNG data)",
+            photo.display()
+        )),
+        "{}",
+        r.stderr
+    );
+    // Single-file rendering says the same.
+    let r = strokex_in(t.path(), &["render", "in/photo.svg", "p.png"]);
+    r.expect_code(1);
+    assert!(r.stderr.contains("not an SVG (PNG data)"), "{}", r.stderr);
+}
+
+/// `src/f0.svg` … `src/f9.svg` (alternating scenes) in `t`.
+fn ten_files(t: &TempDir) -> Vec<String> {
+    std::fs::create_dir_all(t.path().join("src/deep")).unwrap();
+    (0..10)
+        .map(|i| {
+            let name = if i < 5 {
+                format!("src/f{i}.svg")
+            } else {
+                format!("src/deep/f{i}.svg")
+            };
+            t.write(&name, if i % 2 == 0 { SCENE } else { CIRCLE });
+            name
+        })
+        .collect()
+}
+
+#[test]
+fn files_from_a_list_or_stdin_keep_their_paths() {
+    let t = TempDir::new();
+    let names = ten_files(&t);
+    t.write("list.txt", format!("{}\n\n", names.join("\n")));
+    let r = strokex_in(
+        t.path(),
+        &["render", "--files-from", "list.txt", "-o", "o1"],
+    );
+    r.expect_code(0);
+    let want: Vec<String> = names
+        .iter()
+        .map(|n| n.replace(".svg", ".png"))
+        .collect::<std::collections::BTreeSet<_>>()
+        .into_iter()
+        .collect();
+    assert_eq!(all_files(&t.path().join("o1")), want);
+    // From standard input, as `find src -name '*.svg' | strokex render
+    // --files-from - -o o2`.
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_strokex"))
+        .args(["render", "--files-from", "-", "-o", "o2"])
+        .current_dir(t.path())
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::io::Write::write_all(
+        &mut child.stdin.take().unwrap(),
+        names.join("\r\n").as_bytes(),
+    )
+    .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(all_files(&t.path().join("o2")), want);
+    let r = strokex_in(
+        t.path(),
+        &["render", "--files-from", "nope.txt", "-o", "o3"],
+    );
+    r.expect_code(1);
+    assert!(
+        r.stderr.contains("nope.txt: --files-from: cannot read"),
+        "{}",
+        r.stderr
+    );
+}
+
+/// `--shard K/N` over the same inputs: every file in exactly one shard,
+/// the same split whatever order the inputs come in.
+#[test]
+fn shards_split_the_sorted_inputs() {
+    let t = TempDir::new();
+    ten_files(&t);
+    let mut union = Vec::new();
+    for k in 1..=3 {
+        let shard = format!("{k}/3");
+        let r = strokex_in(t.path(), &["render", "src", "-o", "out", "--shard", &shard]);
+        r.expect_code(0);
+        let n = r.stdout.lines().count();
+        assert!(
+            (3..=4).contains(&n),
+            "shard {shard}: {n} files\n{}",
+            r.stdout
+        );
+        let mut files: Vec<String> = r
+            .stdout
+            .lines()
+            .map(|l| l.strip_prefix("ok ").unwrap().to_string())
+            .collect();
+        // The listed order of the same files gives the same shard.
+        let listed: Vec<String> = ten_files(&t).into_iter().rev().collect();
+        t.write("list.txt", listed.join("\n"));
+        let r2 = strokex_in(
+            t.path(),
+            &[
+                "render",
+                "--files-from",
+                "list.txt",
+                "-o",
+                "out2",
+                "--shard",
+                &shard,
+            ],
+        );
+        r2.expect_code(0);
+        let mut files2: Vec<String> = r2
+            .stdout
+            .lines()
+            .map(|l| l.strip_prefix("ok ").unwrap().to_string())
+            .collect();
+        files.sort();
+        files2.sort();
+        assert_eq!(files, files2, "shard {shard}");
+        union.extend(files);
+    }
+    union.sort();
+    let n = union.len();
+    union.dedup();
+    assert_eq!((n, union.len()), (10, 10), "{union:?}");
+    assert_eq!(all_files(&t.path().join("out")).len(), 10);
 }

@@ -58,7 +58,8 @@ fn one_pixel_off_by_50() {
     let diff = Png::read(&t.path().join("a.diff.png"));
     assert_eq!((diff.width, diff.height), (30, 10));
     assert_eq!(diff.pixel(3, 4), BASE); // expected
-    assert_eq!(diff.pixel(13, 4), [50, 0, 0, 255]); // the difference
+                                        // The difference, amplified: 128 + 127 * 49 / 254.
+    assert_eq!(diff.pixel(13, 4), [152, 0, 0, 255]);
     assert_eq!(diff.pixel(14, 4), [0, 0, 0, 255]); // no difference
     assert_eq!(diff.pixel(23, 4), OFF50); // actual
     assert_eq!(dir_entries(t.path()), vec!["a.diff.png", "a.png", "e.png"]);
@@ -110,12 +111,8 @@ fn one_pixel_off_by_50() {
     // ... but never over an input.
     let before = std::fs::read(t.path().join("e.png")).unwrap();
     let r = strokex_in(t.path(), &["compare", "e.png", "a.png", "--diff", "e.png"]);
-    r.expect_code(1);
-    assert!(
-        r.stderr.contains("would overwrite an input"),
-        "{}",
-        r.stderr
-    );
+    r.expect_code(2);
+    assert!(r.stderr.contains("would overwrite e.png"), "{}", r.stderr);
     assert_eq!(std::fs::read(t.path().join("e.png")).unwrap(), before);
 }
 
@@ -146,14 +143,12 @@ fn size_mismatch_and_unreadable_files_are_clear_errors() {
             "missing.png",
             "cannot read",
         ),
-        (
-            ["compare", "e.png", "junk.png"],
-            "junk.png",
-            "cannot decode the image",
-        ),
+        (["compare", "e.png", "junk.png"], "junk.png", "not a PNG"),
+        (["compare", "e.png", "."], ".", "is a directory"),
     ] {
+        // Trouble, not a difference: exit 2, as `cmp`.
         let r = strokex_in(t.path(), &args);
-        r.expect_code(1);
+        r.expect_code(2);
         let lines = r.strokex_lines();
         assert_eq!(lines.len(), 1, "{}", r.stderr);
         assert!(
@@ -261,15 +256,18 @@ fn render_expect_fails_against_a_different_image() {
         "{}",
         r.stderr
     );
+    // A missing golden: the output is written anyway, and the message
+    // says how to accept it (golden.rs has the rest).
     let r = strokex_in(
         t.path(),
         &["render", "a.svg", "m.png", "--expect", "missing.png"],
     );
     r.expect_code(1);
     assert!(
-        r.stderr.starts_with("strokex: missing.png: cannot read"),
+        r.stderr
+            .starts_with("strokex: missing.png: no such golden image; the output is m.png"),
         "{}",
         r.stderr
     );
-    assert!(!t.path().join("m.png").exists());
+    assert!(t.path().join("m.png").exists());
 }

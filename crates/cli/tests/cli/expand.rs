@@ -61,16 +61,33 @@ fn json_of_a_butt_capped_line() {
     t.write("line.svg", LINE);
     let j = expand_json(&t, "line.svg", &["--tolerance", "0.5", "--backend", "cpu"]);
     let keys: Vec<&String> = j.as_object().unwrap().keys().collect();
-    assert_eq!(keys.len(), 2, "{j}");
+    assert_eq!(keys.len(), 4, "{j}");
     assert_eq!(j["tolerance"], 0.5);
+    assert_eq!(
+        (j["width"].as_u64(), j["height"].as_u64()),
+        (Some(60), Some(20))
+    );
     let paths = j["paths"].as_array().unwrap();
     assert_eq!(paths.len(), 2, "{j}");
     assert_eq!(paths[0]["id"], "bar");
     // No id: the path index, as a string.
     assert_eq!(paths[1]["id"], "1");
     for p in paths {
-        assert_eq!(p.as_object().unwrap().len(), 2, "{p}");
+        assert_eq!(p.as_object().unwrap().len(), 6, "{p}");
     }
+    // What each path is and how it is painted.
+    assert_eq!(paths[0]["kind"], "stroke");
+    assert_eq!(paths[0]["fill_rule"], "nonzero");
+    assert_eq!(paths[0]["opacity"], 1.0);
+    assert_eq!(
+        paths[0]["paint"],
+        serde_json::json!({"type": "solid", "rgba": [0.0, 0.0, 0.0, 1.0]})
+    );
+    assert_eq!(paths[1]["kind"], "fill");
+    assert_eq!(
+        paths[1]["paint"],
+        serde_json::json!({"type": "solid", "rgba": [1.0, 0.0, 0.0, 1.0]})
+    );
 
     let segs = segments(&paths[0]);
     assert!(segs.len() >= 4, "{segs:?}");
@@ -455,7 +472,7 @@ fn unsupported_features_warn_once() {
     r.expect_code(0);
     assert_eq!(
         r.stderr
-            .matches("strokex: warning: mask.svg: not drawn yet: mask")
+            .matches("strokex: warning: mask.svg: the outlines leave out: mask")
             .count(),
         1,
         "{}",
@@ -464,4 +481,131 @@ fn unsupported_features_warn_once() {
     let r = strokex_in(t.path(), &["-q", "expand", "mask.svg", "-o", "out.json"]);
     r.expect_code(0);
     assert!(r.stderr.is_empty(), "{}", r.stderr);
+}
+
+/// Outlines are geometry: no raster limit and no culling.
+#[test]
+fn huge_canvases_and_paths_outside_the_view_box_expand() {
+    let t = TempDir::new();
+    t.write(
+        "huge.svg",
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="100000" height="80000">
+  <path id="far" d="M90000 70000 H99000" fill="none" stroke="black" stroke-width="100"/>
+</svg>"#,
+    );
+    // Rendering it is refused by the pixel limit ...
+    let r = strokex_in(t.path(), &["render", "huge.svg", "huge.png"]);
+    r.expect_code(1);
+    assert!(r.stderr.contains("limit"), "{}", r.stderr);
+    // ... expanding it is not.
+    let j = expand_json(&t, "huge.svg", &[]);
+    assert_eq!(
+        (j["width"].as_u64(), j["height"].as_u64()),
+        (Some(100000), Some(80000))
+    );
+    assert_eq!(j["paths"][0]["id"], "far");
+    assert!(segments(&j["paths"][0]).len() >= 4);
+
+    t.write(
+        "out.svg",
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="20" viewBox="0 0 20 20">
+  <rect id="inside" width="5" height="5"/>
+  <rect id="outside" x="100" y="-50" width="5" height="5"/>
+</svg>"#,
+    );
+    let j = expand_json(&t, "out.svg", &[]);
+    let ids: Vec<&str> = j["paths"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["id"].as_str().unwrap())
+        .collect();
+    assert_eq!(ids, ["inside", "outside"]);
+    let segs = segments(&j["paths"][1]);
+    assert!(
+        segs.iter().all(|s| s[0] >= 100.0 && s[1] <= -45.0),
+        "{segs:?}"
+    );
+}
+
+/// A fill and a stroke of one element get `ID` and `ID-stroke`; ids stay
+/// unique even when the document repeats one.
+#[test]
+fn ids_are_unique() {
+    let t = TempDir::new();
+    t.write(
+        "d.svg",
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="40" height="20">
+  <circle id="dot" cx="10" cy="10" r="5" fill="red" stroke="blue" stroke-width="2"/>
+  <rect id="dot-stroke" x="20" width="5" height="5"/>
+  <rect id="r" x="30" width="5" height="5" stroke="black"/>
+</svg>"#,
+    );
+    let j = expand_json(&t, "d.svg", &[]);
+    let ids: Vec<&str> = j["paths"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["id"].as_str().unwrap())
+        .collect();
+    assert_eq!(ids, ["dot", "dot-stroke", "dot-stroke-2", "r", "r-stroke"]);
+    let text = expand_svg(&t, "d.svg", &[]);
+    let tree = usvg::Tree::from_str(&text, &usvg::Options::default()).unwrap();
+    for id in ids {
+        assert!(tree.node_by_id(id).is_some(), "{id} missing:\n{text}");
+    }
+}
+
+/// Gradients are kept (in output pixels), so the SVG renders like the
+/// input; the JSON records them.
+#[test]
+fn gradients_are_kept() {
+    let t = TempDir::new();
+    let svg = r##"<svg xmlns="http://www.w3.org/2000/svg" width="80" height="60" viewBox="0 0 40 30">
+  <defs>
+    <linearGradient id="l" x1="0" y1="0" x2="1" y2="0"><stop offset="0" stop-color="red"/><stop offset="1" stop-color="blue" stop-opacity="0.5"/></linearGradient>
+    <radialGradient id="r" cx="0.5" cy="0.5" r="0.5" fx="0.3" spreadMethod="reflect"><stop offset="0" stop-color="#fff"/><stop offset="1" stop-color="green"/></radialGradient>
+  </defs>
+  <rect x="2" y="2" width="36" height="10" fill="url(#l)"/>
+  <path d="M4 16 H36 V24" stroke="url(#r)" stroke-width="6" fill="none"/>
+</svg>"##;
+    t.write("g.svg", svg);
+    let j = expand_json(&t, "g.svg", &[]);
+    assert_eq!(j["paths"][0]["paint"]["type"], "linear");
+    assert_eq!(j["paths"][0]["paint"]["stops"][1]["rgba"][3], 0.5);
+    assert_eq!(j["paths"][1]["paint"]["type"], "radial");
+    assert_eq!(j["paths"][1]["paint"]["spread"], "reflect");
+    let text = expand_svg(&t, "g.svg", &[]);
+    let original = resvg_png(svg.as_bytes());
+    let expanded = resvg_png(text.as_bytes());
+    let total = (original.width * original.height) as usize;
+    let over = pixels_differing(&original, &expanded, 24);
+    assert!(
+        over * 100 <= total,
+        "{over} of {total} pixels differ by more than 24"
+    );
+    // A pixel in the middle of the linear fill is the gradient's colour,
+    // not black.
+    assert_eq!(expanded.pixel(40, 14), original.pixel(40, 14));
+}
+
+#[test]
+fn what_the_outlines_drop_is_named() {
+    let t = TempDir::new();
+    t.write(
+        "g.svg",
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="20">
+  <clipPath id="c"><rect width="10" height="10"/></clipPath>
+  <g opacity="0.5"><rect width="5" height="5"/></g>
+  <g clip-path="url(#c)"><rect width="20" height="20"/></g>
+</svg>"#,
+    );
+    let r = strokex_in(t.path(), &["expand", "g.svg", "-o", "o.svg"]);
+    r.expect_code(0);
+    assert_eq!(
+        r.strokex_lines(),
+        ["strokex: warning: g.svg: the outlines leave out: clip-path, group opacity"],
+        "{}",
+        r.stderr
+    );
 }

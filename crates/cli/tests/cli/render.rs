@@ -118,7 +118,7 @@ fn bad_background_is_a_usage_error() {
         );
         r.expect_code(2);
         assert!(r.stderr.contains("--background"), "{bad}: {}", r.stderr);
-        assert!(r.stderr.contains("colour must be"), "{bad}: {}", r.stderr);
+        assert!(r.stderr.contains("not a CSS colour"), "{bad}: {}", r.stderr);
     }
     assert_eq!(dir_entries(t.path()), vec!["a.svg".to_string()]);
 }

@@ -233,3 +233,52 @@ pub fn pixels_differing(a: &Png, b: &Png, by: u8) -> usize {
         })
         .count()
 }
+
+/// `data` as a gzip stream of stored (uncompressed) deflate blocks, written
+/// by hand (RFC 1952 header and CRC-32 trailer, RFC 1951 stored blocks):
+/// an SVGZ file without a compressor.
+pub fn gzip_stored(data: &[u8]) -> Vec<u8> {
+    let mut out = vec![0x1f, 0x8b, 8, 0, 0, 0, 0, 0, 0, 255];
+    let chunks: Vec<&[u8]> = if data.is_empty() {
+        vec![&[]]
+    } else {
+        data.chunks(65535).collect()
+    };
+    for (i, c) in chunks.iter().enumerate() {
+        out.push(u8::from(i + 1 == chunks.len()));
+        let n = c.len() as u16;
+        out.extend_from_slice(&n.to_le_bytes());
+        out.extend_from_slice(&(!n).to_le_bytes());
+        out.extend_from_slice(c);
+    }
+    // CRC-32 (ISO 3309, reflected polynomial 0xEDB88320), bit by bit.
+    let mut crc = !0u32;
+    for &b in data {
+        crc ^= u32::from(b);
+        for _ in 0..8 {
+            crc = if crc & 1 != 0 {
+                (crc >> 1) ^ 0xEDB8_8320
+            } else {
+                crc >> 1
+            };
+        }
+    }
+    out.extend_from_slice(&(!crc).to_le_bytes());
+    out.extend_from_slice(&(data.len() as u32).to_le_bytes());
+    out
+}
+
+/// The resvg suite's fonts folder (`../shared/resvg-suite/fonts`), or
+/// `None` after saying why the caller skips.
+pub fn suite_fonts() -> Option<PathBuf> {
+    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/resvg-suite/fonts");
+    if d.join("NotoSans-Regular.ttf").is_file() {
+        Some(d.canonicalize().unwrap())
+    } else {
+        eprintln!(
+            "skipped: {} is absent (the resvg suite's fonts)",
+            d.display()
+        );
+        None
+    }
+}

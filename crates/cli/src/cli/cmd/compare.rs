@@ -1,14 +1,26 @@
-//! `strokex compare EXPECTED.png ACTUAL.png` (and `render --expect`).
+//! `strokex compare EXPECTED.png ACTUAL.png`, and the comparison `render
+//! --expect` makes ([`crate::cli::golden`]).
 //!
 //! Both images are decoded to straight RGBA8. A pixel differs when some
-//! channel differs by more than `--channel-tolerance` (default 1); the
-//! images match when the share of differing pixels is at most
-//! `--max-diff-share` (default 0). The result is printed as `differing
-//! pixels: D of T (P%), max channel difference: M`. Beyond the thresholds
-//! the command writes a diff image (expected | diff | actual side by side,
-//! the diff as red intensity of each pixel's largest channel difference)
-//! to `--diff` or `<actual-stem>.diff.png` next to ACTUAL, and exits 1.
-//! Unreadable files and different sizes are errors (exit 1).
+//! channel differs by more than `--channel-tolerance` (default 1); pixels
+//! transparent in both never differ (their colour channels mean nothing),
+//! as in resvg's test harness. The images match when the share of
+//! differing pixels (of all pixels) is at most `--max-diff-share` (default
+//! 0). The result is printed as `differing pixels: D of T (P%), max
+//! channel difference: M`.
+//!
+//! Exit codes, as `cmp`: 0 the images match (a stale diff image at the
+//! diff path is removed, so a diff on disk always belongs to a failure); 1
+//! they differ beyond the thresholds or in size (beyond the thresholds a
+//! diff image is written: expected | difference | actual side by side, to
+//! `--diff` or `<actual-stem>.diff.png` next to ACTUAL); 2 they cannot be
+//! compared (missing, unreadable, not a PNG, or the diff would overwrite an
+//! input).
+//!
+//! The difference panel amplifies: black where the pixels are equal, red
+//! from 128 (a difference of 1) to 255 (of 255) where they differ beyond
+//! the channel tolerance, blue on the same scale where they differ within
+//! it, so a change of one level is as visible as any other.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -17,9 +29,18 @@ use anyhow::{anyhow, Context as _, Result};
 
 use crate::cli::args::{CompareArgs, CompareOptions};
 use crate::cli::context::Context;
+use crate::cli::exit::trouble;
 
 pub fn run(args: &CompareArgs, _ctx: &Context) -> Result<ExitCode> {
-    compare_files(&args.expected, &args.actual, &args.thresholds)?;
+    let diff_path = diff_path(&args.thresholds, &args.actual);
+    check_diff_path(&diff_path, &[&args.expected, &args.actual])?;
+    let e = read_image(&args.expected)?;
+    let a = read_image(&args.actual)?;
+    let shown = Names {
+        expected: args.expected.display().to_string(),
+        actual: args.actual.display().to_string(),
+    };
+    report(&e, &a, &args.thresholds, &shown, &diff_path, false)?;
     Ok(ExitCode::SUCCESS)
 }
 
@@ -68,8 +89,27 @@ impl Stats {
     }
 }
 
-/// Read a PNG (any format the build decodes, detected from the bytes).
-/// Errors name the file.
+/// Decodes a PNG. Errors (exit 2) name the file and say what it is when
+/// it is not a PNG.
+pub fn decode_png(bytes: &[u8]) -> Result<Rgba> {
+    if !bytes.starts_with(b"\x89PNG\r\n\x1a\n") {
+        return Err(match strokex::sniff::foreign_format(bytes) {
+            Some(f) => anyhow!("not a PNG ({f} data)"),
+            None if bytes.is_empty() => anyhow!("not a PNG (the file is empty)"),
+            None => anyhow!("not a PNG"),
+        });
+    }
+    let img = image::load_from_memory_with_format(bytes, image::ImageFormat::Png)
+        .map_err(|e| anyhow!("cannot decode the PNG: {e}"))?
+        .to_rgba8();
+    Ok(Rgba {
+        width: img.width(),
+        height: img.height(),
+        rgba: img.into_raw(),
+    })
+}
+
+/// Reads and decodes a PNG; errors name the file and exit 2.
 pub fn read_image(path: &Path) -> Result<Rgba> {
     let shown = path.display().to_string();
     (|| -> Result<Rgba> {
@@ -77,25 +117,23 @@ pub fn read_image(path: &Path) -> Result<Rgba> {
             return Err(anyhow!("is a directory, not an image"));
         }
         let bytes = std::fs::read(path).map_err(|e| anyhow!("cannot read: {e}"))?;
-        let img = image::load_from_memory(&bytes)
-            .map_err(|e| anyhow!("cannot decode the image: {e}"))?
-            .to_rgba8();
-        Ok(Rgba {
-            width: img.width(),
-            height: img.height(),
-            rgba: img.into_raw(),
-        })
+        decode_png(&bytes)
     })()
     .with_context(|| shown)
+    .map_err(trouble)
 }
 
-/// Each pixel's largest channel difference, and the statistics.
+/// Each pixel's largest channel difference (0 for pixels transparent in
+/// both), and the statistics.
 pub fn diff(expected: &Rgba, actual: &Rgba, channel_tolerance: u8) -> (Vec<u8>, Stats) {
     let per_pixel: Vec<u8> = expected
         .rgba
         .chunks_exact(4)
         .zip(actual.rgba.chunks_exact(4))
         .map(|(p, q)| {
+            if p[3] == 0 && q[3] == 0 {
+                return 0;
+            }
             p.iter()
                 .zip(q)
                 .map(|(a, b)| a.abs_diff(*b))
@@ -111,16 +149,30 @@ pub fn diff(expected: &Rgba, actual: &Rgba, channel_tolerance: u8) -> (Vec<u8>, 
     (per_pixel, stats)
 }
 
-/// Expected | diff | actual side by side (3x the width); the diff panel is
-/// opaque black with red = the pixel's largest channel difference.
-pub fn diff_image(expected: &Rgba, actual: &Rgba, per_pixel: &[u8]) -> Rgba {
+/// The difference panel's pixel for a largest channel difference `d`
+/// (module docs): 0 black; else 128 + 127 (d - 1) / 254, in red beyond
+/// the tolerance and in blue within it.
+pub fn panel_pixel(d: u8, channel_tolerance: u8) -> [u8; 4] {
+    if d == 0 {
+        return [0, 0, 0, 255];
+    }
+    let v = 128 + (u16::from(d - 1) * 127 / 254) as u8;
+    if d > channel_tolerance {
+        [v, 0, 0, 255]
+    } else {
+        [0, 0, v, 255]
+    }
+}
+
+/// Expected | difference | actual side by side (3x the width).
+pub fn diff_image(expected: &Rgba, actual: &Rgba, per_pixel: &[u8], channel_tolerance: u8) -> Rgba {
     let (w, h) = (expected.width as usize, expected.height as usize);
     let mut rgba = Vec::with_capacity(w * h * 12);
     for y in 0..h {
         let row = y * w * 4..(y + 1) * w * 4;
         rgba.extend_from_slice(&expected.rgba[row.clone()]);
         for &d in &per_pixel[y * w..(y + 1) * w] {
-            rgba.extend_from_slice(&[d, 0, 0, 255]);
+            rgba.extend_from_slice(&panel_pixel(d, channel_tolerance));
         }
         rgba.extend_from_slice(&actual.rgba[row]);
     }
@@ -141,57 +193,111 @@ pub fn default_diff_path(actual: &Path) -> PathBuf {
     actual.with_file_name(format!("{stem}.diff.png"))
 }
 
-fn same_file(a: &Path, b: &Path) -> bool {
-    a == b
-        || matches!(
-            (std::fs::canonicalize(a), std::fs::canonicalize(b)),
-            (Ok(x), Ok(y)) if x == y
-        )
+/// `--diff`, else the default next to `actual`.
+pub fn diff_path(t: &CompareOptions, actual: &Path) -> PathBuf {
+    t.diff.clone().unwrap_or_else(|| default_diff_path(actual))
 }
 
-/// Compare `expected` with `actual`, print the summary on stdout, and
-/// when they differ beyond the thresholds write the diff image and return
-/// an error naming ACTUAL.
-pub fn compare_files(expected: &Path, actual: &Path, t: &CompareOptions) -> Result<()> {
-    let e = read_image(expected)?;
-    let a = read_image(actual)?;
+/// The path a file would have once written: links and `..` resolved. For
+/// a path that does not exist yet, its folder resolved and its name kept.
+/// `None` when not even the folder resolves.
+pub fn resolved(p: &Path) -> Option<PathBuf> {
+    if let Ok(c) = std::fs::canonicalize(p) {
+        return Some(c);
+    }
+    // A dangling link: where it points, resolved relative to its folder.
+    if let Ok(target) = std::fs::read_link(p) {
+        let base = p.parent().unwrap_or(Path::new("."));
+        return resolved(&base.join(target));
+    }
+    let name = p.file_name()?;
+    let parent = match p.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    std::fs::canonicalize(parent).ok().map(|d| d.join(name))
+}
+
+/// Whether `a` and `b` are (or would be, once written) the same file.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    a == b || matches!((resolved(a), resolved(b)), (Some(x), Some(y)) if x == y)
+}
+
+/// The diff image must not overwrite an input (exit 2).
+pub fn check_diff_path(diff: &Path, inputs: &[&Path]) -> Result<()> {
+    for input in inputs {
+        if same_file(diff, input) {
+            return Err(trouble(anyhow!(
+                "the diff image {} would overwrite {}; choose another with --diff",
+                diff.display(),
+                input.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Removes a diff image left by an earlier failing run, if there is one.
+pub fn remove_stale_diff(diff: &Path) -> Result<()> {
+    if diff.is_file() {
+        std::fs::remove_file(diff)
+            .map_err(|e| anyhow!("cannot remove the stale diff image: {e}"))
+            .with_context(|| diff.display().to_string())?;
+    }
+    Ok(())
+}
+
+/// How the two images are named in messages.
+pub struct Names {
+    pub expected: String,
+    pub actual: String,
+}
+
+/// Compares, prints the summary (on stdout, or stderr when stdout carries
+/// an image), removes a stale diff on a match, writes the diff and fails
+/// (exit 1) beyond the thresholds or for different sizes.
+pub fn report(
+    e: &Rgba,
+    a: &Rgba,
+    t: &CompareOptions,
+    names: &Names,
+    diff_path: &Path,
+    summary_to_stderr: bool,
+) -> Result<()> {
     if (e.width, e.height) != (a.width, a.height) {
         return Err(anyhow!(
             "sizes differ: {} is {}x{}, {} is {}x{}",
-            expected.display(),
+            names.expected,
             e.width,
             e.height,
-            actual.display(),
+            names.actual,
             a.width,
             a.height
         ))
-        .context(actual.display().to_string());
+        .context(names.actual.clone());
     }
-    let (per_pixel, stats) = diff(&e, &a, t.channel_tolerance);
-    crate::cli::output::print(&format!("{}\n", stats.summary()))?;
+    let (per_pixel, stats) = diff(e, a, t.channel_tolerance);
+    if summary_to_stderr {
+        eprintln!("strokex: {}", stats.summary());
+    } else {
+        crate::cli::output::print(&format!("{}\n", stats.summary()))?;
+    }
     if stats.within(t) {
-        return Ok(());
+        return remove_stale_diff(diff_path);
     }
-    let diff_path = t.diff.clone().unwrap_or_else(|| default_diff_path(actual));
-    let shown_actual = actual.display().to_string();
-    let beyond = format!(
-        "differs from {} beyond the thresholds (channel tolerance {}, max diff share {})",
-        expected.display(),
-        t.channel_tolerance,
-        t.max_diff_share
-    );
-    if same_file(&diff_path, expected) || same_file(&diff_path, actual) {
-        return Err(anyhow!(
-            "{beyond}; the diff image {} would overwrite an input, not written",
-            diff_path.display()
-        ))
-        .context(shown_actual);
-    }
-    crate::cli::output::check_output_path(&diff_path)?;
-    let img = diff_image(&e, &a, &per_pixel);
+    crate::cli::output::check_output_path(diff_path).map_err(trouble)?;
+    let img = diff_image(e, a, &per_pixel, t.channel_tolerance);
     let png = strokex::encode_png(img.width, img.height, &img.rgba);
-    crate::cli::output::write_atomic(&diff_path, &png)?;
-    Err(anyhow!("{beyond}; diff image: {}", diff_path.display())).context(shown_actual)
+    crate::cli::output::write_atomic(diff_path, &png).map_err(trouble)?;
+    Err(anyhow!(
+        "differs from {} beyond the thresholds (channel tolerance {}, max diff share {}); \
+         diff image: {}",
+        names.expected,
+        t.channel_tolerance,
+        t.max_diff_share,
+        diff_path.display()
+    ))
+    .context(names.actual.clone())
 }
 
 #[cfg(test)]
@@ -241,7 +347,18 @@ mod tests {
         assert_eq!(s0.differing, 2);
         let (_, s50) = diff(&a, &b, 50);
         assert_eq!(s50.differing, 0);
-        assert!(s50.within(&opts(50, 0.0)));
+    }
+
+    #[test]
+    fn transparent_in_both_never_differs() {
+        let a = img(2, 1, [255, 0, 0, 0]);
+        let mut b = img(2, 1, [0, 0, 255, 0]);
+        let (_, s) = diff(&a, &b, 0);
+        assert_eq!((s.differing, s.max_diff), (0, 0));
+        // Transparent in one only: the colour counts.
+        b.rgba[3] = 1;
+        let (per_pixel, s) = diff(&a, &b, 0);
+        assert_eq!((per_pixel[0], s.differing), (255, 1));
     }
 
     #[test]
@@ -255,15 +372,27 @@ mod tests {
     }
 
     #[test]
+    fn the_panel_shows_a_change_of_one() {
+        assert_eq!(panel_pixel(0, 0), [0, 0, 0, 255]);
+        assert_eq!(panel_pixel(1, 0), [128, 0, 0, 255]);
+        assert_eq!(panel_pixel(255, 0), [255, 0, 0, 255]);
+        assert_eq!(panel_pixel(1, 1), [0, 0, 128, 255]);
+        // Monotonic: a larger difference is never dimmer.
+        for d in 1..255u8 {
+            assert!(panel_pixel(d + 1, 0)[0] >= panel_pixel(d, 0)[0]);
+        }
+    }
+
+    #[test]
     fn diff_image_layout() {
         let a = img(2, 2, [1, 2, 3, 4]);
         let b = img(2, 2, [5, 6, 7, 8]);
         let (per_pixel, _) = diff(&a, &b, 1);
-        let d = diff_image(&a, &b, &per_pixel);
+        let d = diff_image(&a, &b, &per_pixel, 1);
         assert_eq!((d.width, d.height), (6, 2));
         let px = |x: usize, y: usize| &d.rgba[(y * 6 + x) * 4..(y * 6 + x) * 4 + 4];
         assert_eq!(px(1, 1), [1, 2, 3, 4]);
-        assert_eq!(px(2, 0), [4, 0, 0, 255]);
+        assert_eq!(px(2, 0), panel_pixel(4, 1));
         assert_eq!(px(5, 1), [5, 6, 7, 8]);
     }
 
@@ -277,5 +406,16 @@ mod tests {
             default_diff_path(Path::new("x.png")),
             Path::new("x.diff.png")
         );
+    }
+
+    #[test]
+    fn not_a_png_is_named() {
+        let e = decode_png(b"\xff\xd8\xff\xe0").unwrap_err();
+        assert_eq!(e.to_string(), "not a PNG (JPEG data)");
+        assert_eq!(
+            decode_png(b"").unwrap_err().to_string(),
+            "not a PNG (the file is empty)"
+        );
+        assert!(decode_png(b"\x89PNG\r\n\x1a\nbroken").is_err());
     }
 }

@@ -23,10 +23,14 @@ use crate::cli::context::Context;
 use crate::cli::pipeline::read_input;
 
 pub fn run(args: &InfoArgs, ctx: &Context) -> Result<()> {
-    let shown = args.input.display().to_string();
+    let shown = crate::cli::pipeline::shown(&args.input);
+    let options = args
+        .svg
+        .options_for(&args.input)
+        .with_context(|| shown.clone())?;
     let data = read_input(&args.input).with_context(|| shown.clone())?;
     let scene = strokex::Renderer::new()
-        .encode_svg(&data, &args.size.options_for(&args.input))
+        .encode_svg(&data, &options)
         .with_context(|| shown.clone())?;
     if scene.fonts_loaded > 0 {
         ctx.note(format_args!(

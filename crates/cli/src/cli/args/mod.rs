@@ -1,12 +1,18 @@
 //! Command-line arguments (clap derive).
 //!
-//! Size options follow resvg's CLI: `-w/--width`, `--height` (long only,
-//! since clap reserves `-h` for help; `-H` is accepted as the short form),
-//! `-z/--zoom`. Width and height keep the aspect ratio; both together fit
-//! the image inside that box, as resvg does. `--zoom` conflicts with them.
+//! Names follow resvg's and rsvg-convert's where they overlap: `-w`/`-h`/
+//! `-z`, `--dpi`, `--background`, the font options, `--export-id`,
+//! `--query-all`, `-` for standard input and output. Help is `--help`
+//! (`-h` is the height). Modules: [`svg`] (reading and sizing an SVG),
+//! [`fonts`], [`values`] (value parsers).
 //!
 //! Exit codes: 0 success, 1 any error (printed as `strokex: <file>:
-//! <problem>`), 2 usage errors (clap's default).
+//! <problem>`) or a comparison that failed, 2 usage errors (clap's) and
+//! comparisons that could not be made (`compare`, `render --expect`).
+
+pub mod fonts;
+pub mod svg;
+pub mod values;
 
 use std::path::{Path, PathBuf};
 
@@ -14,11 +20,15 @@ use anyhow::{anyhow, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use strokex::DEFAULT_TOLERANCE;
 
+pub use svg::{is_stdio, SvgArgs};
+use values::{parse_color, parse_shard, parse_share, parse_tolerance, Shard};
+
 #[derive(Debug, Parser)]
 #[command(
     name = "strokex",
     version,
-    about = "Headless SVG-to-raster renderer built on GPU stroke expansion"
+    about = "Headless SVG-to-raster renderer built on GPU stroke expansion",
+    disable_help_flag = true
 )]
 pub struct Cli {
     #[command(flatten)]
@@ -35,38 +45,28 @@ pub struct GlobalArgs {
     /// Silence warnings (errors are still printed).
     #[arg(short, long, global = true)]
     pub quiet: bool,
+    /// Print help (`-h` is the height, as in resvg and rsvg-convert).
+    #[arg(long, global = true, action = clap::ArgAction::Help)]
+    pub help: Option<bool>,
 }
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Render an SVG to a PNG, or many SVGs into a folder with `-o DIR`
     /// (strokes expanded and rasterized on the GPU or by the CPU twins).
+    #[command(disable_help_flag = true)]
     Render(RenderArgs),
-    /// Compare two PNGs pixel by pixel; exit 1 when they differ beyond the
-    /// thresholds (and write a diff image).
+    /// Compare two PNGs pixel by pixel; exit 0 when they match, 1 when they
+    /// differ beyond the thresholds (and write a diff image), 2 when they
+    /// cannot be compared.
+    #[command(disable_help_flag = true)]
     Compare(CompareArgs),
     /// Print what a scene holds and which pipeline stages it needs.
+    #[command(disable_help_flag = true)]
     Info(InfoArgs),
     /// Expand the strokes of an SVG into fill outlines (JSON or SVG).
+    #[command(disable_help_flag = true)]
     Expand(ExpandArgs),
-}
-
-/// Output size options shared by the commands that draw.
-#[derive(Debug, Args, Clone, Default, PartialEq)]
-pub struct SizeArgs {
-    /// Output width in pixels; keeps the aspect ratio.
-    #[arg(short = 'w', long, value_name = "PX", value_parser = clap::value_parser!(u32).range(1..))]
-    pub width: Option<u32>,
-    /// Output height in pixels; keeps the aspect ratio.
-    #[arg(short = 'H', long, value_name = "PX", value_parser = clap::value_parser!(u32).range(1..))]
-    pub height: Option<u32>,
-    /// Scale the SVG size by this factor.
-    #[arg(short = 'z', long, value_name = "FACTOR", value_parser = parse_zoom, allow_negative_numbers = true, conflicts_with_all = ["width", "height"])]
-    pub zoom: Option<f32>,
-    /// Refuse outputs of more pixels than this [default: 67108864, i.e.
-    /// 8192 x 8192].
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
-    pub max_pixels: Option<u64>,
 }
 
 /// Which implementation expands strokes and rasterizes: the GPU kernels
@@ -95,66 +95,67 @@ impl From<Backend> for strokex::Backend {
     }
 }
 
-impl SizeArgs {
-    /// The library options for this size, otherwise the defaults.
-    pub fn options(&self) -> strokex::Options {
-        strokex::Options {
-            width: self.width,
-            height: self.height,
-            zoom: self.zoom,
-            max_pixels: self.max_pixels.unwrap_or(strokex::DEFAULT_MAX_PIXELS),
-            parse_timeout: Some(parse_timeout()),
-            ..strokex::Options::default()
-        }
-    }
-
-    /// [`SizeArgs::options`] for the file `input`: relative image
-    /// references resolve against its folder, as resvg does.
-    pub fn options_for(&self, input: &Path) -> strokex::Options {
-        strokex::Options {
-            resources_dir: std::fs::canonicalize(input)
-                .ok()
-                .and_then(|p| p.parent().map(Path::to_path_buf)),
-            ..self.options()
-        }
-    }
-}
-
-/// How long parsing one file may take: `STROKEX_PARSE_TIMEOUT_S` seconds
-/// (a positive number), else [`strokex::DEFAULT_PARSE_TIMEOUT`].
-pub fn parse_timeout() -> std::time::Duration {
-    std::env::var("STROKEX_PARSE_TIMEOUT_S")
-        .ok()
-        .and_then(|v| v.trim().parse::<f64>().ok())
-        .filter(|s| s.is_finite() && *s > 0.0)
-        .map_or(
-            strokex::DEFAULT_PARSE_TIMEOUT,
-            std::time::Duration::from_secs_f64,
-        )
-}
-
-/// `strokex render`: `IN.svg OUT.png` (single file), or `INPUT... -o
-/// OUTDIR` (batch: files and folders, searched recursively for `*.svg`).
+/// `strokex render`: `IN.svg OUT.png` (single file; `-` for standard input
+/// or output), `INPUT... -o OUTDIR` (batch: files and folders, searched
+/// recursively for `*.svg` and `*.svgz`), `--query-all IN.svg`, or
+/// `--list-fonts`.
 #[derive(Debug, Args)]
 pub struct RenderArgs {
-    /// `IN.svg OUT.png`, or with `-o DIR`: input SVG files and folders
-    /// (searched recursively for *.svg).
-    #[arg(value_name = "PATH", required = true, num_args = 1..)]
+    /// `IN.svg OUT.png` (`-` reads standard input, or writes standard
+    /// output), or with `-o DIR`: input SVG files and folders.
+    #[arg(value_name = "PATH", required_unless_present_any = ["list_fonts", "files_from"], num_args = 1..)]
     pub paths: Vec<PathBuf>,
     /// Batch mode: render every input into this folder, mirroring the
     /// structure of input folders (created as needed).
-    #[arg(short = 'o', long = "out-dir", value_name = "OUTDIR")]
+    #[arg(
+        short = 'o',
+        long = "out-dir",
+        value_name = "OUTDIR",
+        help_heading = "Batch"
+    )]
     pub out_dir: Option<PathBuf>,
     /// Batch mode: number of files rendered in parallel (default: every core).
-    #[arg(short = 'j', long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..), requires = "out_dir")]
+    #[arg(short = 'j', long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..), requires = "out_dir", help_heading = "Batch")]
     pub jobs: Option<u32>,
     /// Batch mode: leave outputs that already exist alone (counted as skipped).
-    #[arg(long, requires = "out_dir")]
+    #[arg(long, requires = "out_dir", help_heading = "Batch")]
     pub skip_existing: bool,
-    /// Single-file mode: after writing OUT.png, compare it with this PNG
-    /// (like `strokex compare EXPECTED OUT.png`); exit 1 beyond the thresholds.
-    #[arg(long, value_name = "EXPECTED.png", conflicts_with = "out_dir")]
+    /// Batch mode: read more inputs from FILE, one path a line (`-`:
+    /// standard input); each is mirrored under OUTDIR by its path as listed.
+    #[arg(
+        long,
+        value_name = "FILE",
+        requires = "out_dir",
+        help_heading = "Batch"
+    )]
+    pub files_from: Option<PathBuf>,
+    /// Batch mode: render only shard K of N (1 <= K <= N) of the sorted
+    /// inputs, so N machines or jobs split one conversion.
+    #[arg(long, value_name = "K/N", value_parser = parse_shard, requires = "out_dir", help_heading = "Batch")]
+    pub shard: Option<Shard>,
+    /// After writing OUT.png, compare it with this golden PNG (as `strokex
+    /// compare GOLDEN OUT.png`): exit 1 beyond the thresholds or when the
+    /// golden is missing, 2 when it cannot be compared; refused (exit 2)
+    /// when OUT.png is the golden itself.
+    #[arg(
+        long,
+        value_name = "GOLDEN.png",
+        conflicts_with = "out_dir",
+        help_heading = "Golden images"
+    )]
     pub expect: Option<PathBuf>,
+    /// With --expect: write the golden when it is missing or differs (also
+    /// with STROKEX_UPDATE_GOLDEN=1), and say which.
+    #[arg(long, requires = "expect", help_heading = "Golden images")]
+    pub update: bool,
+    /// Print `id,x,y,w,h` for every element with an id (SVG units), as
+    /// resvg does, and render nothing.
+    #[arg(long, conflicts_with_all = ["out_dir", "expect", "export_id", "export_area_drawing"])]
+    pub query_all: bool,
+    /// Print the generic font families and every font face loaded (with
+    /// the font options given), and render nothing.
+    #[arg(long, conflicts_with_all = ["out_dir", "expect", "query_all"], help_heading = "Fonts")]
+    pub list_fonts: bool,
     #[command(flatten)]
     pub thresholds: CompareOptions,
     #[command(flatten)]
@@ -163,14 +164,18 @@ pub struct RenderArgs {
 
 impl RenderArgs {
     /// The single-file form `IN.svg OUT.png`: no `-o`, two paths, the
-    /// second ending in `.png`, the first not a folder.
+    /// second ending in `.png` or `-`, the first not a folder.
     pub fn single(&self) -> Option<(&PathBuf, &PathBuf)> {
+        if self.query_all || self.list_fonts {
+            return None;
+        }
         match (&self.out_dir, self.paths.as_slice()) {
             (None, [input, output])
                 if !input.is_dir()
-                    && output
-                        .extension()
-                        .is_some_and(|e| e.eq_ignore_ascii_case("png")) =>
+                    && (is_stdio(output)
+                        || output
+                            .extension()
+                            .is_some_and(|e| e.eq_ignore_ascii_case("png"))) =>
             {
                 Some((input, output))
             }
@@ -178,8 +183,16 @@ impl RenderArgs {
         }
     }
 
-    /// A usage error when the paths fit neither form.
+    /// A usage error when the paths fit none of the forms.
     pub fn usage_error(&self) -> Option<String> {
+        if self.list_fonts {
+            return (!self.paths.is_empty())
+                .then(|| "--list-fonts takes no input or output".to_string());
+        }
+        if self.query_all {
+            return (self.paths.len() != 1)
+                .then(|| "--query-all takes one input: `--query-all IN.svg`".to_string());
+        }
         if self.out_dir.is_some() || self.single().is_some() {
             return None;
         }
@@ -192,12 +205,21 @@ impl RenderArgs {
                 input.display()
             ),
             [_, output] => format!(
-                "output {} does not end in .png: give `IN.svg OUT.png`, or \
-                 `INPUT... -o OUTDIR` to render several files",
+                "output {} does not end in .png: give `IN.svg OUT.png` (`-` for standard \
+                 output), or `INPUT... -o OUTDIR` to render several files",
                 output.display()
             ),
             _ => "several inputs need an output folder: `INPUT... -o OUTDIR`".to_string(),
         })
+    }
+
+    /// Whether to update goldens: `--update` or `STROKEX_UPDATE_GOLDEN`
+    /// set to `1`, `true` or `yes`.
+    pub fn update_golden(&self) -> bool {
+        self.update
+            || std::env::var("STROKEX_UPDATE_GOLDEN").is_ok_and(|v| {
+                matches!(v.trim().to_ascii_lowercase().as_str(), "1" | "true" | "yes")
+            })
     }
 }
 
@@ -205,7 +227,7 @@ impl RenderArgs {
 #[derive(Debug, Args, Clone)]
 pub struct RenderOptions {
     #[command(flatten)]
-    pub size: SizeArgs,
+    pub svg: SvgArgs,
     /// Flattening tolerance in device pixels (finite, > 0).
     #[arg(long, value_name = "PX", default_value_t = DEFAULT_TOLERANCE, value_parser = parse_tolerance, allow_negative_numbers = true)]
     pub tolerance: f32,
@@ -215,22 +237,39 @@ pub struct RenderOptions {
     /// for scenes expanded there, unless a scene is too large for it.
     #[arg(long, value_enum, default_value_t = Backend::Auto)]
     pub backend: Backend,
-    /// Background colour under the scene: `#rgb`, `#rgba`, `#rrggbb`,
-    /// `#rrggbbaa` or a name (white, black, transparent, red, ...);
-    /// transparent when absent.
+    /// Background colour under the scene: any CSS colour (white,
+    /// cornflowerblue, #rgba, rgb(255 0 0 / 50%), ...); transparent when
+    /// absent.
     #[arg(long, value_name = "COLOR", value_parser = parse_color)]
     pub background: Option<[u8; 4]>,
+    /// Render only the element with this id, on an image of its bounding
+    /// box (sizes apply to the box).
+    #[arg(long, value_name = "ID", conflicts_with = "export_area_drawing")]
+    pub export_id: Option<String>,
+    /// Crop the image to the drawing's bounding box.
+    #[arg(long)]
+    pub export_area_drawing: bool,
 }
 
 impl RenderOptions {
+    /// The area to render.
+    pub fn area(&self) -> strokex::Area {
+        match (&self.export_id, self.export_area_drawing) {
+            (Some(id), _) => strokex::Area::Element(id.clone()),
+            (None, true) => strokex::Area::Drawing,
+            (None, false) => strokex::Area::Page,
+        }
+    }
+
     /// The library options for rendering `input`.
-    pub fn options_for(&self, input: &Path) -> strokex::Options {
-        strokex::Options {
+    pub fn options_for(&self, input: &Path) -> Result<strokex::Options> {
+        Ok(strokex::Options {
             tolerance: self.tolerance,
             backend: self.backend.into(),
             background: self.background,
-            ..self.size.options_for(input)
-        }
+            area: self.area(),
+            ..self.svg.options_for(input)?
+        })
     }
 }
 
@@ -243,7 +282,7 @@ pub struct ExpandArgs {
     #[arg(short, long, value_name = "OUT")]
     pub output: PathBuf,
     #[command(flatten)]
-    pub size: SizeArgs,
+    pub svg: SvgArgs,
     /// Flattening tolerance in device pixels (finite, > 0).
     #[arg(long, value_name = "PX", default_value_t = DEFAULT_TOLERANCE, value_parser = parse_tolerance, allow_negative_numbers = true)]
     pub tolerance: f32,
@@ -256,12 +295,12 @@ pub struct ExpandArgs {
 
 impl ExpandArgs {
     /// The library options for expanding the input.
-    pub fn options(&self) -> strokex::Options {
-        strokex::Options {
+    pub fn options(&self) -> Result<strokex::Options> {
+        Ok(strokex::Options {
             tolerance: self.tolerance,
             backend: self.backend.into(),
-            ..self.size.options_for(&self.input)
-        }
+            ..self.svg.options_for(&self.input)?
+        })
     }
 }
 
@@ -318,114 +357,10 @@ pub struct InfoArgs {
     /// Input SVG file.
     pub input: PathBuf,
     #[command(flatten)]
-    pub size: SizeArgs,
+    pub svg: SvgArgs,
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
-}
-
-/// `--max-diff-share`: a number in 0..=1.
-pub fn parse_share(s: &str) -> Result<f64, String> {
-    let v: f64 = s
-        .trim()
-        .parse()
-        .map_err(|_| format!("share must be a number, got {s:?}"))?;
-    if !(0.0..=1.0).contains(&v) {
-        return Err(format!("share must be between 0 and 1, got {s}"));
-    }
-    Ok(v)
-}
-
-/// `--tolerance`: a finite number > 0.
-pub fn parse_tolerance(s: &str) -> Result<f32, String> {
-    positive_finite(s, "tolerance")
-}
-
-/// `--zoom`: a finite number > 0.
-pub fn parse_zoom(s: &str) -> Result<f32, String> {
-    positive_finite(s, "zoom")
-}
-
-/// Named colours `--background` accepts (CSS basic colours and a few
-/// common extras), straight RGBA8.
-const NAMED_COLORS: &[(&str, [u8; 4])] = &[
-    ("transparent", [0, 0, 0, 0]),
-    ("black", [0, 0, 0, 255]),
-    ("white", [255, 255, 255, 255]),
-    ("red", [255, 0, 0, 255]),
-    ("green", [0, 128, 0, 255]),
-    ("blue", [0, 0, 255, 255]),
-    ("lime", [0, 255, 0, 255]),
-    ("yellow", [255, 255, 0, 255]),
-    ("cyan", [0, 255, 255, 255]),
-    ("aqua", [0, 255, 255, 255]),
-    ("magenta", [255, 0, 255, 255]),
-    ("fuchsia", [255, 0, 255, 255]),
-    ("gray", [128, 128, 128, 255]),
-    ("grey", [128, 128, 128, 255]),
-    ("silver", [192, 192, 192, 255]),
-    ("maroon", [128, 0, 0, 255]),
-    ("olive", [128, 128, 0, 255]),
-    ("navy", [0, 0, 128, 255]),
-    ("purple", [128, 0, 128, 255]),
-    ("teal", [0, 128, 128, 255]),
-    ("orange", [255, 165, 0, 255]),
-];
-
-/// `--background`: a CSS-like colour, `#rgb`, `#rgba`, `#rrggbb`,
-/// `#rrggbbaa` or a name from [`NAMED_COLORS`] (case-insensitive), as
-/// straight RGBA8.
-pub fn parse_color(s: &str) -> Result<[u8; 4], String> {
-    let t = s.trim();
-    let bad = || {
-        format!(
-            "colour must be #rgb, #rgba, #rrggbb, #rrggbbaa or a name such as white, \
-             black or transparent, got {s:?}"
-        )
-    };
-    if let Some(hex) = t.strip_prefix('#') {
-        if !hex.bytes().all(|b| b.is_ascii_hexdigit()) {
-            return Err(bad());
-        }
-        let digit = |i: usize| u8::from_str_radix(&hex[i..i + 1], 16).map_err(|_| bad());
-        let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).map_err(|_| bad());
-        return match hex.len() {
-            3 | 4 => {
-                let mut c = [255u8; 4];
-                for (i, v) in c.iter_mut().take(hex.len()).enumerate() {
-                    *v = digit(i)? * 17;
-                }
-                Ok(c)
-            }
-            6 | 8 => {
-                let mut c = [255u8; 4];
-                for (i, v) in c.iter_mut().take(hex.len() / 2).enumerate() {
-                    *v = byte(2 * i)?;
-                }
-                Ok(c)
-            }
-            _ => Err(bad()),
-        };
-    }
-    NAMED_COLORS
-        .iter()
-        .find(|(name, _)| name.eq_ignore_ascii_case(t))
-        .map(|&(_, c)| c)
-        .ok_or_else(bad)
-}
-
-fn positive_finite(s: &str, what: &str) -> Result<f32, String> {
-    let v: f32 = s
-        .trim()
-        .parse()
-        .map_err(|_| format!("{what} must be a number, got {s:?}"))?;
-    if !v.is_finite() {
-        return Err(format!("{what} must be finite, got {s}"));
-    }
-    if v <= 0.0 {
-        return Err(format!("{what} must be greater than 0, got {s}"));
-    }
-    Ok(v)
 }
 
 #[cfg(test)]
@@ -436,48 +371,6 @@ mod tests {
     #[test]
     fn clap_definition_is_consistent() {
         Cli::command().debug_assert();
-    }
-
-    #[test]
-    fn tolerance_parsing() {
-        assert_eq!(parse_tolerance("0.5"), Ok(0.5));
-        assert_eq!(parse_tolerance(" 2 "), Ok(2.0));
-        for bad in ["0", "-1", "nan", "NaN", "inf", "-inf", "1e39", "abc", ""] {
-            assert!(parse_tolerance(bad).is_err(), "{bad:?} accepted");
-        }
-    }
-
-    #[test]
-    fn color_parsing() {
-        assert_eq!(parse_color("#fff"), Ok([255, 255, 255, 255]));
-        assert_eq!(parse_color("#1a2"), Ok([0x11, 0xaa, 0x22, 255]));
-        assert_eq!(parse_color("#1a28"), Ok([0x11, 0xaa, 0x22, 0x88]));
-        assert_eq!(parse_color("#102030"), Ok([0x10, 0x20, 0x30, 255]));
-        assert_eq!(parse_color("#10203040"), Ok([0x10, 0x20, 0x30, 0x40]));
-        assert_eq!(parse_color("#ABCDEF"), Ok([0xab, 0xcd, 0xef, 255]));
-        assert_eq!(parse_color("white"), Ok([255, 255, 255, 255]));
-        assert_eq!(parse_color("Black"), Ok([0, 0, 0, 255]));
-        assert_eq!(parse_color("transparent"), Ok([0, 0, 0, 0]));
-        assert_eq!(parse_color("red"), Ok([255, 0, 0, 255]));
-        assert_eq!(parse_color("green"), Ok([0, 128, 0, 255]));
-        assert_eq!(parse_color("blue"), Ok([0, 0, 255, 255]));
-        for bad in [
-            "",
-            "#",
-            "#12",
-            "#12345",
-            "#1234567",
-            "#123456789",
-            "#ggg",
-            "#+12",
-            "#-1-",
-            "#é12",
-            "whit",
-            "rgb(1,2,3)",
-            "0xffffff",
-        ] {
-            assert!(parse_color(bad).is_err(), "{bad:?} accepted");
-        }
     }
 
     #[test]
@@ -508,7 +401,7 @@ mod tests {
         };
         assert_eq!(r.opts.tolerance, DEFAULT_TOLERANCE);
         assert_eq!(r.opts.backend, Backend::Auto);
-        assert_eq!(r.opts.size, SizeArgs::default());
+        assert_eq!(r.opts.svg, SvgArgs::default());
         assert_eq!(r.thresholds.channel_tolerance, 1);
         assert_eq!(r.thresholds.max_diff_share, 0.0);
         assert_eq!(
@@ -545,15 +438,37 @@ mod tests {
         assert!(parse(&["a.svg", "-o", "d", "--jobs", "0"]).is_err());
         assert!(parse(&["a.svg", "-o", "d", "--expect", "g.png"]).is_err());
         assert!(parse(&["a.svg", "-o", "d", "--jobs", "3", "--skip-existing"]).is_ok());
+        // `-` is standard input or output.
+        let r = parse(&["-", "-"]).unwrap();
+        assert!(r.single().is_some() && r.usage_error().is_none());
+        // --query-all takes one input, --list-fonts none.
+        assert!(parse(&["--query-all", "a.svg"])
+            .unwrap()
+            .usage_error()
+            .is_none());
+        assert!(parse(&["--query-all", "a.svg", "b.png"])
+            .unwrap()
+            .usage_error()
+            .is_some());
+        assert!(parse(&["--list-fonts"]).unwrap().usage_error().is_none());
+        assert!(parse(&["--query-all", "a.svg", "--export-id", "x"]).is_err());
+        assert!(parse(&["a.svg", "b.png", "--update"]).is_err());
+        assert!(parse(&["a.svg", "b.png", "--shard", "1/2"]).is_err());
+        assert!(parse(&["-o", "d", "--files-from", "list"]).is_ok());
     }
 
+    /// `-h` is the height (resvg, rsvg-convert); help is `--help` only.
     #[test]
-    fn share_parsing() {
-        assert_eq!(parse_share("0"), Ok(0.0));
-        assert_eq!(parse_share("0.01"), Ok(0.01));
-        assert_eq!(parse_share("1"), Ok(1.0));
-        for bad in ["-0.1", "1.5", "nan", "inf", "x", ""] {
-            assert!(parse_share(bad).is_err(), "{bad:?} accepted");
-        }
+    fn h_is_height() {
+        let cli = Cli::try_parse_from(["strokex", "render", "a.svg", "b.png", "-h", "60"]).unwrap();
+        let Command::Render(r) = cli.command else {
+            panic!("not render")
+        };
+        assert_eq!(r.opts.svg.size.height, Some(60));
+        let e = Cli::try_parse_from(["strokex", "render", "--help"]).unwrap_err();
+        assert_eq!(e.kind(), clap::error::ErrorKind::DisplayHelp);
+        let e = Cli::try_parse_from(["strokex", "--help"]).unwrap_err();
+        assert_eq!(e.kind(), clap::error::ErrorKind::DisplayHelp);
+        assert!(Cli::try_parse_from(["strokex", "-h"]).is_err());
     }
 }
