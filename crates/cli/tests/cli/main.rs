@@ -18,5 +18,6 @@ mod info;
 mod layering;
 mod render;
 mod snapshots;
+mod suite_text;
 mod util;
 mod warnings;
