@@ -30,7 +30,10 @@
 #
 # Environment: CORPUS (set (a)), OUT_DIR (default: a fresh temp dir, kept
 # for inspection), REPEAT (runs per measurement, the best wall time is kept;
-# default 3). Nothing is written inside the repository except target/.
+# default 3), STROKEX_BIN (the strokex binary to measure instead of the one
+# step 1 builds, e.g. a copy built from an older commit, for before/after
+# comparisons in one session). Nothing is written inside the repository
+# except target/.
 set -euo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)
@@ -44,7 +47,7 @@ mkdir -p "$out_dir"
 
 echo "== building (release)" >&2
 (cd "$root" && cargo build --release -p strokex --bin strokex --example resvg_one >&2)
-strokex=$root/target/release/strokex
+strokex=${STROKEX_BIN:-$root/target/release/strokex}
 resvg_one=$root/target/release/examples/resvg_one
 
 echo "== generating $count SVGs" >&2
