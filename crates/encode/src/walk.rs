@@ -8,13 +8,18 @@
 //!   through their flattened group (usvg lays text out as paths when fonts
 //!   are loaded); a text node with nothing flattened counts as unsupported
 //!   `"text"`.
-//! * Transforms: the stream entry of a path is `root_transform *
-//!   path.abs_transform`, local coordinates to output pixels.
+//! * Transforms are composed while walking, as resvg renders: a group's
+//!   transform is its parent's times its own `transform()`, starting from
+//!   `root_transform`; a path or image takes its group's. (usvg 0.50 leaves
+//!   `abs_transform()` unset on nodes it builds itself, such as the
+//!   background rectangle of `background-color`, text decorations and
+//!   colour-font glyphs.) The roots of clip paths are walked for their
+//!   children only, as resvg does.
 //! * A path with fill and stroke becomes two encoded paths, in usvg's paint
 //!   order (fill first by default). Invisible paths are skipped.
 //! * Clip paths: resvg draws a clip's children with the referencing group's
-//!   absolute transform times the clipPath's own transform, and a clip-path
-//!   on the clipPath with the group's transform alone. The clip's children
+//!   transform times the clipPath's own transform, and a clip-path on the
+//!   clipPath with the group's transform alone. The clip's children
 //!   are encoded fill-only (group opacity 1, paint opaque black: only
 //!   coverage matters; paths without fill are skipped as resvg does) into
 //!   paths of the one path stream, drawn between `BeginClip` and `EndClip`
@@ -117,7 +122,15 @@ impl Builder {
         }
     }
 
-    fn group(&mut self, g: &usvg::Group, base: Affine, walk: &mut Walk) -> Result<(), EncodeError> {
+    /// A group: its transform composed onto `parent`'s.
+    fn group(&mut self, g: &usvg::Group, parent: Affine, walk: &mut Walk) -> Result<(), EncodeError> {
+        let ts = parent.then_apply(Affine::from_usvg(g.transform()));
+        self.group_at(g, ts, walk)
+    }
+
+    /// A group whose transform to output pixels is `ts` (its own already
+    /// composed, or, for the root of a clip path, not applied).
+    fn group_at(&mut self, g: &usvg::Group, ts: Affine, walk: &mut Walk) -> Result<(), EncodeError> {
         let scene_at = self.out.enc.scene.len();
         let draws_at = self.out.enc.draws.len();
         let opacity = if self.clip_mode {
@@ -141,23 +154,24 @@ impl Builder {
                 self.mark_unsupported(idx, "blend-mode");
             }
         }
+        // A transform that overflows f32 is an error where it is used (a
+        // path, a clip), which names that element.
         let mut clip = None;
         if let Some(c) = g.clip_path() {
-            let group_base = base.then_apply(Affine::from_usvg(g.abs_transform()));
-            let name = if g.id().is_empty() {
-                format!("group #{idx}")
-            } else {
-                g.id().to_string()
-            };
-            if group_base.to_f32().is_none() {
+            if ts.to_f32().is_none() {
+                let name = if g.id().is_empty() {
+                    format!("group #{idx}")
+                } else {
+                    g.id().to_string()
+                };
                 return Err(non_finite(name, "transform"));
             }
-            clip = Some(self.clip(c, group_base, walk)?);
+            clip = Some(self.clip(c, ts, walk)?);
         }
         for child in g.children() {
             match child {
-                usvg::Node::Group(cg) => self.group(cg, base, walk)?,
-                usvg::Node::Path(p) => self.path(p, base, walk)?,
+                usvg::Node::Group(cg) => self.group(cg, ts, walk)?,
+                usvg::Node::Path(p) => self.path(p, ts, walk)?,
                 usvg::Node::Image(_) => {
                     // Clips ignore images (resvg draws only paths and text).
                     if !self.clip_mode {
@@ -168,7 +182,7 @@ impl Builder {
                     if t.flattened().children().is_empty() {
                         self.mark_unsupported(idx, "text");
                     } else {
-                        self.group(t.flattened(), base, walk)?;
+                        self.group(t.flattened(), ts, walk)?;
                     }
                 }
             }
@@ -200,7 +214,7 @@ impl Builder {
             return Err(non_finite(format!("clipPath {}", clip.id()), "transform"));
         }
         let mut sub = Builder::new(self.out.enc.width, self.out.enc.height, true);
-        sub.group(clip.root(), base, walk)?;
+        sub.group_at(clip.root(), base, walk)?;
         let inner = match clip.clip_path() {
             Some(c2) => Some(Box::new(self.clip(c2, group_base, walk)?)),
             None => None,
@@ -221,7 +235,9 @@ impl Builder {
         self.out.end_clip();
     }
 
-    fn path(&mut self, p: &usvg::Path, base: Affine, walk: &mut Walk) -> Result<(), EncodeError> {
+    /// A path drawn with its group's transform `full` (usvg paths have no
+    /// transform of their own).
+    fn path(&mut self, p: &usvg::Path, full: Affine, walk: &mut Walk) -> Result<(), EncodeError> {
         let n = walk.paths_seen;
         walk.paths_seen += 1;
         if !p.is_visible() {
@@ -234,7 +250,6 @@ impl Builder {
                 p.id().to_string()
             }
         };
-        let full = base.then_apply(Affine::from_usvg(p.abs_transform()));
         let transform = full
             .to_f32()
             .ok_or_else(|| non_finite(element(), "transform"))?;

@@ -166,10 +166,10 @@ pub enum Expected {
     End,
     BeginClip,
     EndClip,
-    /// A path; `clip` for a clip path (fill only, opaque black, its
-    /// transform a product computed in f64 and rounded, so compared to
-    /// within 1e-5 relative), else a painted path (its transform is usvg's
-    /// own, compared exactly).
+    /// A path; `clip` for a clip path (fill only, opaque black), else a
+    /// painted path. Its transform is the product of the group transforms
+    /// down the tree (resvg's composition), computed in f64 and rounded, so
+    /// it is compared to within 1e-5 relative.
     Path {
         path: ExpectedPath,
         clip: bool,
@@ -181,7 +181,8 @@ pub enum Expected {
 /// their clip; a group that draws nothing is left out with its clip.
 pub fn expected_scene(tree: &usvg::Tree) -> Vec<Expected> {
     let mut out = Vec::new();
-    group(tree.root(), None, &mut out);
+    let id = ts_array(usvg::Transform::identity()).map(f64::from);
+    group(tree.root(), mul(to_ts(id), tree.root().transform()), false, &mut out);
     out
 }
 
@@ -196,34 +197,27 @@ pub fn expected_paths(tree: &usvg::Tree) -> Vec<ExpectedPath> {
         .collect()
 }
 
-/// `clip`: inside a clip path, with the transform of the clip's content.
-fn group(g: &usvg::Group, clip: Option<[f64; 6]>, out: &mut Vec<Expected>) {
+/// A group whose transform to pixels is `ts` (its own included); `clip`:
+/// inside a clip path.
+fn group(g: &usvg::Group, ts: [f64; 6], clip: bool, out: &mut Vec<Expected>) {
     let start = out.len();
-    let opacity = if clip.is_some() {
-        1.0
-    } else {
-        g.opacity().get()
-    };
+    let opacity = if clip { 1.0 } else { g.opacity().get() };
     out.push(Expected::Begin {
         opacity,
         clipped: false,
     });
-    let clip_items = g.clip_path().map(|c| {
-        let base = clip.map_or(ts_array(g.abs_transform()).map(f64::from), |b| {
-            mul(to_ts(b), g.abs_transform())
-        });
-        clip_stream(c, base)
-    });
+    let clip_items = g.clip_path().map(|c| clip_stream(c, ts));
     for n in g.children() {
         match n {
-            usvg::Node::Group(c) => group(c, clip, out),
+            usvg::Node::Group(c) => group(c, mul(to_ts(ts), c.transform()), clip, out),
             usvg::Node::Text(t) => {
-                if !t.flattened().children().is_empty() {
-                    group(t.flattened(), clip, out)
+                let f = t.flattened();
+                if !f.children().is_empty() {
+                    group(f, mul(to_ts(ts), f.transform()), clip, out)
                 }
             }
             usvg::Node::Image(_) => {}
-            usvg::Node::Path(p) => path(p, clip, out),
+            usvg::Node::Path(p) => path(p, ts, clip, out),
         }
     }
     let drew = out[start..]
@@ -250,7 +244,8 @@ fn group(g: &usvg::Group, clip: Option<[f64; 6]>, out: &mut Vec<Expected>) {
 fn clip_stream(c: &usvg::ClipPath, group_base: [f64; 6]) -> Vec<Expected> {
     let base = mul(to_ts(group_base), c.transform());
     let mut out = Vec::new();
-    group(c.root(), Some(base), &mut out);
+    // The clip's root is walked for its children only (resvg).
+    group(c.root(), base, true, &mut out);
     if let Some(inner) = c.clip_path() {
         out.push(Expected::BeginClip);
         out.extend(clip_stream(inner, group_base));
@@ -259,12 +254,12 @@ fn clip_stream(c: &usvg::ClipPath, group_base: [f64; 6]) -> Vec<Expected> {
     out
 }
 
-fn path(p: &usvg::Path, clip: Option<[f64; 6]>, out: &mut Vec<Expected>) {
+fn path(p: &usvg::Path, ts: [f64; 6], clip: bool, out: &mut Vec<Expected>) {
     if !p.is_visible() {
         return;
     }
     let src = source_subpaths(p.data());
-    if let Some(base) = clip {
+    if clip {
         // Clips draw fills only (resvg skips paths without fill).
         let subpaths = expected_fill(&src);
         if p.fill().is_some() && !subpaths.is_empty() {
@@ -272,7 +267,7 @@ fn path(p: &usvg::Path, clip: Option<[f64; 6]>, out: &mut Vec<Expected>) {
                 path: ExpectedPath {
                     id: p.id().to_string(),
                     stroke: false,
-                    transform: to_ts(mul(to_ts(base), p.abs_transform())),
+                    transform: to_ts(ts),
                     subpaths,
                 },
                 clip: true,
@@ -298,7 +293,7 @@ fn path(p: &usvg::Path, clip: Option<[f64; 6]>, out: &mut Vec<Expected>) {
             path: ExpectedPath {
                 id: p.id().to_string(),
                 stroke,
-                transform: p.abs_transform(),
+                transform: to_ts(ts),
                 subpaths,
             },
             clip: false,
@@ -399,15 +394,12 @@ fn check_path(
         return Err(format!("{ctx}: stroke flag"));
     }
     let want = ts_array(e.transform);
-    let same = if clip {
-        d.transform
-            .0
-            .iter()
-            .zip(want)
-            .all(|(a, b)| (a - b).abs() <= 1e-5 * (1.0 + b.abs()))
-    } else {
-        d.transform.0 == want
-    };
+    let same = d
+        .transform
+        .0
+        .iter()
+        .zip(want)
+        .all(|(a, b)| (a - b).abs() <= 1e-5 * (1.0 + b.abs()));
     if !same {
         return Err(format!(
             "{ctx}: transform {:?} vs {:?}",
