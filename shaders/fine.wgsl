@@ -4,8 +4,10 @@
 // (culled 256 commands at a time by the workgroup together).
 //
 // The GPU twin of crates/raster/src/composite.rs (`run_tile`, the command
-// interpreter), crates/raster/src/fine.rs (`piece_pixel_area`, exact area
-// coverage in fixed point) and crates/raster/src/paint.rs (`color_at`).
+// interpreter: groups, clips, masks), crates/raster/src/blend.rs (`blend`,
+// the blend modes), crates/raster/src/fine.rs (`piece_pixel_area`, exact
+// area coverage in fixed point) and crates/raster/src/paint.rs
+// (`color_at`).
 // The invocations share only the culled command list; the fixed-point sums
 // make the result independent of the order of a tile's pieces, which
 // bin.wgsl leaves to thread timing.
@@ -15,8 +17,9 @@
 //             bg: vec4<f32> }, 48 bytes                       = gpu::FineConfig
 //   Cmd     { tag, arg: u32, opacity: f32, flags: u32, bbox: vec4<u32> }, 32 bytes = scene::Cmd
 //           (a DRAW's bbox is its path's tile box, a BEGIN's and its END's
-//           the group's, a BEGIN_CLIP's and its END_CLIP's the clipped
-//           group's; each cut to the clipped groups around it)
+//           the group's, a BEGIN_CLIP's or BEGIN_MASK's and its closer's
+//           the clipped or masked group's; each cut to the clipped and
+//           masked groups around it)
 //   Path    { bbox: vec4<u32>, tile_offset, rule (0 nonzero, 1 even-odd), paint, _pad: u32 },
 //           32 bytes, written by bin.wgsl as `PathBin`       = gpu::GpuPath
 //   Tile    { start, count: u32, backdrop: i32, fill: u32 }, 16 bytes
@@ -83,8 +86,30 @@ const CMD_BEGIN: u32 = 1u;
 const CMD_END: u32 = 2u;
 const CMD_BEGIN_CLIP: u32 = 3u;
 const CMD_END_CLIP: u32 = 4u;
+const CMD_BEGIN_MASK: u32 = 5u; // rust: crate::scene::CMD_BEGIN_MASK
+const CMD_END_MASK: u32 = 6u; // rust: crate::scene::CMD_END_MASK
 const FLAG_LAYER: u32 = 1u;
 const FLAG_NEVER: u32 = 2u;
+const MASK_ALPHA: u32 = 1u; // rust: crate::scene::MASK_ALPHA
+
+// blend.rs: the blend modes an END carries.
+const BLEND_NORMAL: u32 = 0u; // rust: crate::blend::BLEND_NORMAL
+const BLEND_MULTIPLY: u32 = 1u; // rust: crate::blend::BLEND_MULTIPLY
+const BLEND_SCREEN: u32 = 2u; // rust: crate::blend::BLEND_SCREEN
+const BLEND_OVERLAY: u32 = 3u; // rust: crate::blend::BLEND_OVERLAY
+const BLEND_DARKEN: u32 = 4u; // rust: crate::blend::BLEND_DARKEN
+const BLEND_LIGHTEN: u32 = 5u; // rust: crate::blend::BLEND_LIGHTEN
+const BLEND_COLOR_DODGE: u32 = 6u; // rust: crate::blend::BLEND_COLOR_DODGE
+const BLEND_COLOR_BURN: u32 = 7u; // rust: crate::blend::BLEND_COLOR_BURN
+const BLEND_HARD_LIGHT: u32 = 8u; // rust: crate::blend::BLEND_HARD_LIGHT
+const BLEND_SOFT_LIGHT: u32 = 9u; // rust: crate::blend::BLEND_SOFT_LIGHT
+const BLEND_DIFFERENCE: u32 = 10u; // rust: crate::blend::BLEND_DIFFERENCE
+const BLEND_EXCLUSION: u32 = 11u; // rust: crate::blend::BLEND_EXCLUSION
+const BLEND_HUE: u32 = 12u; // rust: crate::blend::BLEND_HUE
+const BLEND_SATURATION: u32 = 13u; // rust: crate::blend::BLEND_SATURATION
+const BLEND_COLOR: u32 = 14u; // rust: crate::blend::BLEND_COLOR
+const BLEND_LUMINOSITY: u32 = 15u; // rust: crate::blend::BLEND_LUMINOSITY
+const BLEND_PLUS_LIGHTER: u32 = 16u; // rust: crate::blend::BLEND_PLUS_LIGHTER
 
 const PAINT_NOTHING: u32 = 0u;
 const PAINT_SOLID: u32 = 1u;
@@ -330,6 +355,184 @@ fn pack(p: vec4<f32>) -> u32 {
     return r | (g << 8u) | (b << 16u) | (a << 24u);
 }
 
+// blend.rs: hard_light, separable, lum, clip_color, set_lum, sat, set_sat,
+// non_separable, blend; composite.rs: mask_value, masked.
+fn hard_light(s: f32, b: f32) -> f32 {
+    if s <= 0.5 {
+        return b * (2.0 * s);
+    }
+    let t = 2.0 * s - 1.0;
+    return b + t - b * t;
+}
+
+fn separable(mode: u32, s: f32, b: f32) -> f32 {
+    switch mode {
+        case BLEND_MULTIPLY: {
+            return s * b;
+        }
+        case BLEND_SCREEN: {
+            return s + b - s * b;
+        }
+        case BLEND_OVERLAY: {
+            return hard_light(b, s);
+        }
+        case BLEND_DARKEN: {
+            return min(s, b);
+        }
+        case BLEND_LIGHTEN: {
+            return max(s, b);
+        }
+        case BLEND_COLOR_DODGE: {
+            if b <= 0.0 {
+                return 0.0;
+            } else if s >= 1.0 {
+                return 1.0;
+            }
+            return min(b / (1.0 - s), 1.0);
+        }
+        case BLEND_COLOR_BURN: {
+            if b >= 1.0 {
+                return 1.0;
+            } else if s <= 0.0 {
+                return 0.0;
+            }
+            return 1.0 - min((1.0 - b) / s, 1.0);
+        }
+        case BLEND_HARD_LIGHT: {
+            return hard_light(s, b);
+        }
+        case BLEND_SOFT_LIGHT: {
+            if s <= 0.5 {
+                return b - (1.0 - 2.0 * s) * b * (1.0 - b);
+            }
+            var d = sqrt(b);
+            if b <= 0.25 {
+                d = ((16.0 * b - 12.0) * b + 4.0) * b;
+            }
+            return b + (2.0 * s - 1.0) * (d - b);
+        }
+        case BLEND_DIFFERENCE: {
+            return abs(s - b);
+        }
+        case BLEND_EXCLUSION: {
+            return s + b - 2.0 * s * b;
+        }
+        default: {
+            return s;
+        }
+    }
+}
+
+fn lum(c: vec3<f32>) -> f32 {
+    return 0.3 * c.x + 0.59 * c.y + 0.11 * c.z;
+}
+
+fn clip_color(c: vec3<f32>) -> vec3<f32> {
+    let l = lum(c);
+    let x = max(max(c.x, c.y), c.z);
+    var out = c;
+    if x > 1.0 {
+        let k = (1.0 - l) / (x - l);
+        out = vec3<f32>(l + (out.x - l) * k, l + (out.y - l) * k, l + (out.z - l) * k);
+    }
+    return max(out, vec3<f32>(0.0));
+}
+
+fn set_lum(c: vec3<f32>, l: f32) -> vec3<f32> {
+    let d = l - lum(c);
+    return clip_color(vec3<f32>(c.x + d, c.y + d, c.z + d));
+}
+
+fn sat(c: vec3<f32>) -> f32 {
+    return max(max(c.x, c.y), c.z) - min(min(c.x, c.y), c.z);
+}
+
+fn set_sat(c: vec3<f32>, s: f32) -> vec3<f32> {
+    let x = max(max(c.x, c.y), c.z);
+    let n = min(min(c.x, c.y), c.z);
+    let range = x - n;
+    if range > 0.0 {
+        return vec3<f32>((c.x - n) * s / range, (c.y - n) * s / range, (c.z - n) * s / range);
+    }
+    return vec3<f32>(0.0);
+}
+
+fn non_separable(mode: u32, s: vec3<f32>, b: vec3<f32>) -> vec3<f32> {
+    switch mode {
+        case BLEND_HUE: {
+            return set_lum(set_sat(s, sat(b)), lum(b));
+        }
+        case BLEND_SATURATION: {
+            return set_lum(set_sat(b, sat(s)), lum(b));
+        }
+        case BLEND_COLOR: {
+            return set_lum(s, lum(b));
+        }
+        default: {
+            return set_lum(b, lum(s));
+        }
+    }
+}
+
+fn blend(mode: u32, s: vec4<f32>, d: vec4<f32>) -> vec4<f32> {
+    let sa = s.w;
+    let da = d.w;
+    if mode == BLEND_NORMAL {
+        let inv = 1.0 - sa;
+        return vec4<f32>(s.x + d.x * inv, s.y + d.y * inv, s.z + d.z * inv, sa + da * inv);
+    }
+    if mode == BLEND_PLUS_LIGHTER {
+        return min(s + d, vec4<f32>(1.0));
+    }
+    var out = vec4<f32>(
+        s.x * (1.0 - da) + d.x * (1.0 - sa),
+        s.y * (1.0 - da) + d.y * (1.0 - sa),
+        s.z * (1.0 - da) + d.z * (1.0 - sa),
+        sa + da - sa * da,
+    );
+    if sa > 0.0 && da > 0.0 {
+        let isa = 1.0 / sa;
+        let ida = 1.0 / da;
+        let su = clamp(vec3<f32>(s.x * isa, s.y * isa, s.z * isa), vec3<f32>(0.0), vec3<f32>(1.0));
+        let bu = clamp(vec3<f32>(d.x * ida, d.y * ida, d.z * ida), vec3<f32>(0.0), vec3<f32>(1.0));
+        var f: vec3<f32>;
+        if mode >= BLEND_HUE {
+            f = non_separable(mode, su, bu);
+        } else {
+            f = vec3<f32>(separable(mode, su.x, bu.x), separable(mode, su.y, bu.y), separable(mode, su.z, bu.z));
+        }
+        let k = sa * da;
+        out = vec4<f32>(out.x + k * f.x, out.y + k * f.y, out.z + k * f.z, out.w);
+    }
+    return out;
+}
+
+fn mask_byte(v: f32) -> f32 {
+    return floor(clamp(v, 0.0, 1.0) * 255.0 + 0.5);
+}
+
+fn mask_value(kind: u32, m: vec4<f32>) -> f32 {
+    let a8 = mask_byte(m.w);
+    if kind == MASK_ALPHA {
+        return a8 / 255.0;
+    }
+    let a = a8 / 255.0;
+    var r = mask_byte(m.x) / 255.0;
+    var g = mask_byte(m.y) / 255.0;
+    var b = mask_byte(m.z) / 255.0;
+    if a8 != 0.0 {
+        r = r / a;
+        g = g / a;
+        b = b / a;
+    }
+    let luma = r * 0.2126 + g * 0.7152 + b * 0.0722;
+    return ceil(clamp((luma * a) * 255.0, 0.0, 255.0)) / 255.0;
+}
+
+fn masked(c: vec4<f32>, v: f32) -> vec4<f32> {
+    return floor(clamp(c * v, vec4<f32>(0.0), vec4<f32>(1.0)) * 255.0 + 0.5) / 255.0;
+}
+
 // The commands of one chunk that this tile needs (every command but the
 // DRAWs whose box misses the tile), in stream order.
 var<workgroup> wg_list: array<u32, 256>;
@@ -430,7 +633,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) l
                         depth += 1u;
                     }
                 }
-                case CMD_BEGIN_CLIP: {
+                case CMD_BEGIN_CLIP, CMD_BEGIN_MASK: {
                     if skipping > 0u {
                         skipping += 1u;
                     } else {
@@ -448,7 +651,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) l
                         if depth > 0u {
                             d = layers[depth - 1u];
                         }
-                        d = l + d * (1.0 - l.w);
+                        d = blend(cmd.arg, l, d);
                         if depth > 0u {
                             layers[depth - 1u] = d;
                         } else {
@@ -456,16 +659,24 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) l
                         }
                     }
                 }
-                case CMD_END_CLIP: {
+                case CMD_END_CLIP, CMD_END_MASK: {
                     if skipping > 0u {
                         skipping -= 1u;
                     } else {
                         depth -= 1u;
-                        let m = layers[depth].w;
+                        var d = base;
                         if depth > 0u {
-                            layers[depth - 1u] = layers[depth - 1u] * m;
+                            d = layers[depth - 1u];
+                        }
+                        if cmd.tag == CMD_END_MASK {
+                            d = masked(d, mask_value(cmd.arg, layers[depth]));
                         } else {
-                            base = base * m;
+                            d = d * layers[depth].w;
+                        }
+                        if depth > 0u {
+                            layers[depth - 1u] = d;
+                        } else {
+                            base = d;
                         }
                     }
                 }

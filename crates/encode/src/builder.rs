@@ -109,11 +109,7 @@ impl EncodingBuilder {
     /// path is drawn in it unless groups are opened.
     pub fn new(width: u32, height: u32) -> EncodingBuilder {
         let mut b = EncodingBuilder::bare(width, height);
-        b.begin_group(Group {
-            opacity: 1.0,
-            clipped: false,
-            unsupported: Vec::new(),
-        });
+        b.begin_group(Group::plain());
         b.flat_root = true;
         b
     }
@@ -153,6 +149,15 @@ impl EncodingBuilder {
 
     pub fn end_clip(&mut self) {
         self.enc.scene.push(SceneItem::EndClip);
+    }
+
+    /// Opens a mask of the group being closed; mark that group `masked`.
+    pub fn begin_mask(&mut self, kind: crate::MaskKind) {
+        self.enc.scene.push(SceneItem::BeginMask(kind));
+    }
+
+    pub fn end_mask(&mut self) {
+        self.enc.scene.push(SceneItem::EndMask);
     }
 
     /// Append one path and its `Draw` item. Returns false when it encoded

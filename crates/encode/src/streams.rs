@@ -247,13 +247,57 @@ pub struct Draw {
     pub id: String,
 }
 
+/// How a group's layer is composited onto what lies below it
+/// (`mix-blend-mode`, Compositing and Blending Level 1). The values are
+/// shared with the fine stage (`BLEND_*` in `shaders/fine.wgsl`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+#[repr(u8)]
+pub enum BlendMode {
+    #[default]
+    Normal = 0,
+    Multiply = 1,
+    Screen = 2,
+    Overlay = 3,
+    Darken = 4,
+    Lighten = 5,
+    ColorDodge = 6,
+    ColorBurn = 7,
+    HardLight = 8,
+    SoftLight = 9,
+    Difference = 10,
+    Exclusion = 11,
+    Hue = 12,
+    Saturation = 13,
+    Color = 14,
+    Luminosity = 15,
+    /// `plus-lighter`: the sum, clamped.
+    PlusLighter = 16,
+}
+
+/// What a mask takes from its content (`mask-type`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(u8)]
+pub enum MaskKind {
+    /// `0.2126 R + 0.7152 G + 0.0722 B` of the premultiplied content.
+    Luminance = 0,
+    Alpha = 1,
+}
+
 /// A group of the scene: what its `Begin` item opens.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Group {
     pub opacity: f32,
     /// Whether the group's clip follows its content: a `BeginClip` …
-    /// `EndClip` span just before its `End`.
+    /// `EndClip` span after its content.
     pub clipped: bool,
+    /// Whether one or more masks follow (its content and clip): `BeginMask`
+    /// … `EndMask` spans just before its `End`.
+    pub masked: bool,
+    pub blend: BlendMode,
+    /// `isolation: isolate`: the group draws into a layer of its own even
+    /// when nothing else asks for one, so blending inside it sees only its
+    /// own content.
+    pub isolate: bool,
     /// Features of this group, or of images/text directly in it, that the
     /// renderer does not draw yet: "mask", "filter", "blend-mode", "image",
     /// "text". Groups inside clip paths record none (clips ignore them).
@@ -261,19 +305,34 @@ pub struct Group {
 }
 
 impl Group {
-    /// Whether the group draws into a layer of its own: it has an opacity
-    /// below 1 or a clip.
+    /// A group with nothing but its content: opacity 1, no clip or mask,
+    /// normal blending.
+    pub fn plain() -> Group {
+        Group {
+            opacity: 1.0,
+            clipped: false,
+            masked: false,
+            blend: BlendMode::Normal,
+            isolate: false,
+            unsupported: Vec::new(),
+        }
+    }
+
+    /// Whether the group draws into a layer of its own (usvg's
+    /// `should_isolate`, filters aside): an opacity below 1, a clip, a mask,
+    /// a blend mode or `isolation: isolate`.
     pub fn needs_layer(&self) -> bool {
-        self.opacity < 1.0 || self.clipped
+        self.opacity < 1.0
+            || self.clipped
+            || self.masked
+            || self.blend != BlendMode::Normal
+            || self.isolate
     }
 
     /// Whether the group is left out of the picture: its content needs a
-    /// mask or filter, which are not drawn yet (nothing rather than
-    /// something wrong).
+    /// filter, which is not drawn yet (nothing rather than something wrong).
     pub fn never_drawn(&self) -> bool {
-        self.unsupported
-            .iter()
-            .any(|u| *u == "mask" || *u == "filter")
+        self.unsupported.contains(&"filter")
     }
 }
 
@@ -281,9 +340,14 @@ impl Group {
 /// the drawing in paint order, as vello's draw tags give it. Paths are drawn
 /// by `Draw`; a group's items lie between its `Begin` and `End`:
 ///
-/// `Begin(g) content [BeginClip clip-content EndClip] End`
+/// `Begin(g) content [BeginClip clip-content EndClip] [BeginMask(k)
+/// mask-content EndMask]* End`
 ///
-/// The bracket is there exactly when `groups[g].clipped`. Clip content is
+/// The clip bracket is there exactly when `groups[g].clipped`, one or more
+/// mask spans exactly when `groups[g].masked`: each multiplies the group's
+/// layer by the luminance or alpha of its content (a mask's own mask is the
+/// next span, so the product is the same as resvg's nesting; a mask's region
+/// is a clip span at the end of its content). Clip content is
 /// drawn for its coverage only (its paths are opaque black fills) and may
 /// hold groups with clips of their own; a clip that is itself clipped
 /// (`clip-path` on a `clipPath`) nests one more `BeginClip … EndClip` at the
@@ -300,6 +364,11 @@ pub enum SceneItem {
     /// The clip content of the group (or clip) being closed follows.
     BeginClip,
     EndClip,
+    /// A mask of the group being closed follows: painted content (groups,
+    /// clips, masks of its own) whose luminance or alpha multiplies the
+    /// group's layer at `EndMask`.
+    BeginMask(MaskKind),
+    EndMask,
     /// Close the innermost open group.
     End,
 }

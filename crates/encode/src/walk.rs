@@ -36,7 +36,10 @@ use std::collections::BTreeSet;
 use crate::affine::Affine;
 use crate::builder::{EncodingBuilder, Subpath};
 use crate::subpath;
-use crate::{Color, Draw, EncodeError, EncodeOptions, Encoding, Group, Paint, Style, Transform};
+use crate::{
+    BlendMode, Color, Draw, EncodeError, EncodeOptions, Encoding, Group, MaskKind, Paint, Style,
+    Transform,
+};
 
 /// Shared across the main encoding and its clip encodings.
 struct Walk {
@@ -98,6 +101,43 @@ fn non_finite(element: String, what: &'static str) -> EncodeError {
     EncodeError::NonFinite { element, what }
 }
 
+/// The draw of a path inside a clip: opaque black (only coverage counts).
+fn clip_draw(id: &str) -> Draw {
+    Draw {
+        paint: Paint::Solid(Color {
+            r: 0.0,
+            g: 0.0,
+            b: 0.0,
+            a: 1.0,
+        }),
+        opacity: 1.0,
+        id: id.to_string(),
+    }
+}
+
+fn blend_mode(m: usvg::BlendMode) -> BlendMode {
+    use usvg::BlendMode as U;
+    match m {
+        U::Normal => BlendMode::Normal,
+        U::Multiply => BlendMode::Multiply,
+        U::Screen => BlendMode::Screen,
+        U::Overlay => BlendMode::Overlay,
+        U::Darken => BlendMode::Darken,
+        U::Lighten => BlendMode::Lighten,
+        U::ColorDodge => BlendMode::ColorDodge,
+        U::ColorBurn => BlendMode::ColorBurn,
+        U::HardLight => BlendMode::HardLight,
+        U::SoftLight => BlendMode::SoftLight,
+        U::Difference => BlendMode::Difference,
+        U::Exclusion => BlendMode::Exclusion,
+        U::Hue => BlendMode::Hue,
+        U::Saturation => BlendMode::Saturation,
+        U::Color => BlendMode::Color,
+        U::Luminosity => BlendMode::Luminosity,
+        U::PlusLighter => BlendMode::PlusLighter,
+    }
+}
+
 impl Builder {
     fn new(width: u32, height: u32, clip_mode: bool) -> Builder {
         Builder {
@@ -138,21 +178,20 @@ impl Builder {
         } else {
             g.opacity().get()
         };
+        // Clips take coverage only: no opacity, blending or masks inside.
+        let (blend, isolate) = if self.clip_mode {
+            (BlendMode::Normal, false)
+        } else {
+            (blend_mode(g.blend_mode()), g.isolate())
+        };
         let idx = self.out.begin_group(Group {
             opacity,
-            clipped: false,
-            unsupported: Vec::new(),
+            blend,
+            isolate,
+            ..Group::plain()
         });
-        if !self.clip_mode {
-            if g.mask().is_some() {
-                self.mark_unsupported(idx, "mask");
-            }
-            if !g.filters().is_empty() {
-                self.mark_unsupported(idx, "filter");
-            }
-            if g.blend_mode() != usvg::BlendMode::Normal {
-                self.mark_unsupported(idx, "blend-mode");
-            }
+        if !self.clip_mode && !g.filters().is_empty() {
+            self.mark_unsupported(idx, "filter");
         }
         // A transform that overflows f32 is an error where it is used (a
         // path, a clip), which names that element.
@@ -168,24 +207,12 @@ impl Builder {
             }
             clip = Some(self.clip(c, ts, walk)?);
         }
+        let masks = match g.mask() {
+            Some(m) if !self.clip_mode => self.masks(m, ts, walk)?,
+            _ => Vec::new(),
+        };
         for child in g.children() {
-            match child {
-                usvg::Node::Group(cg) => self.group(cg, ts, walk)?,
-                usvg::Node::Path(p) => self.path(p, ts, walk)?,
-                usvg::Node::Image(_) => {
-                    // Clips ignore images (resvg draws only paths and text).
-                    if !self.clip_mode {
-                        self.mark_unsupported(idx, "image");
-                    }
-                }
-                usvg::Node::Text(t) => {
-                    if t.flattened().children().is_empty() {
-                        self.mark_unsupported(idx, "text");
-                    } else {
-                        self.group(t.flattened(), ts, walk)?;
-                    }
-                }
-            }
+            self.child(child, idx, ts, walk)?;
         }
         if self.out.enc.draws.len() == draws_at {
             // The group draws nothing, so neither it nor its clip can change
@@ -198,8 +225,110 @@ impl Builder {
             self.out.enc.groups[idx as usize].clipped = true;
             self.write_clip(c);
         }
+        if !masks.is_empty() {
+            self.out.enc.groups[idx as usize].masked = true;
+            for (kind, enc) in masks {
+                self.out.begin_mask(kind);
+                self.out.append(enc);
+                self.out.end_mask();
+            }
+        }
         self.out.end_group();
         Ok(())
+    }
+
+    /// Encodes a mask and the masks of that mask, each on its own, to be
+    /// written after the masked group's content (and clip) as sequential
+    /// mask spans. As resvg: a mask's content is its root's children drawn
+    /// with the masked group's transform `ts`, clipped to the mask's region
+    /// (`mask.rect()`, in the same user space); a mask with no content masks
+    /// everything out; a mask's own mask multiplies the group's layer too.
+    fn masks(
+        &mut self,
+        first: &usvg::Mask,
+        ts: Affine,
+        walk: &mut Walk,
+    ) -> Result<Vec<(MaskKind, Encoding)>, EncodeError> {
+        let mut out = Vec::new();
+        let mut next = Some(first);
+        while let Some(m) = next {
+            let name = || format!("mask {}", m.id());
+            let region = ts
+                .to_f32()
+                .ok_or_else(|| non_finite(name(), "transform"))?;
+            let mut sub = Builder::new(self.out.enc.width, self.out.enc.height, false);
+            let root = sub.out.begin_group(Group::plain());
+            let draws_at = sub.out.enc.draws.len();
+            for child in m.root().children() {
+                sub.child(child, root, ts, walk)?;
+            }
+            if sub.out.enc.draws.len() == draws_at {
+                // Nothing drawn: the mask hides the whole group.
+                sub.out.enc.scene.clear();
+                sub.out.enc.groups.clear();
+            } else {
+                sub.out.enc.groups[root as usize].clipped = true;
+                let r = m.rect();
+                let rect = crate::builder::Subpath::polyline(
+                    &[
+                        [r.left(), r.top()],
+                        [r.right(), r.top()],
+                        [r.right(), r.bottom()],
+                        [r.left(), r.bottom()],
+                    ],
+                    true,
+                );
+                sub.out.begin_clip();
+                sub.out
+                    .try_path(
+                        region,
+                        &crate::style::fill_style(usvg::FillRule::NonZero),
+                        clip_draw(m.id()),
+                        &[rect],
+                    )
+                    .map_err(|w| non_finite(name(), w))?;
+                sub.out.end_clip();
+                sub.out.end_group();
+            }
+            let enc = sub.finish();
+            self.unsupported.extend(enc.unsupported.iter().copied());
+            let kind = match m.kind() {
+                usvg::MaskType::Luminance => MaskKind::Luminance,
+                usvg::MaskType::Alpha => MaskKind::Alpha,
+            };
+            out.push((kind, enc));
+            next = m.mask();
+        }
+        Ok(out)
+    }
+
+    /// One child of group `idx`, whose transform is `ts`.
+    fn child(
+        &mut self,
+        child: &usvg::Node,
+        idx: u32,
+        ts: Affine,
+        walk: &mut Walk,
+    ) -> Result<(), EncodeError> {
+        match child {
+            usvg::Node::Group(cg) => self.group(cg, ts, walk),
+            usvg::Node::Path(p) => self.path(p, ts, walk),
+            usvg::Node::Image(_) => {
+                // Clips ignore images (resvg draws only paths and text).
+                if !self.clip_mode {
+                    self.mark_unsupported(idx, "image");
+                }
+                Ok(())
+            }
+            usvg::Node::Text(t) => {
+                if t.flattened().children().is_empty() {
+                    self.mark_unsupported(idx, "text");
+                    Ok(())
+                } else {
+                    self.group(t.flattened(), ts, walk)
+                }
+            }
+        }
     }
 
     /// Encodes a clip path on its own, for [`Builder::write_clip`].
@@ -285,16 +414,7 @@ impl Builder {
 
         if self.clip_mode {
             if let Some(f) = p.fill() {
-                let draw = Draw {
-                    paint: Paint::Solid(Color {
-                        r: 0.0,
-                        g: 0.0,
-                        b: 0.0,
-                        a: 1.0,
-                    }),
-                    opacity: 1.0,
-                    id: p.id().to_string(),
-                };
+                let draw = clip_draw(p.id());
                 let prepared: Vec<_> = subs.iter().filter_map(subpath::prepare_fill).collect();
                 self.push(
                     &prepared,

@@ -19,6 +19,7 @@
 //! path's coverage mask.
 
 pub mod bin;
+pub mod blend;
 pub mod composite;
 pub mod coverage;
 pub mod fine;

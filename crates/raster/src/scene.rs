@@ -10,9 +10,11 @@
 //! | --- | --- |
 //! | `DRAW path` | source-over the path's paint, by its coverage, onto the top layer |
 //! | `BEGIN skip flags bbox` | a group starts. With `NEVER` (mask or filter: not drawn) or outside `bbox` the tile jumps `skip` commands, to just past the group's `END`; else with `LAYER` it pushes a transparent layer |
-//! | `END opacity flags bbox` | with `LAYER`: pop layer `l`, then `top ← l·opacity + top·(1 − l_a·opacity)`; `bbox` is its `BEGIN`'s |
+//! | `END blend opacity flags bbox` | with `LAYER`: pop layer `l`, then composite `s = l·opacity` onto the top layer with blend mode `blend` ([`crate::blend`]; normal: `top ← s + top·(1 − s_a)`); `bbox` is its `BEGIN`'s |
 //! | `BEGIN_CLIP bbox` | push a transparent layer for a clip's own drawing |
 //! | `END_CLIP bbox` | pop layer `m`, then `top ← top · m_a` (every channel) |
+//! | `BEGIN_MASK kind bbox` | push a transparent layer for a mask's own drawing |
+//! | `END_MASK kind bbox` | pop layer `m`, then `top ← top · v` with `v` its alpha or its luminance `0.2126 m_r + 0.7152 m_g + 0.0722 m_b` (premultiplied, clamped to `[0, 1]`) |
 //!
 //! The commands are the encoding's scene items one for one
 //! ([`strokex_encode::SceneItem`]): a group with a clip is `BEGIN(LAYER)
@@ -30,7 +32,7 @@
 //! drops every command whose box misses its tile before any pixel runs the
 //! stream, which gives the pixels of the CPU's jump.
 
-use strokex_encode::{Encoding, FillRule, SceneItem};
+use strokex_encode::{Encoding, FillRule, MaskKind, SceneItem};
 
 use crate::paint::PaintRecord;
 use crate::validate::{check, path_rules};
@@ -41,6 +43,12 @@ pub const CMD_BEGIN: u32 = 1;
 pub const CMD_END: u32 = 2;
 pub const CMD_BEGIN_CLIP: u32 = 3;
 pub const CMD_END_CLIP: u32 = 4;
+pub const CMD_BEGIN_MASK: u32 = 5;
+pub const CMD_END_MASK: u32 = 6;
+
+/// `BEGIN_MASK`/`END_MASK` argument: the mask's kind.
+pub const MASK_LUMINANCE: u32 = 0;
+pub const MASK_ALPHA: u32 = 1;
 
 /// `BEGIN`/`END` flag: the group draws into its own layer.
 pub const FLAG_LAYER: u32 = 1;
@@ -51,8 +59,9 @@ pub const FLAG_NEVER: u32 = 2;
 pub const MAX_CMDS: usize = 1 << 24;
 
 /// One command, 32 bytes; WGSL `struct Cmd { tag: u32, arg: u32, opacity:
-/// f32, flags: u32, bbox: vec4<u32> }`. `arg` is the path of a `DRAW` and
-/// the skip of a `BEGIN`; `bbox` is `[x0, y0, x1, y1)` in tiles.
+/// f32, flags: u32, bbox: vec4<u32> }`. `arg` is the path of a `DRAW`, the
+/// skip of a `BEGIN`, the blend mode of an `END` and the kind of a mask
+/// command; `bbox` is `[x0, y0, x1, y1)` in tiles.
 #[derive(Clone, Copy, Debug, PartialEq, Default, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 pub struct Cmd {
@@ -101,8 +110,10 @@ pub fn flatten_scene(enc: &Encoding) -> Result<FlatScene, RasterError> {
         scene.paths.push(ScenePath { rule, paint });
     }
     let mut cmds: Vec<Cmd> = Vec::with_capacity(enc.scene.len());
-    // The BEGIN of each open group, and the group.
+    // The BEGIN of each open group, and the group; the kind of each open
+    // mask.
     let mut open: Vec<(usize, u32)> = Vec::new();
+    let mut masks: Vec<u32> = Vec::new();
     for item in &enc.scene {
         let cmd = match *item {
             SceneItem::Draw(i) => Cmd {
@@ -130,9 +141,11 @@ pub fn flatten_scene(enc: &Encoding) -> Result<FlatScene, RasterError> {
                 // `check` balanced the stream.
                 let (at, g) = open.pop().expect("a BEGIN for every END");
                 cmds[at].arg = (cmds.len() - at) as u32;
+                let group = &enc.groups[g as usize];
                 Cmd {
                     tag: CMD_END,
-                    opacity: enc.groups[g as usize].opacity,
+                    arg: group.blend as u32,
+                    opacity: group.opacity,
                     flags: cmds[at].flags & FLAG_LAYER,
                     ..Cmd::default()
                 }
@@ -145,6 +158,20 @@ pub fn flatten_scene(enc: &Encoding) -> Result<FlatScene, RasterError> {
                 tag: CMD_END_CLIP,
                 ..Cmd::default()
             },
+            SceneItem::BeginMask(kind) => {
+                masks.push(mask_arg(kind));
+                Cmd {
+                    tag: CMD_BEGIN_MASK,
+                    arg: mask_arg(kind),
+                    ..Cmd::default()
+                }
+            }
+            SceneItem::EndMask => Cmd {
+                tag: CMD_END_MASK,
+                // `check` paired every EndMask with its BeginMask.
+                arg: masks.pop().unwrap_or(MASK_LUMINANCE),
+                ..Cmd::default()
+            },
         };
         cmds.push(cmd);
     }
@@ -153,15 +180,22 @@ pub fn flatten_scene(enc: &Encoding) -> Result<FlatScene, RasterError> {
     Ok(scene)
 }
 
+fn mask_arg(kind: MaskKind) -> u32 {
+    match kind {
+        MaskKind::Luminance => MASK_LUMINANCE,
+        MaskKind::Alpha => MASK_ALPHA,
+    }
+}
+
 /// Deepest layer stack the stream needs.
 pub fn max_depth(cmds: &[Cmd]) -> u32 {
     let (mut d, mut m) = (0u32, 0u32);
     for c in cmds {
         match c.tag {
             CMD_BEGIN if c.flags & FLAG_LAYER != 0 => d += 1,
-            CMD_BEGIN_CLIP => d += 1,
+            CMD_BEGIN_CLIP | CMD_BEGIN_MASK => d += 1,
             CMD_END if c.flags & FLAG_LAYER != 0 => d = d.saturating_sub(1),
-            CMD_END_CLIP => d = d.saturating_sub(1),
+            CMD_END_CLIP | CMD_END_MASK => d = d.saturating_sub(1),
             _ => {}
         }
         m = m.max(d);
@@ -188,14 +222,14 @@ fn meet(a: [u32; 4], b: [u32; 4]) -> [u32; 4] {
 ///   when `x1 <= x0`);
 /// * a `BEGIN` and its `END`: the union of the boxes of the paths drawn
 ///   inside the group, not counting those of its clip streams (module docs);
-/// * a `BEGIN_CLIP` and its `END_CLIP`: the box of the group the clip
-///   belongs to (outside it the group draws nothing, so its mask is never
-///   used).
+/// * a `BEGIN_CLIP` or `BEGIN_MASK` and its closing command: the box of the
+///   group the clip or mask belongs to (outside it the group draws nothing,
+///   so its clip or mask is never used).
 ///
-/// Every box is then cut down to the boxes of the clipped groups around it,
-/// so the content of a clip stream lies in its `BEGIN_CLIP`'s box, as the
-/// content of a group lies in its `BEGIN`'s: dropping the opening command
-/// where it misses the tile drops the whole stream there.
+/// Every box is then cut down to the boxes of the clipped and masked groups
+/// around it, so the content of a clip or mask stream lies in its opener's
+/// box, as the content of a group lies in its `BEGIN`'s: dropping the
+/// opening command where it misses the tile drops the whole stream there.
 pub fn group_bboxes(cmds: &mut [Cmd], path_bbox: &[[u32; 4]]) {
     // Open BEGINs, with `None` marking a clip stream: a draw widens the
     // BEGINs above the nearest clip marker only.
@@ -206,8 +240,8 @@ pub fn group_bboxes(cmds: &mut [Cmd], path_bbox: &[[u32; 4]]) {
                 cmds[i].bbox = [u32::MAX, u32::MAX, 0, 0];
                 open.push(Some(i));
             }
-            CMD_BEGIN_CLIP => open.push(None),
-            CMD_END | CMD_END_CLIP => {
+            CMD_BEGIN_CLIP | CMD_BEGIN_MASK => open.push(None),
+            CMD_END | CMD_END_CLIP | CMD_END_MASK => {
                 open.pop();
             }
             CMD_DRAW => {
@@ -245,7 +279,7 @@ pub fn group_bboxes(cmds: &mut [Cmd], path_bbox: &[[u32; 4]]) {
                 cmds[i].bbox = meet(cmds[i].bbox, limit);
                 openers.push(i);
             }
-            CMD_BEGIN_CLIP => {
+            CMD_BEGIN_CLIP | CMD_BEGIN_MASK => {
                 limits.push(limit);
                 if let Some(&g) = openers.last() {
                     limit = meet(limit, cmds[g].bbox);
@@ -253,10 +287,10 @@ pub fn group_bboxes(cmds: &mut [Cmd], path_bbox: &[[u32; 4]]) {
                 cmds[i].bbox = limit;
                 openers.push(i);
             }
-            CMD_END | CMD_END_CLIP => {
+            CMD_END | CMD_END_CLIP | CMD_END_MASK => {
                 if let Some(at) = openers.pop() {
                     cmds[i].bbox = cmds[at].bbox;
-                    if cmds[at].tag == CMD_BEGIN_CLIP {
+                    if matches!(cmds[at].tag, CMD_BEGIN_CLIP | CMD_BEGIN_MASK) {
                         limit = limits.pop().unwrap_or(ALL);
                     }
                 }

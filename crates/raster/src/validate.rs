@@ -59,9 +59,15 @@ pub(crate) fn check(enc: &Encoding) -> Result<(), RasterError> {
             return Err(bad(format!("draw {i}: opacity {}", d.opacity)));
         }
     }
-    // Open spans: Some(group) for a group, None for a clip; and whether the
-    // group's clip has been seen.
-    let mut open: Vec<(Option<u32>, bool)> = Vec::new();
+    // Open spans, and for a group how far its tail has come.
+    enum Span {
+        /// A group: its index, whether its clip was seen, masks seen.
+        Group(u32, bool, u32),
+        /// A clip: whether its own clip was seen.
+        Clip(bool),
+        Mask,
+    }
+    let mut open: Vec<Span> = Vec::new();
     let (mut next_draw, mut next_group) = (0u32, 0u32);
     for (at, item) in enc.scene.iter().enumerate() {
         let err = |m: &str| bad(format!("scene item {at}: {m}"));
@@ -70,8 +76,13 @@ pub(crate) fn check(enc: &Encoding) -> Result<(), RasterError> {
                 if i != next_draw || i as usize >= enc.draws.len() {
                     return Err(err(&format!("draws path {i}, expected {next_draw}")));
                 }
-                if open.is_empty() {
-                    return Err(err("draw outside any group"));
+                match open.last() {
+                    None => return Err(err("draw outside any group")),
+                    Some(Span::Group(_, clip, masks)) if *clip || *masks > 0 => {
+                        return Err(err("draw after the group's clip or mask"));
+                    }
+                    Some(Span::Clip(true)) => return Err(err("draw after a clip's own clip")),
+                    _ => {}
                 }
                 next_draw += 1;
             }
@@ -79,38 +90,55 @@ pub(crate) fn check(enc: &Encoding) -> Result<(), RasterError> {
                 if g != next_group || g as usize >= enc.groups.len() {
                     return Err(err(&format!("opens group {g}, expected {next_group}")));
                 }
+                if let Some(Span::Group(_, clip, masks)) = open.last() {
+                    if *clip || *masks > 0 {
+                        return Err(err("group after the parent's clip or mask"));
+                    }
+                }
                 next_group += 1;
-                open.push((Some(g), false));
+                open.push(Span::Group(g, false, 0));
             }
             SceneItem::BeginClip => match open.last_mut() {
-                Some((Some(g), seen)) if enc.groups[*g as usize].clipped && !*seen => {
+                Some(Span::Group(g, seen, 0)) if enc.groups[*g as usize].clipped && !*seen => {
                     *seen = true;
-                    open.push((None, false));
+                    open.push(Span::Clip(false));
                 }
                 // A clip of a clip path nests at the end of the clip.
-                Some((None, seen)) if !*seen => {
+                Some(Span::Clip(seen)) if !*seen => {
                     *seen = true;
-                    open.push((None, false));
+                    open.push(Span::Clip(false));
                 }
                 _ => return Err(err("a clip where none belongs")),
             },
             SceneItem::EndClip => match open.pop() {
-                Some((None, _)) => {}
+                Some(Span::Clip(_)) => {}
                 _ => return Err(err("EndClip without BeginClip")),
             },
+            SceneItem::BeginMask(_) => match open.last_mut() {
+                Some(Span::Group(g, _, masks)) if enc.groups[*g as usize].masked => {
+                    *masks += 1;
+                    open.push(Span::Mask);
+                }
+                _ => return Err(err("a mask where none belongs")),
+            },
+            SceneItem::EndMask => match open.pop() {
+                Some(Span::Mask) => {}
+                _ => return Err(err("EndMask without BeginMask")),
+            },
             SceneItem::End => match open.pop() {
-                Some((Some(g), seen)) => {
-                    if enc.groups[g as usize].clipped != seen {
-                        return Err(err(&format!("group {g}: clip missing or not declared")));
+                Some(Span::Group(g, clip, masks)) => {
+                    let group = &enc.groups[g as usize];
+                    if group.clipped != clip || group.masked != (masks > 0) {
+                        return Err(err(&format!(
+                            "group {g}: clip or mask missing or not declared"
+                        )));
                     }
                 }
                 _ => return Err(err("End without Begin")),
             },
         }
         if open.len() > MAX_NESTING {
-            return Err(err(&format!(
-                "groups and clips nested deeper than {MAX_NESTING}"
-            )));
+            return Err(err(&format!("groups and clips nested deeper than {MAX_NESTING}")));
         }
     }
     if !open.is_empty() {

@@ -295,8 +295,8 @@ fn unsupported_features_warn_once_and_draw_nothing() {
         1.0,
     );
     let m = s.begin(1.0, false);
-    s.enc.groups[m as usize].unsupported.push("mask");
-    s.enc.unsupported.push("mask");
+    s.enc.groups[m as usize].unsupported.push("filter");
+    s.enc.unsupported.push("filter");
     s.fill(&rect(0.0, 0.0, 32.0, 32.0), NZ, solid(1.0, 0.0, 0.0), 1.0);
     s.end();
     let b = s.begin(1.0, false);
@@ -304,8 +304,9 @@ fn unsupported_features_warn_once_and_draw_nothing() {
     s.fill(&rect(16.0, 16.0, 32.0, 32.0), NZ, solid(0.0, 1.0, 0.0), 1.0);
     s.end();
     let r = draw(&s, None);
-    assert_eq!(r.warnings, vec!["blend-mode", "mask", "pattern"]);
-    // Pattern and masked group: nothing; blend-mode group: drawn normally.
+    assert_eq!(r.warnings, vec!["blend-mode", "filter", "pattern"]);
+    // Pattern and filtered group: nothing; a group marked with a feature
+    // that does not stop drawing is drawn.
     assert_eq!(r.image.pixel(4, 4), [0, 0, 0, 0]);
     assert_eq!(r.image.pixel(20, 20), [0, 255, 0, 255]);
 }
@@ -409,5 +410,127 @@ fn malformed_encodings_are_errors() {
     assert!(matches!(
         render(&good, &lines, None),
         Err(RasterError::Path { path_ix: 0, .. })
+    ));
+}
+
+#[test]
+fn masks_multiply_the_group_by_alpha_or_luminance() {
+    use strokex_encode::{MaskKind, SceneItem};
+    // A white square group, masked by a rect of grey (0.5, 0.5, 0.5) at
+    // alpha 0.5 over its left half: a luminance mask lets ⌈255 · 0.5 · 0.5⌉
+    // / 255 through (the mask layer in bytes: 64/255 premultiplied grey,
+    // alpha 128/255), an alpha mask 128/255; the right half is masked out.
+    for (kind, want) in [(MaskKind::Luminance, 64u8), (MaskKind::Alpha, 128)] {
+        let mut s = SceneBuilder::new(32, 16);
+        let g = s.begin(1.0, false);
+        s.enc.groups[g as usize].masked = true;
+        s.fill(&rect(0.0, 0.0, 32.0, 16.0), NZ, solid(1.0, 1.0, 1.0), 1.0);
+        s.enc.scene.push(SceneItem::BeginMask(kind));
+        s.begin(1.0, false);
+        s.fill(&rect(0.0, 0.0, 16.0, 16.0), NZ, solid(0.5, 0.5, 0.5), 0.5);
+        s.end();
+        s.enc.scene.push(SceneItem::EndMask);
+        s.end();
+        let img = draw(&s, None).image;
+        let p = img.pixel(4, 4);
+        assert_eq!(p, [255, 255, 255, want], "{kind:?}");
+        assert_eq!(img.pixel(24, 4), [0, 0, 0, 0], "{kind:?}");
+    }
+}
+
+#[test]
+fn a_mask_with_no_content_hides_the_group_and_masks_chain() {
+    use strokex_encode::{MaskKind, SceneItem};
+    let mut s = SceneBuilder::new(16, 16);
+    let g = s.begin(1.0, false);
+    s.enc.groups[g as usize].masked = true;
+    s.fill(&rect(0.0, 0.0, 16.0, 16.0), NZ, solid(1.0, 0.0, 0.0), 1.0);
+    s.enc.scene.push(SceneItem::BeginMask(MaskKind::Alpha));
+    s.enc.scene.push(SceneItem::EndMask);
+    s.end();
+    assert_eq!(draw(&s, None).image.pixel(8, 8), [0, 0, 0, 0]);
+    // Two masks: their product (left half, then top half: top-left quarter).
+    let mut s = SceneBuilder::new(16, 16);
+    let g = s.begin(1.0, false);
+    s.enc.groups[g as usize].masked = true;
+    s.fill(&rect(0.0, 0.0, 16.0, 16.0), NZ, solid(1.0, 0.0, 0.0), 1.0);
+    for r in [rect(0.0, 0.0, 8.0, 16.0), rect(0.0, 0.0, 16.0, 8.0)] {
+        s.enc.scene.push(SceneItem::BeginMask(MaskKind::Alpha));
+        s.fill(&r, NZ, solid(0.0, 0.0, 0.0), 1.0);
+        s.enc.scene.push(SceneItem::EndMask);
+    }
+    s.end();
+    let img = draw(&s, None).image;
+    assert_eq!(img.pixel(4, 4), [255, 0, 0, 255]);
+    for (x, y) in [(12, 4), (4, 12), (12, 12)] {
+        assert_eq!(img.pixel(x, y), [0, 0, 0, 0], "({x}, {y})");
+    }
+}
+
+#[test]
+fn blend_modes_composite_the_group_onto_the_backdrop() {
+    use strokex_encode::BlendMode;
+    // Opaque grey 0.4 backdrop, an opaque group of 0.6 on top: the result
+    // is B(0.6, 0.4) (rounded to a byte when the layer is composited).
+    let want = |mode: BlendMode| -> f32 {
+        match mode {
+            BlendMode::Multiply => 0.24,
+            BlendMode::Screen => 0.76,
+            BlendMode::Darken => 0.4,
+            BlendMode::Lighten => 0.6,
+            BlendMode::Difference => 0.2,
+            _ => unreachable!(),
+        }
+    };
+    for mode in [
+        BlendMode::Multiply,
+        BlendMode::Screen,
+        BlendMode::Darken,
+        BlendMode::Lighten,
+        BlendMode::Difference,
+    ] {
+        let mut s = SceneBuilder::new(16, 16);
+        s.fill(&rect(0.0, 0.0, 16.0, 16.0), NZ, solid(0.4, 0.4, 0.4), 1.0);
+        let g = s.begin(1.0, false);
+        s.enc.groups[g as usize].blend = mode;
+        s.fill(&rect(0.0, 0.0, 16.0, 16.0), NZ, solid(0.6, 0.6, 0.6), 1.0);
+        s.end();
+        let p = draw(&s, None).image.pixel(8, 8);
+        let v = (want(mode) * 255.0 + 0.5).floor() as i32;
+        assert!((i32::from(p[0]) - v).abs() <= 1, "{mode:?}: {p:?} vs {v}");
+        assert_eq!((p[0], p[1], p[3]), (p[2], p[2], 255), "{mode:?}");
+    }
+}
+
+#[test]
+fn masks_and_blends_where_they_belong_or_malformed() {
+    use strokex_encode::{MaskKind, SceneItem};
+    let mut s = SceneBuilder::new(8, 8);
+    s.fill(&rect(0.0, 0.0, 8.0, 8.0), NZ, solid(1.0, 0.0, 0.0), 1.0);
+    let good = s.encoding();
+    // A mask on a group that is not masked, and an EndMask alone.
+    for stream in [
+        vec![
+            SceneItem::Begin(0),
+            SceneItem::Draw(0),
+            SceneItem::BeginMask(MaskKind::Alpha),
+            SceneItem::EndMask,
+            SceneItem::End,
+        ],
+        vec![SceneItem::Begin(0), SceneItem::Draw(0), SceneItem::EndMask, SceneItem::End],
+    ] {
+        let mut bad = good.clone();
+        bad.scene = stream;
+        assert!(matches!(
+            render(&bad, &s.lines, None),
+            Err(RasterError::Malformed(_))
+        ));
+    }
+    // Declared masked without a mask.
+    let mut bad = good.clone();
+    bad.groups[0].masked = true;
+    assert!(matches!(
+        render(&bad, &s.lines, None),
+        Err(RasterError::Malformed(_))
     ));
 }

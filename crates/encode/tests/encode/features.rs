@@ -18,12 +18,16 @@ fn enc(body: &str) -> Encoding {
     encode_tree(&parse(&svg(body)))
 }
 
-fn testdata(rel: &str) -> Encoding {
+fn testdata_tree(rel: &str) -> usvg::Tree {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../testdata")
         .join(rel);
     let text = std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-    encode_tree(&parse(&text))
+    parse(&text)
+}
+
+fn testdata(rel: &str) -> Encoding {
+    encode_tree(&testdata_tree(rel))
 }
 
 fn strokes(e: &Encoding) -> Vec<strokex_encode::Stroke> {
@@ -306,23 +310,19 @@ fn gradient_bbox_units_and_transform() {
 }
 
 #[test]
-fn pattern_is_unsupported_paint() {
+fn pattern_is_unsupported_paint_and_masks_and_blending_are_encoded() {
     let e = testdata("unsupported/pattern-mask-filter.svg");
     assert_eq!(e.draws[0].paint, Paint::Unsupported("pattern"));
-    assert_eq!(
-        e.unsupported,
-        vec!["blend-mode", "filter", "mask", "pattern"]
-    );
-    for what in ["mask", "filter", "blend-mode"] {
-        assert_eq!(
-            e.groups
-                .iter()
-                .filter(|g| g.unsupported.contains(&what))
-                .count(),
-            1,
-            "{what}"
-        );
-    }
+    assert_eq!(e.unsupported, vec!["filter", "pattern"]);
+    let with = |f: &dyn Fn(&strokex_encode::Group) -> bool| {
+        e.groups.iter().filter(|g| f(g)).count()
+    };
+    assert_eq!(with(&|g| g.unsupported.contains(&"filter")), 1);
+    assert_eq!(with(&|g| g.masked), 1);
+    assert_eq!(with(&|g| g.blend != strokex_encode::BlendMode::Normal), 1);
+    assert!(e.groups.iter().all(|g| !g.unsupported.contains(&"mask")));
+    let tree = testdata_tree("unsupported/pattern-mask-filter.svg");
+    crate::model::check_roundtrip(&tree, &encode_tree(&tree)).unwrap();
 }
 
 #[test]
@@ -392,6 +392,8 @@ fn scene_shape(e: &strokex_encode::Encoding) -> Vec<String> {
             SceneItem::End => "E".into(),
             SceneItem::BeginClip => "C".into(),
             SceneItem::EndClip => "/C".into(),
+            SceneItem::BeginMask(_) => "M".into(),
+            SceneItem::EndMask => "/M".into(),
         })
         .collect()
 }

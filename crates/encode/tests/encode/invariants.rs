@@ -92,19 +92,27 @@ pub fn check_structure(enc: &Encoding) -> Result<(), String> {
 
 /// The scene stream: balanced, every path drawn once in order, every group
 /// opened once in order, a clip exactly after the content of each clipped
-/// group (or at the end of a clip, for a clip's own clip), and clip paths
-/// fill-only.
+/// group (or at the end of a clip, for a clip's own clip), mask spans after
+/// that exactly for masked groups, and clip paths fill-only.
 fn check_scene(enc: &Encoding) -> Result<(), String> {
     use strokex_encode::SceneItem;
+    #[derive(PartialEq)]
+    enum Span {
+        /// A group: clipped, masked, and how far its tail has come (0
+        /// content, 1 clip seen, 2 a mask seen).
+        Group(bool, bool, u8),
+        Clip,
+        Mask,
+    }
     let styles = enc.styles_per_path();
-    // Open spans: Some(clipped) for a group, None for a clip.
-    let mut open: Vec<Option<bool>> = Vec::new();
+    let mut open: Vec<Span> = Vec::new();
     let mut clip_depth = 0;
     let (mut next_draw, mut next_group) = (0u32, 0u32);
     for (at, item) in enc.scene.iter().enumerate() {
+        let in_tail = matches!(open.last(), Some(Span::Group(_, _, t)) if *t > 0);
         match *item {
             SceneItem::Draw(i) => {
-                if i != next_draw || open.is_empty() {
+                if i != next_draw || open.is_empty() || in_tail {
                     return Err(format!("item {at}: draws path {i}, expected {next_draw}"));
                 }
                 if clip_depth > 0 && styles.get(i as usize).is_some_and(|s| s.is_stroke()) {
@@ -116,37 +124,52 @@ fn check_scene(enc: &Encoding) -> Result<(), String> {
                 let Some(group) = enc.groups.get(g as usize) else {
                     return Err(format!("item {at}: group {g} out of range"));
                 };
-                if g != next_group {
+                if g != next_group || in_tail {
                     return Err(format!("item {at}: opens group {g}, expected {next_group}"));
                 }
                 next_group += 1;
-                open.push(Some(group.clipped));
+                open.push(Span::Group(group.clipped, group.masked, 0));
             }
             SceneItem::BeginClip => {
-                match open.last() {
-                    Some(Some(true)) | Some(None) => {}
+                match open.last_mut() {
+                    Some(Span::Group(true, _, t @ 0)) => *t = 1,
+                    Some(Span::Clip) => {}
                     _ => return Err(format!("item {at}: a clip where none belongs")),
                 }
-                open.push(None);
+                open.push(Span::Clip);
                 clip_depth += 1;
             }
             SceneItem::EndClip => {
-                if open.pop() != Some(None) {
+                if open.pop() != Some(Span::Clip) {
                     return Err(format!("item {at}: EndClip without BeginClip"));
                 }
                 clip_depth -= 1;
-                // A clipped group's clip is followed by its End.
-                if let Some(Some(true)) = open.last() {
-                    if enc.scene.get(at + 1) != Some(&SceneItem::End) {
-                        return Err(format!("item {at}: a group's clip is not last"));
+            }
+            SceneItem::BeginMask(_) => {
+                match open.last_mut() {
+                    Some(Span::Group(_, true, t)) => *t = 2,
+                    _ => return Err(format!("item {at}: a mask where none belongs")),
+                }
+                open.push(Span::Mask);
+            }
+            SceneItem::EndMask => {
+                if open.pop() != Some(Span::Mask) {
+                    return Err(format!("item {at}: EndMask without BeginMask"));
+                }
+            }
+            SceneItem::End => match open.pop() {
+                Some(Span::Group(clipped, masked, t)) => {
+                    let ok = match (clipped, masked) {
+                        (false, false) => t == 0,
+                        (true, false) => t == 1,
+                        (_, true) => t == 2,
+                    };
+                    if !ok {
+                        return Err(format!("item {at}: a group's clip or mask is missing"));
                     }
                 }
-            }
-            SceneItem::End => {
-                if !matches!(open.pop(), Some(Some(_))) {
-                    return Err(format!("item {at}: End without Begin"));
-                }
-            }
+                _ => return Err(format!("item {at}: End without Begin")),
+            },
         }
     }
     if !open.is_empty() {

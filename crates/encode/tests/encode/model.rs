@@ -162,10 +162,15 @@ pub enum Expected {
     Begin {
         opacity: f32,
         clipped: bool,
+        masked: bool,
+        blend: strokex_encode::BlendMode,
+        isolate: bool,
     },
     End,
     BeginClip,
     EndClip,
+    BeginMask(strokex_encode::MaskKind),
+    EndMask,
     /// A path; `clip` for a clip path (fill only, opaque black), else a
     /// painted path. Its transform is the product of the group transforms
     /// down the tree (resvg's composition), computed in f64 and rounded, so
@@ -202,11 +207,53 @@ pub fn expected_paths(tree: &usvg::Tree) -> Vec<ExpectedPath> {
 fn group(g: &usvg::Group, ts: [f64; 6], clip: bool, out: &mut Vec<Expected>) {
     let start = out.len();
     let opacity = if clip { 1.0 } else { g.opacity().get() };
+    let (blend, isolate) = if clip {
+        (strokex_encode::BlendMode::Normal, false)
+    } else {
+        (blend_mode(g.blend_mode()), g.isolate())
+    };
     out.push(Expected::Begin {
         opacity,
         clipped: false,
+        masked: false,
+        blend,
+        isolate,
     });
     let clip_items = g.clip_path().map(|c| clip_stream(c, ts));
+    let mask_items = g
+        .mask()
+        .filter(|_| !clip)
+        .map(|m| mask_streams(m, ts));
+    children(g, ts, clip, out);
+    let drew = out[start..]
+        .iter()
+        .any(|e| matches!(e, Expected::Path { .. }));
+    if !drew {
+        out.truncate(start);
+        return;
+    }
+    let clipped = clip_items.is_some();
+    let masked = mask_items.is_some();
+    out[start] = Expected::Begin {
+        opacity,
+        clipped,
+        masked,
+        blend,
+        isolate,
+    };
+    if let Some(items) = clip_items {
+        out.push(Expected::BeginClip);
+        out.extend(items);
+        out.push(Expected::EndClip);
+    }
+    if let Some(items) = mask_items {
+        out.extend(items);
+    }
+    out.push(Expected::End);
+}
+
+/// The children of `g` drawn with `ts`.
+fn children(g: &usvg::Group, ts: [f64; 6], clip: bool, out: &mut Vec<Expected>) {
     for n in g.children() {
         match n {
             usvg::Node::Group(c) => group(c, mul(to_ts(ts), c.transform()), clip, out),
@@ -220,23 +267,83 @@ fn group(g: &usvg::Group, ts: [f64; 6], clip: bool, out: &mut Vec<Expected>) {
             usvg::Node::Path(p) => path(p, ts, clip, out),
         }
     }
-    let drew = out[start..]
-        .iter()
-        .any(|e| matches!(e, Expected::Path { .. }));
-    if !drew {
-        out.truncate(start);
-        return;
-    }
-    if let Some(items) = clip_items {
-        out[start] = Expected::Begin {
-            opacity,
-            clipped: true,
+}
+
+/// The mask spans of a group's mask chain: each a plain group holding the
+/// mask's content, clipped to the mask's region (an empty span when the
+/// content draws nothing).
+fn mask_streams(first: &usvg::Mask, ts: [f64; 6]) -> Vec<Expected> {
+    let mut out = Vec::new();
+    let mut next = Some(first);
+    while let Some(m) = next {
+        let kind = match m.kind() {
+            usvg::MaskType::Luminance => strokex_encode::MaskKind::Luminance,
+            usvg::MaskType::Alpha => strokex_encode::MaskKind::Alpha,
         };
-        out.push(Expected::BeginClip);
-        out.extend(items);
-        out.push(Expected::EndClip);
+        out.push(Expected::BeginMask(kind));
+        let mut content = Vec::new();
+        children(m.root(), ts, false, &mut content);
+        if content.iter().any(|e| matches!(e, Expected::Path { .. })) {
+            out.push(Expected::Begin {
+                opacity: 1.0,
+                clipped: true,
+                masked: false,
+                blend: strokex_encode::BlendMode::Normal,
+                isolate: false,
+            });
+            out.extend(content);
+            let r = m.rect();
+            let rect = Sub {
+                start: [r.left(), r.top()],
+                segs: vec![
+                    Segment::Line([[r.left(), r.top()], [r.right(), r.top()]]),
+                    Segment::Line([[r.right(), r.top()], [r.right(), r.bottom()]]),
+                    Segment::Line([[r.right(), r.bottom()], [r.left(), r.bottom()]]),
+                    Segment::Line([[r.left(), r.bottom()], [r.left(), r.top()]]),
+                ],
+                closed: true,
+            };
+            out.push(Expected::BeginClip);
+            out.push(Expected::Path {
+                path: ExpectedPath {
+                    id: m.id().to_string(),
+                    stroke: false,
+                    transform: to_ts(ts),
+                    subpaths: vec![rect],
+                },
+                clip: true,
+            });
+            out.push(Expected::EndClip);
+            out.push(Expected::End);
+        }
+        out.push(Expected::EndMask);
+        next = m.mask();
     }
-    out.push(Expected::End);
+    out
+}
+
+fn blend_mode(m: usvg::BlendMode) -> strokex_encode::BlendMode {
+    use strokex_encode::BlendMode as B;
+    use usvg::BlendMode as U;
+    match m {
+        U::Normal => B::Normal,
+        U::Multiply => B::Multiply,
+        U::Screen => B::Screen,
+        U::Overlay => B::Overlay,
+        U::Darken => B::Darken,
+        U::Lighten => B::Lighten,
+        U::ColorDodge => B::ColorDodge,
+        U::ColorBurn => B::ColorBurn,
+        U::HardLight => B::HardLight,
+        U::SoftLight => B::SoftLight,
+        U::Difference => B::Difference,
+        U::Exclusion => B::Exclusion,
+        U::Hue => B::Hue,
+        U::Saturation => B::Saturation,
+        U::Color => B::Color,
+        U::Luminosity => B::Luminosity,
+        U::PlusLighter => B::PlusLighter,
+    }
 }
 
 /// A clip path's content and, nested at its end, its own clip.
@@ -355,18 +462,34 @@ pub fn check_roundtrip(tree: &usvg::Tree, enc: &Encoding) -> Result<(), String> 
     }
     for (at, (item, want)) in enc.scene.iter().zip(&expected).enumerate() {
         match (*item, want) {
-            (SceneItem::Begin(g), Expected::Begin { opacity, clipped }) => {
+            (
+                SceneItem::Begin(g),
+                Expected::Begin {
+                    opacity,
+                    clipped,
+                    masked,
+                    blend,
+                    isolate,
+                },
+            ) => {
                 let got = enc
                     .groups
                     .get(g as usize)
                     .ok_or(format!("item {at}: group {g} out of range"))?;
-                if got.opacity != *opacity || got.clipped != *clipped {
+                if got.opacity != *opacity
+                    || got.clipped != *clipped
+                    || got.masked != *masked
+                    || got.blend != *blend
+                    || got.isolate != *isolate
+                {
                     return Err(format!("item {at}: group {got:?}, expected {want:?}"));
                 }
             }
+            (SceneItem::BeginMask(k), Expected::BeginMask(w)) if k == *w => {}
             (SceneItem::End, Expected::End)
             | (SceneItem::BeginClip, Expected::BeginClip)
-            | (SceneItem::EndClip, Expected::EndClip) => {}
+            | (SceneItem::EndClip, Expected::EndClip)
+            | (SceneItem::EndMask, Expected::EndMask) => {}
             (SceneItem::Draw(k), Expected::Path { path, clip }) => {
                 let d = decoded
                     .get(k as usize)

@@ -71,12 +71,13 @@ fn lines_only_scene_skips_euler_and_dash() {
 fn max_scale_and_unsupported() {
     let (st, _) = stats(
         r#"<path d="M 0 0 L 9 9" stroke="black" transform="rotate(30) scale(3 2)"/>
-           <g style="mix-blend-mode:screen"><path d="M 0 0 L 9 9" stroke="black"/></g>"#,
+           <filter id="f"><feFlood/></filter>
+           <g filter="url(#f)"><path d="M 0 0 L 9 9" stroke="black"/></g>"#,
     );
     assert!(
         (st.max_transform_scale - 3.0).abs() < 1e-5,
         "{}",
         st.max_transform_scale
     );
-    assert_eq!(st.unsupported, vec!["blend-mode"]);
+    assert_eq!(st.unsupported, vec!["filter"]);
 }

@@ -71,7 +71,7 @@ impl SceneBuilder {
         self.enc.groups.push(Group {
             opacity,
             clipped,
-            unsupported: Vec::new(),
+            ..Group::plain()
         });
         self.enc.scene.push(SceneItem::Begin(g));
         g
