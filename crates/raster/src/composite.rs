@@ -195,8 +195,7 @@ pub fn run_tile(
                     for c in l.iter_mut() {
                         *c *= cmd.opacity;
                     }
-                    let o = crate::blend::blend(cmd.arg, *l, *d);
-                    *d = o.map(|c| masked(c, 1.0));
+                    *d = crate::blend::blend(cmd.arg, *l, *d);
                 }
             }
             CMD_END_MASK => {
