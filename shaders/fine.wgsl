@@ -35,8 +35,9 @@ struct Config {
     tiles_y: u32,
     n_cmds: u32,
     groups_x: u32,
-    _pad0: u32,
-    _pad1: u32,
+    // 1: premultiplied output (an image the scene paints), 0: straight.
+    premultiplied: u32,
+    _pad: u32,
     bg: vec4<f32>,
 }
 
@@ -80,6 +81,10 @@ struct Paint {
 @group(0) @binding(5) var<storage, read> paints: array<Paint>;
 @group(0) @binding(6) var<storage, read> stops: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read_write> out: array<u32>;
+// The scene's images: a table of `[offset, width, height, 0]` per image
+// (offset in u32 words from the start of this buffer; width 0: paints
+// nothing), then the pixels, premultiplied RGBA8 one u32 each.
+@group(0) @binding(8) var<storage, read> images: array<u32>;
 
 const CMD_DRAW: u32 = 0u;
 const CMD_BEGIN: u32 = 1u;
@@ -116,6 +121,12 @@ const PAINT_SOLID: u32 = 1u;
 const PAINT_LINEAR: u32 = 2u;
 const PAINT_RADIAL: u32 = 3u;
 const PAINT_RING: u32 = 4u;
+const PAINT_IMAGE: u32 = 5u; // rust: crate::paint::PAINT_IMAGE
+
+// image.rs: sampling codes.
+const QUALITY_NEAREST: u32 = 0u; // rust: crate::image::QUALITY_NEAREST
+const QUALITY_BILINEAR: u32 = 1u; // rust: crate::image::QUALITY_BILINEAR
+const EXTEND_REPEAT: u32 = 1u; // rust: crate::image::EXTEND_REPEAT
 
 // Layers a pixel can stack (gpu::MAX_LAYERS; deeper scenes are drawn by the
 // CPU twin).
@@ -325,6 +336,75 @@ fn t_at(p: Paint, x: f32, y: f32) -> vec2<f32> {
 }
 
 // paint.rs: color_at, premultiplied.
+// image.rs: texel, bicubic_near, bicubic_far, sample_image.
+fn texel(img: u32, extend: u32, x: f32, y: f32) -> vec4<f32> {
+    let off = images[img * 4u];
+    let wi = images[img * 4u + 1u];
+    let hi = images[img * 4u + 2u];
+    let w = f32(wi);
+    let h = f32(hi);
+    var xx = x;
+    var yy = y;
+    if extend == EXTEND_REPEAT {
+        xx = xx - floor(xx / w) * w;
+        yy = yy - floor(yy / h) * h;
+    }
+    let ix = u32(clamp(floor(xx), 0.0, w - 1.0));
+    let iy = u32(clamp(floor(yy), 0.0, h - 1.0));
+    let q = images[off + iy * wi + ix];
+    return vec4<f32>(
+        f32(q & 255u) / 255.0,
+        f32((q >> 8u) & 255u) / 255.0,
+        f32((q >> 16u) & 255u) / 255.0,
+        f32(q >> 24u) / 255.0,
+    );
+}
+
+fn bicubic_near(t: f32) -> f32 {
+    return ((-21.0 / 18.0 * t + 27.0 / 18.0) * t + 9.0 / 18.0) * t + 1.0 / 18.0;
+}
+
+fn bicubic_far(t: f32) -> f32 {
+    return (t * t) * (7.0 / 18.0 * t - 6.0 / 18.0);
+}
+
+fn sample_image(img: u32, quality: u32, extend: u32, u: f32, v: f32) -> vec4<f32> {
+    let finite = (bitcast<u32>(u) & 0x7f800000u) != 0x7f800000u
+        && (bitcast<u32>(v) & 0x7f800000u) != 0x7f800000u;
+    if images[img * 4u + 1u] == 0u || images[img * 4u + 2u] == 0u || !finite {
+        return vec4<f32>(0.0);
+    }
+    if quality == QUALITY_NEAREST {
+        return texel(img, extend, u, v);
+    }
+    let fx = (u + 0.5) - floor(u + 0.5);
+    let fy = (v + 0.5) - floor(v + 0.5);
+    var out = vec4<f32>(0.0);
+    if quality == QUALITY_BILINEAR {
+        let wx = array<f32, 2>(1.0 - fx, fx);
+        let wy = array<f32, 2>(1.0 - fy, fy);
+        for (var j = 0u; j < 2u; j += 1u) {
+            for (var i = 0u; i < 2u; i += 1u) {
+                let t = texel(img, extend, u - 0.5 + f32(i), v - 0.5 + f32(j));
+                let w = wx[i] * wy[j];
+                out = vec4<f32>(out.x + w * t.x, out.y + w * t.y, out.z + w * t.z, out.w + w * t.w);
+            }
+        }
+        return out;
+    }
+    let wx = array<f32, 4>(bicubic_far(1.0 - fx), bicubic_near(1.0 - fx), bicubic_near(fx), bicubic_far(fx));
+    let wy = array<f32, 4>(bicubic_far(1.0 - fy), bicubic_near(1.0 - fy), bicubic_near(fy), bicubic_far(fy));
+    for (var j = 0u; j < 4u; j += 1u) {
+        for (var i = 0u; i < 4u; i += 1u) {
+            let t = texel(img, extend, u - 1.5 + f32(i), v - 1.5 + f32(j));
+            let w = wx[i] * wy[j];
+            out = vec4<f32>(out.x + w * t.x, out.y + w * t.y, out.z + w * t.z, out.w + w * t.w);
+        }
+    }
+    let a = clamp(out.w, 0.0, 1.0);
+    return vec4<f32>(clamp(out.x, 0.0, a), clamp(out.y, 0.0, a), clamp(out.z, 0.0, a), a);
+}
+
 fn paint_at(p: Paint, x: f32, y: f32) -> vec4<f32> {
     let kind = p.head.x;
     if kind == PAINT_SOLID {
@@ -332,6 +412,11 @@ fn paint_at(p: Paint, x: f32, y: f32) -> vec4<f32> {
     }
     if kind == PAINT_NOTHING {
         return vec4<f32>(0.0);
+    }
+    if kind == PAINT_IMAGE {
+        let u = p.m0.x * x + p.m0.z * y + p.m1.x;
+        let v = p.m0.y * x + p.m0.w * y + p.m1.y;
+        return sample_image(p.head.z, p.head.y & 15u, p.head.y >> 4u, u, v) * p.m1.z;
     }
     let t = t_at(p, x, y);
     // A non-finite t (the f32 quadratic at its limits) paints nothing, as
@@ -341,6 +426,15 @@ fn paint_at(p: Paint, x: f32, y: f32) -> vec4<f32> {
     }
     let s = spread(t.x, p.head.y);
     return premultiply(stop_color(p.head.z, p.head.w, s), p.m1.z);
+}
+
+// render.rs: to_premultiplied_rgba8. Colour bytes at most the alpha byte.
+fn pack_premultiplied(p: vec4<f32>) -> u32 {
+    let a = u32(clamp(p.w, 0.0, 1.0) * 255.0 + 0.5);
+    let r = min(u32(clamp(p.x, 0.0, 1.0) * 255.0 + 0.5), a);
+    let g = min(u32(clamp(p.y, 0.0, 1.0) * 255.0 + 0.5), a);
+    let b = min(u32(clamp(p.z, 0.0, 1.0) * 255.0 + 0.5), a);
+    return r | (g << 8u) | (b << 16u) | (a << 24u);
 }
 
 fn pack(p: vec4<f32>) -> u32 {
@@ -686,6 +780,10 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) l
         workgroupBarrier();
     }
     if px < config.width && py < config.height {
-        out[py * config.width + px] = pack(base);
+        if config.premultiplied != 0u {
+            out[py * config.width + px] = pack_premultiplied(base);
+        } else {
+            out[py * config.width + px] = pack(base);
+        }
     }
 }

@@ -9,14 +9,18 @@ use image::ImageEncoder as _;
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Warning {
     /// Features of the file that are not drawn yet, sorted, each once
-    /// (`"mask"`, `"filter"`, `"pattern"`, …).
+    /// (`"filter"`, `"pattern"`, …).
     NotDrawn(Vec<&'static str>),
+    /// An image of the file could not be drawn (it does not decode, or is
+    /// too large), and why.
+    Image(String),
 }
 
 impl std::fmt::Display for Warning {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Warning::NotDrawn(what) => write!(f, "not drawn yet: {}", what.join(", ")),
+            Warning::Image(why) => write!(f, "{why}; the image is not drawn"),
         }
     }
 }

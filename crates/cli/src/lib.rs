@@ -41,6 +41,7 @@
 pub mod backend;
 mod error;
 mod image;
+pub mod images;
 mod options;
 pub mod outlines;
 pub mod parse;

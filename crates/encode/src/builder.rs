@@ -281,6 +281,7 @@ impl EncodingBuilder {
             draws,
             groups,
             scene,
+            images,
             skipped,
             ..
         } = other;
@@ -306,7 +307,16 @@ impl EncodingBuilder {
         enc.path_data.extend_from_slice(&path_data);
         enc.transforms.extend_from_slice(&transforms);
         enc.styles.extend(styles);
-        enc.draws.extend(draws);
+        // Image paints name images by index: renumber them after this
+        // encoding's.
+        let i0 = enc.images.len() as u32;
+        enc.images.extend(images);
+        enc.draws.extend(draws.into_iter().map(|mut d| {
+            if let crate::Paint::Image(p) = &mut d.paint {
+                p.image += i0;
+            }
+            d
+        }));
         enc.groups.extend(groups);
         enc.scene.extend(scene.iter().map(|item| match *item {
             SceneItem::Draw(i) => SceneItem::Draw(i + d0),

@@ -231,10 +231,105 @@ pub struct Gradient {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Paint {
     Solid(Color),
-    /// Typed now; the rasterizer issue draws it.
     Gradient(Gradient),
-    /// Paint kinds not drawn yet (patterns): named so the renderer can warn.
+    /// Pixels of one of the encoding's images ([`Encoding::images`]).
+    Image(ImagePaint),
+    /// Paint kinds not drawn yet: named so the renderer can warn.
     Unsupported(&'static str),
+}
+
+/// How an image is sampled between its pixels (`image-rendering`, as resvg
+/// maps it: `optimizeQuality`, `high-quality` bicubic, `smooth` bilinear,
+/// `optimizeSpeed`, `crisp-edges`, `pixelated` nearest).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(u8)]
+pub enum ImageQuality {
+    Nearest = 0,
+    Bilinear = 1,
+    Bicubic = 2,
+}
+
+/// What an image paint shows beyond the image's edges.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(u8)]
+pub enum Extend {
+    /// The edge pixels continue (a raster image: only its own rectangle is
+    /// drawn, so this matters only to filtering at the edge).
+    Pad = 0,
+    /// The image tiles the plane (a pattern).
+    Repeat = 1,
+}
+
+/// A paint from an image: `transform` maps the image's pixel space
+/// (`[0, width) × [0, height)`, pixel centres at half-integers) to output
+/// pixels.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImagePaint {
+    /// Index into [`Encoding::images`].
+    pub image: u32,
+    pub transform: Transform,
+    pub quality: ImageQuality,
+    pub extend: Extend,
+}
+
+/// Premultiplied RGBA8 pixels, row-major, 4 bytes a pixel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImagePixels {
+    pub width: u32,
+    pub height: u32,
+    pub data: std::sync::Arc<Vec<u8>>,
+}
+
+/// Where an image's pixels come from. The rasterizer draws only
+/// [`ImageSource::Pixels`]; the renderer turns the others into pixels first
+/// (decoding, or rendering a scene).
+#[derive(Clone, Debug)]
+pub enum ImageSource {
+    /// A raster image of the document (PNG, JPEG, GIF or WebP data, as usvg
+    /// loaded it), `width × height` pixels as usvg measured it.
+    Encoded {
+        kind: Box<usvg::ImageKind>,
+        width: u32,
+        height: u32,
+    },
+    Pixels(ImagePixels),
+    /// Pixels that could not be had (an image that does not decode): drawn
+    /// as nothing, and named in a warning.
+    Missing(String),
+}
+
+impl PartialEq for ImageSource {
+    fn eq(&self, other: &ImageSource) -> bool {
+        match (self, other) {
+            (
+                ImageSource::Encoded {
+                    kind: a,
+                    width: wa,
+                    height: ha,
+                },
+                ImageSource::Encoded {
+                    kind: b,
+                    width: wb,
+                    height: hb,
+                },
+            ) => wa == wb && ha == hb && encoded_bytes(a) == encoded_bytes(b),
+            (ImageSource::Pixels(a), ImageSource::Pixels(b)) => a == b,
+            (ImageSource::Missing(a), ImageSource::Missing(b)) => a == b,
+            _ => false,
+        }
+    }
+}
+
+/// The data of a raster image kind (nested SVG documents are not stored as
+/// images: the encoder draws them as groups).
+fn encoded_bytes(k: &usvg::ImageKind) -> Option<&[u8]> {
+    match k {
+        usvg::ImageKind::JPEG(d)
+        | usvg::ImageKind::PNG(d)
+        | usvg::ImageKind::GIF(d)
+        | usvg::ImageKind::WEBP(d) => Some(d.as_slice()),
+        usvg::ImageKind::SVG(_) => None,
+    }
 }
 
 /// One entry of the draw stream, one per encoded path, in path order.
@@ -398,6 +493,8 @@ pub struct Encoding {
     pub groups: Vec<Group>,
     /// The scene stream: paths, groups and clips in paint order.
     pub scene: Vec<SceneItem>,
+    /// The images that image paints show.
+    pub images: Vec<ImageSource>,
     /// Unsupported features present in the scene (masks, patterns, filters,
     /// raster images, blend modes, ...), sorted and unique.
     pub unsupported: Vec<&'static str>,

@@ -37,8 +37,8 @@ use crate::affine::Affine;
 use crate::builder::{EncodingBuilder, Subpath};
 use crate::subpath;
 use crate::{
-    BlendMode, Color, Draw, EncodeError, EncodeOptions, Encoding, Group, MaskKind, Paint, Style,
-    Transform,
+    BlendMode, Color, Draw, EncodeError, EncodeOptions, Encoding, Extend, Group, ImagePaint,
+    ImageQuality, ImageSource, MaskKind, Paint, Style, Transform,
 };
 
 /// Shared across the main encoding and its clip encodings.
@@ -163,14 +163,24 @@ impl Builder {
     }
 
     /// A group: its transform composed onto `parent`'s.
-    fn group(&mut self, g: &usvg::Group, parent: Affine, walk: &mut Walk) -> Result<(), EncodeError> {
+    fn group(
+        &mut self,
+        g: &usvg::Group,
+        parent: Affine,
+        walk: &mut Walk,
+    ) -> Result<(), EncodeError> {
         let ts = parent.then_apply(Affine::from_usvg(g.transform()));
         self.group_at(g, ts, walk)
     }
 
     /// A group whose transform to output pixels is `ts` (its own already
     /// composed, or, for the root of a clip path, not applied).
-    fn group_at(&mut self, g: &usvg::Group, ts: Affine, walk: &mut Walk) -> Result<(), EncodeError> {
+    fn group_at(
+        &mut self,
+        g: &usvg::Group,
+        ts: Affine,
+        walk: &mut Walk,
+    ) -> Result<(), EncodeError> {
         let scene_at = self.out.enc.scene.len();
         let draws_at = self.out.enc.draws.len();
         let opacity = if self.clip_mode {
@@ -253,9 +263,7 @@ impl Builder {
         let mut next = Some(first);
         while let Some(m) = next {
             let name = || format!("mask {}", m.id());
-            let region = ts
-                .to_f32()
-                .ok_or_else(|| non_finite(name(), "transform"))?;
+            let region = ts.to_f32().ok_or_else(|| non_finite(name(), "transform"))?;
             let mut sub = Builder::new(self.out.enc.width, self.out.enc.height, false);
             let root = sub.out.begin_group(Group::plain());
             let draws_at = sub.out.enc.draws.len();
@@ -313,13 +321,9 @@ impl Builder {
         match child {
             usvg::Node::Group(cg) => self.group(cg, ts, walk),
             usvg::Node::Path(p) => self.path(p, ts, walk),
-            usvg::Node::Image(_) => {
-                // Clips ignore images (resvg draws only paths and text).
-                if !self.clip_mode {
-                    self.mark_unsupported(idx, "image");
-                }
-                Ok(())
-            }
+            // Clips ignore images (resvg draws only paths and text).
+            usvg::Node::Image(_) if self.clip_mode => Ok(()),
+            usvg::Node::Image(img) => self.image(img, ts, walk),
             usvg::Node::Text(t) => {
                 if t.flattened().children().is_empty() {
                     self.mark_unsupported(idx, "text");
@@ -329,6 +333,104 @@ impl Builder {
                 }
             }
         }
+    }
+
+    /// An image, drawn with its group's transform `ts` as resvg draws it: a
+    /// nested SVG document as a layer of its own holding the document's
+    /// content; a raster image as its `width × height` rectangle in image
+    /// pixels, filled with the image (its pixels are the renderer's to
+    /// decode), sampled as its `image-rendering` says.
+    fn image(&mut self, img: &usvg::Image, ts: Affine, walk: &mut Walk) -> Result<(), EncodeError> {
+        if !img.is_visible() {
+            return Ok(());
+        }
+        let name = || {
+            if img.id().is_empty() {
+                "image".to_string()
+            } else {
+                img.id().to_string()
+            }
+        };
+        if let usvg::ImageKind::SVG(tree) = img.kind() {
+            let scene_at = self.out.enc.scene.len();
+            let draws_at = self.out.enc.draws.len();
+            let idx = self.out.begin_group(Group {
+                isolate: true,
+                ..Group::plain()
+            });
+            let root = ts.then_apply(Affine::from_usvg(tree.root().transform()));
+            for child in tree.root().children() {
+                self.child(child, idx, root, walk)?;
+            }
+            if self.out.enc.draws.len() == draws_at {
+                self.out.enc.scene.truncate(scene_at);
+                self.out.enc.groups.truncate(idx as usize);
+            } else {
+                self.out.end_group();
+            }
+            return Ok(());
+        }
+        let size = img.size();
+        let (w, h) = (size.width(), size.height());
+        if !(w.is_finite() && h.is_finite() && w > 0.0 && h > 0.0) {
+            return Ok(());
+        }
+        let transform = ts.to_f32().ok_or_else(|| non_finite(name(), "transform"))?;
+        let corners = [[0.0, 0.0], [w, 0.0], [w, h], [0.0, h]];
+        if self.skip_unseen {
+            let mut b = [
+                f32::INFINITY,
+                f32::INFINITY,
+                f32::NEG_INFINITY,
+                f32::NEG_INFINITY,
+            ];
+            for c in corners {
+                let o = transform.apply(c);
+                b = [
+                    b[0].min(o[0]),
+                    b[1].min(o[1]),
+                    b[2].max(o[0]),
+                    b[3].max(o[1]),
+                ];
+            }
+            if !self.may_touch_output(b, 0.0) {
+                self.out.enc.skipped.culled += 1;
+                return Ok(());
+            }
+        }
+        let image = self.out.enc.images.len() as u32;
+        self.out.enc.images.push(ImageSource::Encoded {
+            kind: Box::new(img.kind().clone()),
+            width: w.round().max(1.0) as u32,
+            height: h.round().max(1.0) as u32,
+        });
+        let quality = match img.rendering_mode() {
+            usvg::ImageRendering::OptimizeQuality | usvg::ImageRendering::HighQuality => {
+                ImageQuality::Bicubic
+            }
+            usvg::ImageRendering::Smooth => ImageQuality::Bilinear,
+            usvg::ImageRendering::OptimizeSpeed
+            | usvg::ImageRendering::CrispEdges
+            | usvg::ImageRendering::Pixelated => ImageQuality::Nearest,
+        };
+        let draw = Draw {
+            paint: Paint::Image(ImagePaint {
+                image,
+                transform,
+                quality,
+                extend: Extend::Pad,
+            }),
+            opacity: 1.0,
+            id: img.id().to_string(),
+        };
+        let rect = crate::builder::Subpath::polyline(&corners, true);
+        self.push(
+            &[rect],
+            transform,
+            crate::style::fill_style(usvg::FillRule::NonZero),
+            draw,
+        )
+        .map_err(|w| non_finite(name(), w))
     }
 
     /// Encodes a clip path on its own, for [`Builder::write_clip`].

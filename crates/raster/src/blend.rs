@@ -227,16 +227,8 @@ mod tests {
             assert!(close(got, premul(want, 1.0)), "{mode:?}: {got:?}");
         }
         // Overlay is hard light with the arguments swapped.
-        let o = blend(
-            BlendMode::Overlay as u32,
-            premul(s, 1.0),
-            premul(b, 1.0),
-        );
-        let h = blend(
-            BlendMode::HardLight as u32,
-            premul(b, 1.0),
-            premul(s, 1.0),
-        );
+        let o = blend(BlendMode::Overlay as u32, premul(s, 1.0), premul(b, 1.0));
+        let h = blend(BlendMode::HardLight as u32, premul(b, 1.0), premul(s, 1.0));
         assert!(close(o, h));
     }
 

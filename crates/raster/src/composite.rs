@@ -37,7 +37,7 @@ fn contains(b: &[u32; 4], tx: u32, ty: u32) -> bool {
 }
 
 /// Source-over of a covered paint onto `dst`: `d ← s k + d (1 − s_a k)`.
-/// `x0, y0`: the tile's pixel origin, for paint sampling at pixel centres.
+/// `(x0, y0)`: the tile's pixel origin, for paint sampling at pixel centres.
 /// Only the pixels inside each row's span are visited (coverage is zero
 /// outside it).
 fn draw(
@@ -46,8 +46,8 @@ fn draw(
     spans: &RowSpans,
     paint: &PaintRecord,
     stops: &[[f32; 4]],
-    x0: u32,
-    y0: u32,
+    images: &[strokex_encode::ImagePixels],
+    (x0, y0): (u32, u32),
 ) {
     if paint.kind() == PAINT_SOLID {
         // Branch-free, so it vectorizes: where `k = 0` the formula leaves
@@ -72,7 +72,7 @@ fn draw(
             if k > 0.0 {
                 let px = x0 + c as u32;
                 let py = y0 + r as u32;
-                let s = paint.color_at(stops, px as f32 + 0.5, py as f32 + 0.5);
+                let s = paint.color_at(stops, images, px as f32 + 0.5, py as f32 + 0.5);
                 let d = &mut dst[i];
                 let inv = 1.0 - s[3] * k;
                 for ch in 0..4 {
@@ -177,7 +177,15 @@ pub fn run_tile(
                     )
                 {
                     let dst = target(&mut layers, base, &mut dirty, &spans);
-                    draw(dst, &cov, &spans, paint, &scene.stops, x0, y0);
+                    draw(
+                        dst,
+                        &cov,
+                        &spans,
+                        paint,
+                        &scene.stops,
+                        &scene.images,
+                        (x0, y0),
+                    );
                 }
             }
             CMD_BEGIN => {

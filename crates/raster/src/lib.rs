@@ -26,6 +26,7 @@ pub mod fine;
 mod fixed;
 pub mod gpu;
 pub mod gradient;
+pub mod image;
 pub mod line;
 pub mod paint;
 mod render;
@@ -37,8 +38,8 @@ pub use bin::{BinStats, Grid, PathTiles, TileEntry};
 pub use coverage::{coverage, PathCoverage};
 pub use line::{group_by_path, polygon, AsLine, LineSeg, LineSource};
 pub use render::{
-    background_premul, check_size, render, render_cpu, to_rgba8, warnings, Image, Rendered,
-    MAX_PIXELS,
+    background_premul, check_size, render, render_cpu, render_premultiplied,
+    to_premultiplied_rgba8, to_rgba8, warnings, Image, Rendered, MAX_PIXELS,
 };
 pub use scene::{flatten_scene, FlatScene};
 pub use tile::{Piece, TILE, TILE_PIXELS};

@@ -21,7 +21,7 @@
 //! Stops live in a shared buffer, two `vec4<f32>` per stop: `[offset, 0, 0,
 //! 0]`, then the straight (not premultiplied) colour.
 
-use strokex_encode::{Paint, Spread, Stop};
+use strokex_encode::{ImagePaint, ImagePixels, Paint, Spread, Stop};
 
 use crate::gradient::{premultiply, solid, spread, GradientPaint, Shape};
 
@@ -31,14 +31,17 @@ pub const PAINT_SOLID: u32 = 1;
 pub const PAINT_LINEAR: u32 = 2;
 pub const PAINT_RADIAL: u32 = 3;
 pub const PAINT_RING: u32 = 4;
+pub const PAINT_IMAGE: u32 = 5;
 
 /// One paint, 96 bytes; the WGSL struct `Paint` has the same fields:
 ///
 /// ```text
 /// struct Paint {
-///     head: vec4<u32>,   // kind, spread (0 pad, 1 repeat, 2 reflect), first stop, stop count
+///     head: vec4<u32>,   // kind, spread (0 pad, 1 repeat, 2 reflect), first stop, stop count;
+///                        // image: kind, quality | extend << 4, image index, 0
 ///     color: vec4<f32>,  // solid: premultiplied colour, opacity applied
 ///     m0: vec4<f32>,     // u = (m0.x x + m0.z y + m1.x, m0.y x + m0.w y + m1.y)
+///                        // (image: the point in image pixels)
 ///     m1: vec4<f32>,     // m1.z: paint opacity; m1.w: 1 when the radial case is linear (a ≈ 0)
 ///     r0: vec4<f32>,     // radial: fr, r − fr, (C − F).x, (C − F).y
 ///     r1: vec4<f32>,     // radial: a; ring: r; zw unused
@@ -87,9 +90,42 @@ impl PaintRecord {
                 };
                 rec.fill_gradient(&gp, stops);
             }
+            Paint::Image(ip) => rec.fill_image(ip, opacity),
             Paint::Unsupported(_) => {}
         }
         rec
+    }
+
+    /// An image paint: the inverse of its image-to-pixels transform, in
+    /// f64, rounded once; nothing where that transform is singular.
+    fn fill_image(&mut self, ip: &ImagePaint, opacity: f32) {
+        let [a, b, c, d, e, f] = ip.transform.0.map(f64::from);
+        let det = a * d - b * c;
+        if !(det.is_finite() && det != 0.0) {
+            return;
+        }
+        let inv = [
+            d / det,
+            -b / det,
+            -c / det,
+            a / det,
+            (c * f - d * e) / det,
+            (b * e - a * f) / det,
+        ];
+        if inv
+            .iter()
+            .any(|v| !v.is_finite() || v.abs() > f64::from(f32::MAX))
+        {
+            return;
+        }
+        self.head = [
+            PAINT_IMAGE,
+            ip.quality as u32 | (ip.extend as u32) << 4,
+            ip.image,
+            0,
+        ];
+        self.m0 = [inv[0] as f32, inv[1] as f32, inv[2] as f32, inv[3] as f32];
+        self.m1 = [inv[4] as f32, inv[5] as f32, opacity, 0.0];
     }
 
     fn fill_gradient(&mut self, gp: &GradientPaint, stops: &mut Vec<[f32; 4]>) {
@@ -198,11 +234,23 @@ impl PaintRecord {
     }
 
     /// Premultiplied colour at pixel position `(x, y)` (`paint_at` in
-    /// `fine.wgsl`); transparent where the paint paints nothing.
-    pub fn color_at(&self, stops: &[[f32; 4]], x: f32, y: f32) -> [f32; 4] {
+    /// `fine.wgsl`); transparent where the paint paints nothing. `images`
+    /// are the scene's images, for image paints.
+    pub fn color_at(&self, stops: &[[f32; 4]], images: &[ImagePixels], x: f32, y: f32) -> [f32; 4] {
         match self.head[0] {
             PAINT_SOLID => self.color,
             PAINT_NOTHING => [0.0; 4],
+            PAINT_IMAGE => {
+                let Some(img) = images.get(self.head[2] as usize) else {
+                    return [0.0; 4];
+                };
+                let (m0, m1) = (self.m0, self.m1);
+                let u = m0[0] * x + m0[2] * y + m1[0];
+                let v = m0[1] * x + m0[3] * y + m1[1];
+                let flags = self.head[1];
+                let c = crate::image::sample_image(img, flags & 0xf, flags >> 4, u, v);
+                c.map(|ch| ch * m1[2])
+            }
             _ => match self.t_at(x, y) {
                 Some(t) if t.is_finite() => {
                     let t = spread(t, spread_of(self.head[1]));
@@ -353,7 +401,7 @@ mod tests {
                 for y in (0..120).step_by(3) {
                     for x in (0..120).step_by(3) {
                         let (px, py) = (x as f32 + 0.5, y as f32 + 0.5);
-                        let a = rec.color_at(&buf, px, py);
+                        let a = rec.color_at(&buf, &[], px, py);
                         let b = want.color_at(px, py);
                         for k in 0..4 {
                             worst = worst.max((a[k] - b[k]).abs());
@@ -375,7 +423,7 @@ mod tests {
                             (None, None) => true,
                             (Some(a), Some(b)) => {
                                 let t_ok = (a - b).abs() <= 1e-4 * (1.0 + b.abs());
-                                let ca = rec.color_at(&buf, px, py);
+                                let ca = rec.color_at(&buf, &[], px, py);
                                 let cb = want.color_at(px, py);
                                 let c_ok = (0..4).all(|k| (ca[k] - cb[k]).abs() < 1e-4);
                                 t_ok && (c_ok || spread != Spread::Pad)
@@ -404,10 +452,10 @@ mod tests {
         });
         let rec = PaintRecord::new(&red, 0.5, &mut buf);
         assert_eq!(rec.kind(), PAINT_SOLID);
-        assert_eq!(rec.color_at(&buf, 3.0, 4.0), [0.25, 0.0, 0.0, 0.25]);
+        assert_eq!(rec.color_at(&buf, &[], 3.0, 4.0), [0.25, 0.0, 0.0, 0.25]);
         let none = PaintRecord::new(&Paint::Unsupported("pattern"), 1.0, &mut buf);
         assert_eq!(none.kind(), PAINT_NOTHING);
-        assert_eq!(none.color_at(&buf, 3.0, 4.0), [0.0; 4]);
+        assert_eq!(none.color_at(&buf, &[], 3.0, 4.0), [0.0; 4]);
         assert!(buf.is_empty());
     }
 }

@@ -165,6 +165,47 @@ where
     S: LineSource + Sync + ?Sized,
     S::Line: Sync,
 {
+    render_as(enc, lines, background, to_rgba8)
+}
+
+/// [`render`] into premultiplied RGBA8 ([`to_premultiplied_rgba8`]) on a
+/// transparent background: the pixels of an image the scene paints (a
+/// pattern tile), as resvg holds its layers.
+pub fn render_premultiplied<S>(enc: &Encoding, lines: &S) -> Result<Rendered, RasterError>
+where
+    S: LineSource + Sync + ?Sized,
+    S::Line: Sync,
+{
+    render_as(enc, lines, None, to_premultiplied_rgba8)
+}
+
+/// Premultiplied f32 to premultiplied RGBA8: every channel `⌊255 v + ½⌋`
+/// of `v` clamped to `[0, 1]`, colour channels at most the alpha byte
+/// (`pack_premultiplied` in `fine.wgsl`).
+#[inline]
+pub fn to_premultiplied_rgba8(p: [f32; 4]) -> [u8; 4] {
+    let a = round_byte(p[3]);
+    [
+        round_byte(p[0]).min(a),
+        round_byte(p[1]).min(a),
+        round_byte(p[2]).min(a),
+        a,
+    ]
+}
+
+/// The render loop, generic in the byte conversion so that it stays inlined
+/// (and vectorized) in the per-pixel loop.
+fn render_as<S, F>(
+    enc: &Encoding,
+    lines: &S,
+    background: Option<[u8; 4]>,
+    to_bytes: F,
+) -> Result<Rendered, RasterError>
+where
+    S: LineSource + Sync + ?Sized,
+    S::Line: Sync,
+    F: Fn([f32; 4]) -> [u8; 4] + Sync,
+{
     let (w, h) = (enc.width, enc.height);
     check_size(w, h)?;
     let grid = Grid::new(w, h);
@@ -187,7 +228,7 @@ where
                 // a tile wrote are converted, and then reset.
                 let mut tile: TileRgba = [bg; TILE_PIXELS];
                 let mut bytes = [[0u8; 4]; TILE_PIXELS];
-                let bg8 = to_rgba8(bg);
+                let bg8 = to_bytes(bg);
                 let t = TILE as usize;
                 // The commands that can touch this tile row: each tile then
                 // walks only those.
@@ -198,7 +239,7 @@ where
                     for (r, &(c0, c1)) in dirty.iter().enumerate() {
                         let span = r * t + c0 as usize..r * t + c1 as usize;
                         for (b, p) in bytes[span.clone()].iter_mut().zip(&tile[span.clone()]) {
-                            *b = to_rgba8(*p);
+                            *b = to_bytes(*p);
                         }
                         tile[span].fill(bg);
                     }

@@ -32,7 +32,7 @@
 //! drops every command whose box misses its tile before any pixel runs the
 //! stream, which gives the pixels of the CPU's jump.
 
-use strokex_encode::{Encoding, FillRule, MaskKind, SceneItem};
+use strokex_encode::{Encoding, FillRule, ImagePixels, ImageSource, MaskKind, SceneItem};
 
 use crate::paint::PaintRecord;
 use crate::validate::{check, path_rules};
@@ -88,6 +88,9 @@ pub struct FlatScene {
     pub paints: Vec<PaintRecord>,
     /// Two entries per gradient stop (see [`crate::paint`]).
     pub stops: Vec<[f32; 4]>,
+    /// The encoding's images; one the renderer did not turn into pixels
+    /// (`ImageSource::Encoded`, `Missing`) is empty and paints nothing.
+    pub images: Vec<ImagePixels>,
     pub cmds: Vec<Cmd>,
     /// Deepest layer stack a tile can need.
     pub max_depth: u32,
@@ -103,6 +106,29 @@ pub fn flatten_scene(enc: &Encoding) -> Result<FlatScene, RasterError> {
     }
     let rules = path_rules(enc)?;
     let mut scene = FlatScene::default();
+    for (i, d) in enc.draws.iter().enumerate() {
+        if let strokex_encode::Paint::Image(ip) = &d.paint {
+            if ip.image as usize >= enc.images.len() {
+                return Err(RasterError::Malformed(format!(
+                    "draw {i}: image {} of {}",
+                    ip.image,
+                    enc.images.len()
+                )));
+            }
+        }
+    }
+    scene.images = enc
+        .images
+        .iter()
+        .map(|src| match src {
+            ImageSource::Pixels(p) if pixels_ok(p) => p.clone(),
+            _ => ImagePixels {
+                width: 0,
+                height: 0,
+                data: Default::default(),
+            },
+        })
+        .collect();
     for (d, rule) in enc.draws.iter().zip(rules) {
         let paint = scene.paints.len() as u32;
         let rec = PaintRecord::new(&d.paint, d.opacity, &mut scene.stops);
@@ -178,6 +204,11 @@ pub fn flatten_scene(enc: &Encoding) -> Result<FlatScene, RasterError> {
     scene.max_depth = max_depth(&cmds);
     scene.cmds = cmds;
     Ok(scene)
+}
+
+/// Whether `p` holds `width × height` pixels.
+fn pixels_ok(p: &ImagePixels) -> bool {
+    p.width as usize * p.height as usize * 4 == p.data.len()
 }
 
 fn mask_arg(kind: MaskKind) -> u32 {

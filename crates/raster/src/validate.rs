@@ -138,7 +138,9 @@ pub(crate) fn check(enc: &Encoding) -> Result<(), RasterError> {
             },
         }
         if open.len() > MAX_NESTING {
-            return Err(err(&format!("groups and clips nested deeper than {MAX_NESTING}")));
+            return Err(err(&format!(
+                "groups and clips nested deeper than {MAX_NESTING}"
+            )));
         }
     }
     if !open.is_empty() {

@@ -517,7 +517,12 @@ fn masks_and_blends_where_they_belong_or_malformed() {
             SceneItem::EndMask,
             SceneItem::End,
         ],
-        vec![SceneItem::Begin(0), SceneItem::Draw(0), SceneItem::EndMask, SceneItem::End],
+        vec![
+            SceneItem::Begin(0),
+            SceneItem::Draw(0),
+            SceneItem::EndMask,
+            SceneItem::End,
+        ],
     ] {
         let mut bad = good.clone();
         bad.scene = stream;

@@ -206,8 +206,9 @@ pub fn render_pair_with(svg: &Path, sizing: Sizing, backend: Backend) -> Result<
     }
     let mut warnings: Vec<&'static str> = Vec::new();
     for warning in img.warnings() {
-        let strokex::Warning::NotDrawn(what) = warning;
-        warnings.extend(what.iter().copied());
+        if let strokex::Warning::NotDrawn(what) = warning {
+            warnings.extend(what.iter().copied());
+        }
     }
     Ok(Pair {
         expected,

@@ -314,9 +314,8 @@ fn pattern_is_unsupported_paint_and_masks_and_blending_are_encoded() {
     let e = testdata("unsupported/pattern-mask-filter.svg");
     assert_eq!(e.draws[0].paint, Paint::Unsupported("pattern"));
     assert_eq!(e.unsupported, vec!["filter", "pattern"]);
-    let with = |f: &dyn Fn(&strokex_encode::Group) -> bool| {
-        e.groups.iter().filter(|g| f(g)).count()
-    };
+    let with =
+        |f: &dyn Fn(&strokex_encode::Group) -> bool| e.groups.iter().filter(|g| f(g)).count();
     assert_eq!(with(&|g| g.unsupported.contains(&"filter")), 1);
     assert_eq!(with(&|g| g.masked), 1);
     assert_eq!(with(&|g| g.blend != strokex_encode::BlendMode::Normal), 1);
@@ -326,18 +325,33 @@ fn pattern_is_unsupported_paint_and_masks_and_blending_are_encoded() {
 }
 
 #[test]
-fn images_and_unlaid_text_are_unsupported() {
+fn a_raster_image_is_a_rectangle_painted_with_its_pixels() {
     // A 1x1 PNG data URL.
     let png = "iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAYAAAAfFcSJAAAADUlEQVR42mNk+M9QDwADhgGAWjR9awAAAABJRU5ErkJggg==";
     let e = enc(&format!(
         r#"<image width="10" height="10" href="data:image/png;base64,{png}"/>
            <path d="M 0 0 L 9 9" fill="none" stroke="black"/>"#
     ));
-    assert_eq!(e.unsupported, vec!["image"]);
-    // The image's own group draws nothing and is left out of the scene
-    // stream; the line is drawn.
-    assert_eq!(e.draws.len(), 1);
-    assert_eq!(e.clip_paths(), [false]);
+    assert!(e.unsupported.is_empty(), "{:?}", e.unsupported);
+    // The image is one rectangle whose paint samples the undecoded PNG
+    // (the renderer decodes it), then the line.
+    assert_eq!(e.draws.len(), 2);
+    let Paint::Image(paint) = &e.draws[0].paint else {
+        panic!("the image is drawn with {:?}", e.draws[0].paint);
+    };
+    assert_eq!(paint.extend, strokex_encode::Extend::Pad);
+    assert!(matches!(
+        &e.images[paint.image as usize],
+        strokex_encode::ImageSource::Encoded { kind, width: 1, height: 1 }
+            if matches!(**kind, usvg::ImageKind::PNG(_))
+    ));
+    // One image pixel covers 10x10 user units.
+    let p = paint.transform.apply([1.0, 1.0]);
+    assert!(
+        (p[0] - 10.0).abs() < 1e-4 && (p[1] - 10.0).abs() < 1e-4,
+        "{p:?}"
+    );
+    assert!(matches!(e.draws[1].paint, Paint::Solid(_)));
 }
 
 #[test]

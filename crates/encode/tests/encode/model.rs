@@ -187,7 +187,12 @@ pub enum Expected {
 pub fn expected_scene(tree: &usvg::Tree) -> Vec<Expected> {
     let mut out = Vec::new();
     let id = ts_array(usvg::Transform::identity()).map(f64::from);
-    group(tree.root(), mul(to_ts(id), tree.root().transform()), false, &mut out);
+    group(
+        tree.root(),
+        mul(to_ts(id), tree.root().transform()),
+        false,
+        &mut out,
+    );
     out
 }
 
@@ -220,10 +225,7 @@ fn group(g: &usvg::Group, ts: [f64; 6], clip: bool, out: &mut Vec<Expected>) {
         isolate,
     });
     let clip_items = g.clip_path().map(|c| clip_stream(c, ts));
-    let mask_items = g
-        .mask()
-        .filter(|_| !clip)
-        .map(|m| mask_streams(m, ts));
+    let mask_items = g.mask().filter(|_| !clip).map(|m| mask_streams(m, ts));
     children(g, ts, clip, out);
     let drew = out[start..]
         .iter()

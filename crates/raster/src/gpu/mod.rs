@@ -81,7 +81,10 @@ pub struct FineConfig {
     pub tiles_y: u32,
     pub n_cmds: u32,
     pub groups_x: u32,
-    pub _pad: [u32; 2],
+    /// 1: write premultiplied RGBA8 (an image the scene paints); 0:
+    /// un-premultiplied (the output).
+    pub premultiplied: u32,
+    pub _pad: u32,
     /// Premultiplied background.
     pub bg: [f32; 4],
 }
@@ -241,7 +244,7 @@ impl GpuRasterizer {
                     "fine bindings",
                     &[
                         UNIFORM, READ_ONLY, READ_ONLY, READ_ONLY, READ_ONLY, READ_ONLY, READ_ONLY,
-                        READ_WRITE,
+                        READ_WRITE, READ_ONLY,
                     ],
                 );
                 let bin_pl = pipeline_layout(device, "bin", &bin_layout);
@@ -277,6 +280,34 @@ impl GpuRasterizer {
     where
         S: LineSource + ?Sized,
     {
+        self.render_as(gpu, enc, lines, background, false)
+    }
+
+    /// [`Self::render`] writing premultiplied RGBA8, the bytes an image
+    /// paint samples: the twin of [`crate::render_premultiplied`].
+    pub fn render_premultiplied<S>(
+        &self,
+        gpu: &Gpu,
+        enc: &Encoding,
+        lines: &S,
+    ) -> Result<(Rendered, GpuRasterStats), RasterError>
+    where
+        S: LineSource + ?Sized,
+    {
+        self.render_as(gpu, enc, lines, None, true)
+    }
+
+    fn render_as<S>(
+        &self,
+        gpu: &Gpu,
+        enc: &Encoding,
+        lines: &S,
+        background: Option<[u8; 4]>,
+        premultiplied: bool,
+    ) -> Result<(Rendered, GpuRasterStats), RasterError>
+    where
+        S: LineSource + ?Sized,
+    {
         let (w, h) = (enc.width, enc.height);
         check_size(w, h)?;
         let scene = flatten_scene(enc)?;
@@ -287,7 +318,8 @@ impl GpuRasterizer {
             )));
         }
         let flat = flat_lines(&scene, lines)?;
-        let (image, stats) = self.run(gpu, &scene, &flat, w, h, background_premul(background))?;
+        let bg = background_premul(background);
+        let (image, stats) = self.run(gpu, &scene, &flat, (w, h), bg, premultiplied)?;
         Ok((
             Rendered {
                 image,
@@ -302,9 +334,9 @@ impl GpuRasterizer {
         gpu: &Gpu,
         scene: &FlatScene,
         lines: &[GpuLine],
-        w: u32,
-        h: u32,
+        (w, h): (u32, u32),
         bg: [f32; 4],
+        premultiplied: bool,
     ) -> Result<(Image, GpuRasterStats), RasterError> {
         let max_dim = gpu.limits().max_compute_workgroups_per_dimension;
         let grid = crate::Grid::new(w, h);
@@ -316,7 +348,9 @@ impl GpuRasterizer {
             max_dim,
         )?;
         let out_bytes = u64::from(w) * u64::from(h) * 4;
+        let image_words = image_buffer_words(scene);
         for (what, size) in [
+            ("scene images", image_words * 4),
             ("line buffer", lines.len() as u64 * 24),
             ("path buffer", u64::from(n_paths) * 32),
             ("command buffer", scene.cmds.len() as u64 * 32),
@@ -409,7 +443,8 @@ impl GpuRasterizer {
             tiles_y: grid.tiles_y,
             n_cmds: cmds.len() as u32,
             groups_x: tile_groups.0,
-            _pad: [0; 2],
+            premultiplied: u32::from(premultiplied),
+            _pad: 0,
             bg,
         };
         let out_buf = gpu
@@ -462,6 +497,12 @@ impl GpuRasterizer {
                     storage,
                 );
                 let stop_buf = upload(device, "stops", bytemuck::cast_slice(&scene.stops), storage);
+                let image_buf = upload(
+                    device,
+                    "scene images",
+                    bytemuck::cast_slice(&image_buffer(scene)),
+                    storage,
+                );
                 let fine_config_buf = upload(
                     device,
                     "fine config",
@@ -482,6 +523,7 @@ impl GpuRasterizer {
                         &paint_buf,
                         &stop_buf,
                         &out_buf,
+                        &image_buf,
                     ],
                 );
                 let mut ce = device.create_command_encoder(&Default::default());
@@ -510,6 +552,34 @@ impl GpuRasterizer {
             },
         ))
     }
+}
+
+/// Words of the scene's image buffer: a 4-word table entry per image, then
+/// one word per pixel.
+fn image_buffer_words(scene: &FlatScene) -> u64 {
+    let pixels: u64 = scene
+        .images
+        .iter()
+        .map(|i| u64::from(i.width) * u64::from(i.height))
+        .sum();
+    4 * scene.images.len() as u64 + pixels
+}
+
+/// The image buffer of `fine.wgsl` (binding 8): the table, then every
+/// image's premultiplied RGBA8 pixels as little-endian words.
+fn image_buffer(scene: &FlatScene) -> Vec<u32> {
+    let mut out = vec![0u32; 4 * scene.images.len()];
+    for (k, img) in scene.images.iter().enumerate() {
+        out[4 * k] = out.len() as u32;
+        out[4 * k + 1] = img.width;
+        out[4 * k + 2] = img.height;
+        out.extend(
+            img.data
+                .chunks_exact(4)
+                .map(|p| u32::from_le_bytes([p[0], p[1], p[2], p[3]])),
+        );
+    }
+    out
 }
 
 /// Every path's lines in one buffer, tagged with the flat path index; a

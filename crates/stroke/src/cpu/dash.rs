@@ -131,6 +131,7 @@ pub fn dash_encoding(enc: &Encoding, tol: f32) -> Result<Option<Encoding>, Strok
     // The paths keep their numbers, so the scene stream stays as it was.
     out.groups = enc.groups.clone();
     out.scene = enc.scene.clone();
+    out.images = enc.images.clone();
     out.unsupported = enc.unsupported.clone();
     Ok(Some(out))
 }
