@@ -4,8 +4,10 @@
 // (culled 256 commands at a time by the workgroup together).
 //
 // The GPU twin of crates/raster/src/composite.rs (`run_tile`, the command
-// interpreter), crates/raster/src/fine.rs (`piece_pixel_area`, exact area
-// coverage in fixed point) and crates/raster/src/paint.rs (`color_at`).
+// interpreter: groups, clips, masks), crates/raster/src/blend.rs (`blend`,
+// the blend modes), crates/raster/src/fine.rs (`piece_pixel_area`, exact
+// area coverage in fixed point) and crates/raster/src/paint.rs
+// (`color_at`).
 // The invocations share only the culled command list; the fixed-point sums
 // make the result independent of the order of a tile's pieces, which
 // bin.wgsl leaves to thread timing.
@@ -15,8 +17,9 @@
 //             bg: vec4<f32> }, 48 bytes                       = gpu::FineConfig
 //   Cmd     { tag, arg: u32, opacity: f32, flags: u32, bbox: vec4<u32> }, 32 bytes = scene::Cmd
 //           (a DRAW's bbox is its path's tile box, a BEGIN's and its END's
-//           the group's, a BEGIN_CLIP's and its END_CLIP's the clipped
-//           group's; each cut to the clipped groups around it)
+//           the group's, a BEGIN_CLIP's or BEGIN_MASK's and its closer's
+//           the clipped or masked group's; each cut to the clipped and
+//           masked groups around it)
 //   Path    { bbox: vec4<u32>, tile_offset, rule (0 nonzero, 1 even-odd), paint, _pad: u32 },
 //           32 bytes, written by bin.wgsl as `PathBin`       = gpu::GpuPath
 //   Tile    { start, count: u32, backdrop: i32, fill: u32 }, 16 bytes
@@ -32,8 +35,9 @@ struct Config {
     tiles_y: u32,
     n_cmds: u32,
     groups_x: u32,
-    _pad0: u32,
-    _pad1: u32,
+    // 1: premultiplied output (an image the scene paints), 0: straight.
+    premultiplied: u32,
+    _pad: u32,
     bg: vec4<f32>,
 }
 
@@ -77,20 +81,52 @@ struct Paint {
 @group(0) @binding(5) var<storage, read> paints: array<Paint>;
 @group(0) @binding(6) var<storage, read> stops: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read_write> out: array<u32>;
+// The scene's images: a table of `[offset, width, height, 0]` per image
+// (offset in u32 words from the start of this buffer; width 0: paints
+// nothing), then the pixels, premultiplied RGBA8 one u32 each.
+@group(0) @binding(8) var<storage, read> images: array<u32>;
 
 const CMD_DRAW: u32 = 0u;
 const CMD_BEGIN: u32 = 1u;
 const CMD_END: u32 = 2u;
 const CMD_BEGIN_CLIP: u32 = 3u;
 const CMD_END_CLIP: u32 = 4u;
+const CMD_BEGIN_MASK: u32 = 5u; // rust: crate::scene::CMD_BEGIN_MASK
+const CMD_END_MASK: u32 = 6u; // rust: crate::scene::CMD_END_MASK
 const FLAG_LAYER: u32 = 1u;
 const FLAG_NEVER: u32 = 2u;
+const MASK_ALPHA: u32 = 1u; // rust: crate::scene::MASK_ALPHA
+
+// blend.rs: the blend modes an END carries.
+const BLEND_NORMAL: u32 = 0u; // rust: crate::blend::BLEND_NORMAL
+const BLEND_MULTIPLY: u32 = 1u; // rust: crate::blend::BLEND_MULTIPLY
+const BLEND_SCREEN: u32 = 2u; // rust: crate::blend::BLEND_SCREEN
+const BLEND_OVERLAY: u32 = 3u; // rust: crate::blend::BLEND_OVERLAY
+const BLEND_DARKEN: u32 = 4u; // rust: crate::blend::BLEND_DARKEN
+const BLEND_LIGHTEN: u32 = 5u; // rust: crate::blend::BLEND_LIGHTEN
+const BLEND_COLOR_DODGE: u32 = 6u; // rust: crate::blend::BLEND_COLOR_DODGE
+const BLEND_COLOR_BURN: u32 = 7u; // rust: crate::blend::BLEND_COLOR_BURN
+const BLEND_HARD_LIGHT: u32 = 8u; // rust: crate::blend::BLEND_HARD_LIGHT
+const BLEND_SOFT_LIGHT: u32 = 9u; // rust: crate::blend::BLEND_SOFT_LIGHT
+const BLEND_DIFFERENCE: u32 = 10u; // rust: crate::blend::BLEND_DIFFERENCE
+const BLEND_EXCLUSION: u32 = 11u; // rust: crate::blend::BLEND_EXCLUSION
+const BLEND_HUE: u32 = 12u; // rust: crate::blend::BLEND_HUE
+const BLEND_SATURATION: u32 = 13u; // rust: crate::blend::BLEND_SATURATION
+const BLEND_COLOR: u32 = 14u; // rust: crate::blend::BLEND_COLOR
+const BLEND_LUMINOSITY: u32 = 15u; // rust: crate::blend::BLEND_LUMINOSITY
+const BLEND_PLUS_LIGHTER: u32 = 16u; // rust: crate::blend::BLEND_PLUS_LIGHTER
 
 const PAINT_NOTHING: u32 = 0u;
 const PAINT_SOLID: u32 = 1u;
 const PAINT_LINEAR: u32 = 2u;
 const PAINT_RADIAL: u32 = 3u;
 const PAINT_RING: u32 = 4u;
+const PAINT_IMAGE: u32 = 5u; // rust: crate::paint::PAINT_IMAGE
+
+// image.rs: sampling codes.
+const QUALITY_NEAREST: u32 = 0u; // rust: crate::image::QUALITY_NEAREST
+const QUALITY_BILINEAR: u32 = 1u; // rust: crate::image::QUALITY_BILINEAR
+const EXTEND_REPEAT: u32 = 1u; // rust: crate::image::EXTEND_REPEAT
 
 // Layers a pixel can stack (gpu::MAX_LAYERS; deeper scenes are drawn by the
 // CPU twin).
@@ -300,6 +336,75 @@ fn t_at(p: Paint, x: f32, y: f32) -> vec2<f32> {
 }
 
 // paint.rs: color_at, premultiplied.
+// image.rs: texel, bicubic_near, bicubic_far, sample_image.
+fn texel(img: u32, extend: u32, x: f32, y: f32) -> vec4<f32> {
+    let off = images[img * 4u];
+    let wi = images[img * 4u + 1u];
+    let hi = images[img * 4u + 2u];
+    let w = f32(wi);
+    let h = f32(hi);
+    var xx = x;
+    var yy = y;
+    if extend == EXTEND_REPEAT {
+        xx = xx - floor(xx / w) * w;
+        yy = yy - floor(yy / h) * h;
+    }
+    let ix = u32(clamp(floor(xx), 0.0, w - 1.0));
+    let iy = u32(clamp(floor(yy), 0.0, h - 1.0));
+    let q = images[off + iy * wi + ix];
+    return vec4<f32>(
+        f32(q & 255u) / 255.0,
+        f32((q >> 8u) & 255u) / 255.0,
+        f32((q >> 16u) & 255u) / 255.0,
+        f32(q >> 24u) / 255.0,
+    );
+}
+
+fn bicubic_near(t: f32) -> f32 {
+    return ((-21.0 / 18.0 * t + 27.0 / 18.0) * t + 9.0 / 18.0) * t + 1.0 / 18.0;
+}
+
+fn bicubic_far(t: f32) -> f32 {
+    return (t * t) * (7.0 / 18.0 * t - 6.0 / 18.0);
+}
+
+fn sample_image(img: u32, quality: u32, extend: u32, u: f32, v: f32) -> vec4<f32> {
+    let finite = (bitcast<u32>(u) & 0x7f800000u) != 0x7f800000u
+        && (bitcast<u32>(v) & 0x7f800000u) != 0x7f800000u;
+    if images[img * 4u + 1u] == 0u || images[img * 4u + 2u] == 0u || !finite {
+        return vec4<f32>(0.0);
+    }
+    if quality == QUALITY_NEAREST {
+        return texel(img, extend, u, v);
+    }
+    let fx = (u + 0.5) - floor(u + 0.5);
+    let fy = (v + 0.5) - floor(v + 0.5);
+    var out = vec4<f32>(0.0);
+    if quality == QUALITY_BILINEAR {
+        let wx = array<f32, 2>(1.0 - fx, fx);
+        let wy = array<f32, 2>(1.0 - fy, fy);
+        for (var j = 0u; j < 2u; j += 1u) {
+            for (var i = 0u; i < 2u; i += 1u) {
+                let t = texel(img, extend, u - 0.5 + f32(i), v - 0.5 + f32(j));
+                let w = wx[i] * wy[j];
+                out = vec4<f32>(out.x + w * t.x, out.y + w * t.y, out.z + w * t.z, out.w + w * t.w);
+            }
+        }
+        return out;
+    }
+    let wx = array<f32, 4>(bicubic_far(1.0 - fx), bicubic_near(1.0 - fx), bicubic_near(fx), bicubic_far(fx));
+    let wy = array<f32, 4>(bicubic_far(1.0 - fy), bicubic_near(1.0 - fy), bicubic_near(fy), bicubic_far(fy));
+    for (var j = 0u; j < 4u; j += 1u) {
+        for (var i = 0u; i < 4u; i += 1u) {
+            let t = texel(img, extend, u - 1.5 + f32(i), v - 1.5 + f32(j));
+            let w = wx[i] * wy[j];
+            out = vec4<f32>(out.x + w * t.x, out.y + w * t.y, out.z + w * t.z, out.w + w * t.w);
+        }
+    }
+    let a = clamp(out.w, 0.0, 1.0);
+    return vec4<f32>(clamp(out.x, 0.0, a), clamp(out.y, 0.0, a), clamp(out.z, 0.0, a), a);
+}
+
 fn paint_at(p: Paint, x: f32, y: f32) -> vec4<f32> {
     let kind = p.head.x;
     if kind == PAINT_SOLID {
@@ -307,6 +412,11 @@ fn paint_at(p: Paint, x: f32, y: f32) -> vec4<f32> {
     }
     if kind == PAINT_NOTHING {
         return vec4<f32>(0.0);
+    }
+    if kind == PAINT_IMAGE {
+        let u = p.m0.x * x + p.m0.z * y + p.m1.x;
+        let v = p.m0.y * x + p.m0.w * y + p.m1.y;
+        return sample_image(p.head.z, p.head.y & 15u, p.head.y >> 4u, u, v) * p.m1.z;
     }
     let t = t_at(p, x, y);
     // A non-finite t (the f32 quadratic at its limits) paints nothing, as
@@ -316,6 +426,15 @@ fn paint_at(p: Paint, x: f32, y: f32) -> vec4<f32> {
     }
     let s = spread(t.x, p.head.y);
     return premultiply(stop_color(p.head.z, p.head.w, s), p.m1.z);
+}
+
+// render.rs: to_premultiplied_rgba8. Colour bytes at most the alpha byte.
+fn pack_premultiplied(p: vec4<f32>) -> u32 {
+    let a = u32(clamp(p.w, 0.0, 1.0) * 255.0 + 0.5);
+    let r = min(u32(clamp(p.x, 0.0, 1.0) * 255.0 + 0.5), a);
+    let g = min(u32(clamp(p.y, 0.0, 1.0) * 255.0 + 0.5), a);
+    let b = min(u32(clamp(p.z, 0.0, 1.0) * 255.0 + 0.5), a);
+    return r | (g << 8u) | (b << 16u) | (a << 24u);
 }
 
 fn pack(p: vec4<f32>) -> u32 {
@@ -328,6 +447,184 @@ fn pack(p: vec4<f32>) -> u32 {
     let g = u32(clamp(min(p.y * inv, 1.0), 0.0, 1.0) * 255.0 + 0.5);
     let b = u32(clamp(min(p.z * inv, 1.0), 0.0, 1.0) * 255.0 + 0.5);
     return r | (g << 8u) | (b << 16u) | (a << 24u);
+}
+
+// blend.rs: hard_light, separable, lum, clip_color, set_lum, sat, set_sat,
+// non_separable, blend; composite.rs: mask_value, masked.
+fn hard_light(s: f32, b: f32) -> f32 {
+    if s <= 0.5 {
+        return b * (2.0 * s);
+    }
+    let t = 2.0 * s - 1.0;
+    return b + t - b * t;
+}
+
+fn separable(mode: u32, s: f32, b: f32) -> f32 {
+    switch mode {
+        case BLEND_MULTIPLY: {
+            return s * b;
+        }
+        case BLEND_SCREEN: {
+            return s + b - s * b;
+        }
+        case BLEND_OVERLAY: {
+            return hard_light(b, s);
+        }
+        case BLEND_DARKEN: {
+            return min(s, b);
+        }
+        case BLEND_LIGHTEN: {
+            return max(s, b);
+        }
+        case BLEND_COLOR_DODGE: {
+            if b <= 0.0 {
+                return 0.0;
+            } else if s >= 1.0 {
+                return 1.0;
+            }
+            return min(b / (1.0 - s), 1.0);
+        }
+        case BLEND_COLOR_BURN: {
+            if b >= 1.0 {
+                return 1.0;
+            } else if s <= 0.0 {
+                return 0.0;
+            }
+            return 1.0 - min((1.0 - b) / s, 1.0);
+        }
+        case BLEND_HARD_LIGHT: {
+            return hard_light(s, b);
+        }
+        case BLEND_SOFT_LIGHT: {
+            if s <= 0.5 {
+                return b - (1.0 - 2.0 * s) * b * (1.0 - b);
+            }
+            var d = sqrt(b);
+            if b <= 0.25 {
+                d = ((16.0 * b - 12.0) * b + 4.0) * b;
+            }
+            return b + (2.0 * s - 1.0) * (d - b);
+        }
+        case BLEND_DIFFERENCE: {
+            return abs(s - b);
+        }
+        case BLEND_EXCLUSION: {
+            return s + b - 2.0 * s * b;
+        }
+        default: {
+            return s;
+        }
+    }
+}
+
+fn lum(c: vec3<f32>) -> f32 {
+    return 0.3 * c.x + 0.59 * c.y + 0.11 * c.z;
+}
+
+fn clip_color(c: vec3<f32>) -> vec3<f32> {
+    let l = lum(c);
+    let x = max(max(c.x, c.y), c.z);
+    var out = c;
+    if x > 1.0 {
+        let k = (1.0 - l) / (x - l);
+        out = vec3<f32>(l + (out.x - l) * k, l + (out.y - l) * k, l + (out.z - l) * k);
+    }
+    return max(out, vec3<f32>(0.0));
+}
+
+fn set_lum(c: vec3<f32>, l: f32) -> vec3<f32> {
+    let d = l - lum(c);
+    return clip_color(vec3<f32>(c.x + d, c.y + d, c.z + d));
+}
+
+fn sat(c: vec3<f32>) -> f32 {
+    return max(max(c.x, c.y), c.z) - min(min(c.x, c.y), c.z);
+}
+
+fn set_sat(c: vec3<f32>, s: f32) -> vec3<f32> {
+    let x = max(max(c.x, c.y), c.z);
+    let n = min(min(c.x, c.y), c.z);
+    let range = x - n;
+    if range > 0.0 {
+        return vec3<f32>((c.x - n) * s / range, (c.y - n) * s / range, (c.z - n) * s / range);
+    }
+    return vec3<f32>(0.0);
+}
+
+fn non_separable(mode: u32, s: vec3<f32>, b: vec3<f32>) -> vec3<f32> {
+    switch mode {
+        case BLEND_HUE: {
+            return set_lum(set_sat(s, sat(b)), lum(b));
+        }
+        case BLEND_SATURATION: {
+            return set_lum(set_sat(b, sat(s)), lum(b));
+        }
+        case BLEND_COLOR: {
+            return set_lum(s, lum(b));
+        }
+        default: {
+            return set_lum(b, lum(s));
+        }
+    }
+}
+
+fn blend(mode: u32, s: vec4<f32>, d: vec4<f32>) -> vec4<f32> {
+    let sa = s.w;
+    let da = d.w;
+    if mode == BLEND_NORMAL {
+        let inv = 1.0 - sa;
+        return vec4<f32>(s.x + d.x * inv, s.y + d.y * inv, s.z + d.z * inv, sa + da * inv);
+    }
+    if mode == BLEND_PLUS_LIGHTER {
+        return min(s + d, vec4<f32>(1.0));
+    }
+    var out = vec4<f32>(
+        s.x * (1.0 - da) + d.x * (1.0 - sa),
+        s.y * (1.0 - da) + d.y * (1.0 - sa),
+        s.z * (1.0 - da) + d.z * (1.0 - sa),
+        sa + da - sa * da,
+    );
+    if sa > 0.0 && da > 0.0 {
+        let isa = 1.0 / sa;
+        let ida = 1.0 / da;
+        let su = clamp(vec3<f32>(s.x * isa, s.y * isa, s.z * isa), vec3<f32>(0.0), vec3<f32>(1.0));
+        let bu = clamp(vec3<f32>(d.x * ida, d.y * ida, d.z * ida), vec3<f32>(0.0), vec3<f32>(1.0));
+        var f: vec3<f32>;
+        if mode >= BLEND_HUE {
+            f = non_separable(mode, su, bu);
+        } else {
+            f = vec3<f32>(separable(mode, su.x, bu.x), separable(mode, su.y, bu.y), separable(mode, su.z, bu.z));
+        }
+        let k = sa * da;
+        out = vec4<f32>(out.x + k * f.x, out.y + k * f.y, out.z + k * f.z, out.w);
+    }
+    return out;
+}
+
+fn mask_byte(v: f32) -> f32 {
+    return floor(clamp(v, 0.0, 1.0) * 255.0 + 0.5);
+}
+
+fn mask_value(kind: u32, m: vec4<f32>) -> f32 {
+    let a8 = mask_byte(m.w);
+    if kind == MASK_ALPHA {
+        return a8 / 255.0;
+    }
+    let a = a8 / 255.0;
+    var r = mask_byte(m.x) / 255.0;
+    var g = mask_byte(m.y) / 255.0;
+    var b = mask_byte(m.z) / 255.0;
+    if a8 != 0.0 {
+        r = r / a;
+        g = g / a;
+        b = b / a;
+    }
+    let luma = r * 0.2126 + g * 0.7152 + b * 0.0722;
+    return ceil(clamp((luma * a) * 255.0, 0.0, 255.0)) / 255.0;
+}
+
+fn masked(c: vec4<f32>, v: f32) -> vec4<f32> {
+    return floor(clamp(c * v, vec4<f32>(0.0), vec4<f32>(1.0)) * 255.0 + 0.5) / 255.0;
 }
 
 // The commands of one chunk that this tile needs (every command but the
@@ -430,7 +727,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) l
                         depth += 1u;
                     }
                 }
-                case CMD_BEGIN_CLIP: {
+                case CMD_BEGIN_CLIP, CMD_BEGIN_MASK: {
                     if skipping > 0u {
                         skipping += 1u;
                     } else {
@@ -448,7 +745,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) l
                         if depth > 0u {
                             d = layers[depth - 1u];
                         }
-                        d = l + d * (1.0 - l.w);
+                        d = blend(cmd.arg, l, d);
                         if depth > 0u {
                             layers[depth - 1u] = d;
                         } else {
@@ -456,16 +753,24 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) l
                         }
                     }
                 }
-                case CMD_END_CLIP: {
+                case CMD_END_CLIP, CMD_END_MASK: {
                     if skipping > 0u {
                         skipping -= 1u;
                     } else {
                         depth -= 1u;
-                        let m = layers[depth].w;
+                        var d = base;
                         if depth > 0u {
-                            layers[depth - 1u] = layers[depth - 1u] * m;
+                            d = layers[depth - 1u];
+                        }
+                        if cmd.tag == CMD_END_MASK {
+                            d = masked(d, mask_value(cmd.arg, layers[depth]));
                         } else {
-                            base = base * m;
+                            d = d * layers[depth].w;
+                        }
+                        if depth > 0u {
+                            layers[depth - 1u] = d;
+                        } else {
+                            base = d;
                         }
                     }
                 }
@@ -475,6 +780,10 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) l
         workgroupBarrier();
     }
     if px < config.width && py < config.height {
-        out[py * config.width + px] = pack(base);
+        if config.premultiplied != 0u {
+            out[py * config.width + px] = pack_premultiplied(base);
+        } else {
+            out[py * config.width + px] = pack(base);
+        }
     }
 }

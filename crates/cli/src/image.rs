@@ -10,7 +10,7 @@ use image::ImageEncoder as _;
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Warning {
     /// Features of the file that are not drawn yet, sorted, each once
-    /// (`"mask"`, `"filter"`, `"pattern"`, …).
+    /// (`"filter"`, `"pattern"`, …).
     NotDrawn(Vec<&'static str>),
     /// No loaded font matches a text's `font-family` list (as usvg wrote
     /// it), so that text is not drawn.
@@ -24,6 +24,9 @@ pub enum Warning {
     /// Any other warning of the parser or of a library it uses, in its
     /// words.
     Parser(String),
+    /// An image usvg loaded could not be drawn: its data does not decode,
+    /// or it is too large (why, in words).
+    Undecodable(String),
 }
 
 impl std::fmt::Display for Warning {
@@ -37,6 +40,7 @@ impl std::fmt::Display for Warning {
             Warning::Image { href, problem } => write!(f, "image {href:?} not drawn: {problem}"),
             Warning::UnknownElement(name) => write!(f, "unknown element <{name}> ignored"),
             Warning::Parser(msg) => write!(f, "usvg: {msg}"),
+            Warning::Undecodable(why) => write!(f, "{why}; the image is not drawn"),
         }
     }
 }

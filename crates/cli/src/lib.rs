@@ -45,6 +45,7 @@ pub mod area;
 pub mod backend;
 mod error;
 mod image;
+pub mod images;
 pub mod log_capture;
 mod options;
 pub mod outlines;

@@ -133,9 +133,27 @@ impl Outlines {
         if enc.groups.iter().any(|g| g.clipped) {
             dropped.insert("clip-path");
         }
+        if enc.groups.iter().any(|g| g.masked) {
+            dropped.insert("mask");
+        }
+        if enc
+            .groups
+            .iter()
+            .any(|g| g.blend != strokex_encode::BlendMode::Normal)
+        {
+            dropped.insert("mix-blend-mode");
+        }
         for p in &paths {
-            if let Paint::Unsupported(what) = p.paint {
-                dropped.insert(what);
+            match p.paint {
+                Paint::Unsupported(what) => {
+                    dropped.insert(what);
+                }
+                // An outline holds no pixels: the image's rectangle stays,
+                // its content is dropped.
+                Paint::Image(_) => {
+                    dropped.insert("image");
+                }
+                _ => {}
             }
         }
         Ok(Outlines {
@@ -450,6 +468,7 @@ impl Serialize for PaintJson<'_> {
                     .collect();
                 m.serialize_entry("stops", &stops)?;
             }
+            Paint::Image(_) => m.serialize_entry("type", "image")?,
             Paint::Unsupported(what) => m.serialize_entry("type", what)?,
         }
         m.end()

@@ -109,11 +109,7 @@ impl EncodingBuilder {
     /// path is drawn in it unless groups are opened.
     pub fn new(width: u32, height: u32) -> EncodingBuilder {
         let mut b = EncodingBuilder::bare(width, height);
-        b.begin_group(Group {
-            opacity: 1.0,
-            clipped: false,
-            unsupported: Vec::new(),
-        });
+        b.begin_group(Group::plain());
         b.flat_root = true;
         b
     }
@@ -153,6 +149,15 @@ impl EncodingBuilder {
 
     pub fn end_clip(&mut self) {
         self.enc.scene.push(SceneItem::EndClip);
+    }
+
+    /// Opens a mask of the group being closed; mark that group `masked`.
+    pub fn begin_mask(&mut self, kind: crate::MaskKind) {
+        self.enc.scene.push(SceneItem::BeginMask(kind));
+    }
+
+    pub fn end_mask(&mut self) {
+        self.enc.scene.push(SceneItem::EndMask);
     }
 
     /// Append one path and its `Draw` item. Returns false when it encoded
@@ -276,6 +281,7 @@ impl EncodingBuilder {
             draws,
             groups,
             scene,
+            images,
             skipped,
             ..
         } = other;
@@ -301,7 +307,16 @@ impl EncodingBuilder {
         enc.path_data.extend_from_slice(&path_data);
         enc.transforms.extend_from_slice(&transforms);
         enc.styles.extend(styles);
-        enc.draws.extend(draws);
+        // Image paints name images by index: renumber them after this
+        // encoding's.
+        let i0 = enc.images.len() as u32;
+        enc.images.extend(images);
+        enc.draws.extend(draws.into_iter().map(|mut d| {
+            if let crate::Paint::Image(p) = &mut d.paint {
+                p.image += i0;
+            }
+            d
+        }));
         enc.groups.extend(groups);
         enc.scene.extend(scene.iter().map(|item| match *item {
             SceneItem::Draw(i) => SceneItem::Draw(i + d0),

@@ -231,10 +231,105 @@ pub struct Gradient {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Paint {
     Solid(Color),
-    /// Typed now; the rasterizer issue draws it.
     Gradient(Gradient),
-    /// Paint kinds not drawn yet (patterns): named so the renderer can warn.
+    /// Pixels of one of the encoding's images ([`Encoding::images`]).
+    Image(ImagePaint),
+    /// Paint kinds not drawn yet: named so the renderer can warn.
     Unsupported(&'static str),
+}
+
+/// How an image is sampled between its pixels (`image-rendering`, as resvg
+/// maps it: `optimizeQuality`, `high-quality` bicubic, `smooth` bilinear,
+/// `optimizeSpeed`, `crisp-edges`, `pixelated` nearest).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(u8)]
+pub enum ImageQuality {
+    Nearest = 0,
+    Bilinear = 1,
+    Bicubic = 2,
+}
+
+/// What an image paint shows beyond the image's edges.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(u8)]
+pub enum Extend {
+    /// The edge pixels continue (a raster image: only its own rectangle is
+    /// drawn, so this matters only to filtering at the edge).
+    Pad = 0,
+    /// The image tiles the plane (a pattern).
+    Repeat = 1,
+}
+
+/// A paint from an image: `transform` maps the image's pixel space
+/// (`[0, width) × [0, height)`, pixel centres at half-integers) to output
+/// pixels.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImagePaint {
+    /// Index into [`Encoding::images`].
+    pub image: u32,
+    pub transform: Transform,
+    pub quality: ImageQuality,
+    pub extend: Extend,
+}
+
+/// Premultiplied RGBA8 pixels, row-major, 4 bytes a pixel.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImagePixels {
+    pub width: u32,
+    pub height: u32,
+    pub data: std::sync::Arc<Vec<u8>>,
+}
+
+/// Where an image's pixels come from. The rasterizer draws only
+/// [`ImageSource::Pixels`]; the renderer turns the others into pixels first
+/// (decoding, or rendering a scene).
+#[derive(Clone, Debug)]
+pub enum ImageSource {
+    /// A raster image of the document (PNG, JPEG, GIF or WebP data, as usvg
+    /// loaded it), `width × height` pixels as usvg measured it.
+    Encoded {
+        kind: Box<usvg::ImageKind>,
+        width: u32,
+        height: u32,
+    },
+    Pixels(ImagePixels),
+    /// Pixels that could not be had (an image that does not decode): drawn
+    /// as nothing, and named in a warning.
+    Missing(String),
+}
+
+impl PartialEq for ImageSource {
+    fn eq(&self, other: &ImageSource) -> bool {
+        match (self, other) {
+            (
+                ImageSource::Encoded {
+                    kind: a,
+                    width: wa,
+                    height: ha,
+                },
+                ImageSource::Encoded {
+                    kind: b,
+                    width: wb,
+                    height: hb,
+                },
+            ) => wa == wb && ha == hb && encoded_bytes(a) == encoded_bytes(b),
+            (ImageSource::Pixels(a), ImageSource::Pixels(b)) => a == b,
+            (ImageSource::Missing(a), ImageSource::Missing(b)) => a == b,
+            _ => false,
+        }
+    }
+}
+
+/// The data of a raster image kind (nested SVG documents are not stored as
+/// images: the encoder draws them as groups).
+fn encoded_bytes(k: &usvg::ImageKind) -> Option<&[u8]> {
+    match k {
+        usvg::ImageKind::JPEG(d)
+        | usvg::ImageKind::PNG(d)
+        | usvg::ImageKind::GIF(d)
+        | usvg::ImageKind::WEBP(d) => Some(d.as_slice()),
+        usvg::ImageKind::SVG(_) => None,
+    }
 }
 
 /// One entry of the draw stream, one per encoded path, in path order.
@@ -247,13 +342,57 @@ pub struct Draw {
     pub id: String,
 }
 
+/// How a group's layer is composited onto what lies below it
+/// (`mix-blend-mode`, Compositing and Blending Level 1). The values are
+/// shared with the fine stage (`BLEND_*` in `shaders/fine.wgsl`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+#[repr(u8)]
+pub enum BlendMode {
+    #[default]
+    Normal = 0,
+    Multiply = 1,
+    Screen = 2,
+    Overlay = 3,
+    Darken = 4,
+    Lighten = 5,
+    ColorDodge = 6,
+    ColorBurn = 7,
+    HardLight = 8,
+    SoftLight = 9,
+    Difference = 10,
+    Exclusion = 11,
+    Hue = 12,
+    Saturation = 13,
+    Color = 14,
+    Luminosity = 15,
+    /// `plus-lighter`: the sum, clamped.
+    PlusLighter = 16,
+}
+
+/// What a mask takes from its content (`mask-type`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(u8)]
+pub enum MaskKind {
+    /// `0.2126 R + 0.7152 G + 0.0722 B` of the premultiplied content.
+    Luminance = 0,
+    Alpha = 1,
+}
+
 /// A group of the scene: what its `Begin` item opens.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Group {
     pub opacity: f32,
     /// Whether the group's clip follows its content: a `BeginClip` …
-    /// `EndClip` span just before its `End`.
+    /// `EndClip` span after its content.
     pub clipped: bool,
+    /// Whether one or more masks follow (its content and clip): `BeginMask`
+    /// … `EndMask` spans just before its `End`.
+    pub masked: bool,
+    pub blend: BlendMode,
+    /// `isolation: isolate`: the group draws into a layer of its own even
+    /// when nothing else asks for one, so blending inside it sees only its
+    /// own content.
+    pub isolate: bool,
     /// Features of this group, or of images/text directly in it, that the
     /// renderer does not draw yet: "mask", "filter", "blend-mode", "image",
     /// "text". Groups inside clip paths record none (clips ignore them).
@@ -261,19 +400,34 @@ pub struct Group {
 }
 
 impl Group {
-    /// Whether the group draws into a layer of its own: it has an opacity
-    /// below 1 or a clip.
+    /// A group with nothing but its content: opacity 1, no clip or mask,
+    /// normal blending.
+    pub fn plain() -> Group {
+        Group {
+            opacity: 1.0,
+            clipped: false,
+            masked: false,
+            blend: BlendMode::Normal,
+            isolate: false,
+            unsupported: Vec::new(),
+        }
+    }
+
+    /// Whether the group draws into a layer of its own (usvg's
+    /// `should_isolate`, filters aside): an opacity below 1, a clip, a mask,
+    /// a blend mode or `isolation: isolate`.
     pub fn needs_layer(&self) -> bool {
-        self.opacity < 1.0 || self.clipped
+        self.opacity < 1.0
+            || self.clipped
+            || self.masked
+            || self.blend != BlendMode::Normal
+            || self.isolate
     }
 
     /// Whether the group is left out of the picture: its content needs a
-    /// mask or filter, which are not drawn yet (nothing rather than
-    /// something wrong).
+    /// filter, which is not drawn yet (nothing rather than something wrong).
     pub fn never_drawn(&self) -> bool {
-        self.unsupported
-            .iter()
-            .any(|u| *u == "mask" || *u == "filter")
+        self.unsupported.contains(&"filter")
     }
 }
 
@@ -281,9 +435,14 @@ impl Group {
 /// the drawing in paint order, as vello's draw tags give it. Paths are drawn
 /// by `Draw`; a group's items lie between its `Begin` and `End`:
 ///
-/// `Begin(g) content [BeginClip clip-content EndClip] End`
+/// `Begin(g) content [BeginClip clip-content EndClip] [BeginMask(k)
+/// mask-content EndMask]* End`
 ///
-/// The bracket is there exactly when `groups[g].clipped`. Clip content is
+/// The clip bracket is there exactly when `groups[g].clipped`, one or more
+/// mask spans exactly when `groups[g].masked`: each multiplies the group's
+/// layer by the luminance or alpha of its content (a mask's own mask is the
+/// next span, so the product is the same as resvg's nesting; a mask's region
+/// is a clip span at the end of its content). Clip content is
 /// drawn for its coverage only (its paths are opaque black fills) and may
 /// hold groups with clips of their own; a clip that is itself clipped
 /// (`clip-path` on a `clipPath`) nests one more `BeginClip … EndClip` at the
@@ -300,6 +459,11 @@ pub enum SceneItem {
     /// The clip content of the group (or clip) being closed follows.
     BeginClip,
     EndClip,
+    /// A mask of the group being closed follows: painted content (groups,
+    /// clips, masks of its own) whose luminance or alpha multiplies the
+    /// group's layer at `EndMask`.
+    BeginMask(MaskKind),
+    EndMask,
     /// Close the innermost open group.
     End,
 }
@@ -329,6 +493,8 @@ pub struct Encoding {
     pub groups: Vec<Group>,
     /// The scene stream: paths, groups and clips in paint order.
     pub scene: Vec<SceneItem>,
+    /// The images that image paints show.
+    pub images: Vec<ImageSource>,
     /// Unsupported features present in the scene (masks, patterns, filters,
     /// raster images, blend modes, ...), sorted and unique.
     pub unsupported: Vec<&'static str>,

@@ -8,13 +8,18 @@
 //!   through their flattened group (usvg lays text out as paths when fonts
 //!   are loaded); a text node with nothing flattened counts as unsupported
 //!   `"text"`.
-//! * Transforms: the stream entry of a path is `root_transform *
-//!   path.abs_transform`, local coordinates to output pixels.
+//! * Transforms are composed while walking, as resvg renders: a group's
+//!   transform is its parent's times its own `transform()`, starting from
+//!   `root_transform`; a path or image takes its group's. (usvg 0.50 leaves
+//!   `abs_transform()` unset on nodes it builds itself, such as the
+//!   background rectangle of `background-color`, text decorations and
+//!   colour-font glyphs.) The roots of clip paths are walked for their
+//!   children only, as resvg does.
 //! * A path with fill and stroke becomes two encoded paths, in usvg's paint
 //!   order (fill first by default). Invisible paths are skipped.
 //! * Clip paths: resvg draws a clip's children with the referencing group's
-//!   absolute transform times the clipPath's own transform, and a clip-path
-//!   on the clipPath with the group's transform alone. The clip's children
+//!   transform times the clipPath's own transform, and a clip-path on the
+//!   clipPath with the group's transform alone. The clip's children
 //!   are encoded fill-only (group opacity 1, paint opaque black: only
 //!   coverage matters; paths without fill are skipped as resvg does) into
 //!   paths of the one path stream, drawn between `BeginClip` and `EndClip`
@@ -31,7 +36,10 @@ use std::collections::BTreeSet;
 use crate::affine::Affine;
 use crate::builder::{EncodingBuilder, Subpath};
 use crate::subpath;
-use crate::{Color, Draw, EncodeError, EncodeOptions, Encoding, Group, Paint, Style, Transform};
+use crate::{
+    BlendMode, Color, Draw, EncodeError, EncodeOptions, Encoding, Extend, Group, ImagePaint,
+    ImageQuality, ImageSource, MaskKind, Paint, Style, Transform,
+};
 
 /// Shared across the main encoding and its clip encodings.
 struct Walk {
@@ -93,6 +101,43 @@ fn non_finite(element: String, what: &'static str) -> EncodeError {
     EncodeError::NonFinite { element, what }
 }
 
+/// The draw of a path inside a clip: opaque black (only coverage counts).
+fn clip_draw(id: &str) -> Draw {
+    Draw {
+        paint: Paint::Solid(Color {
+            r: 0.0,
+            g: 0.0,
+            b: 0.0,
+            a: 1.0,
+        }),
+        opacity: 1.0,
+        id: id.to_string(),
+    }
+}
+
+fn blend_mode(m: usvg::BlendMode) -> BlendMode {
+    use usvg::BlendMode as U;
+    match m {
+        U::Normal => BlendMode::Normal,
+        U::Multiply => BlendMode::Multiply,
+        U::Screen => BlendMode::Screen,
+        U::Overlay => BlendMode::Overlay,
+        U::Darken => BlendMode::Darken,
+        U::Lighten => BlendMode::Lighten,
+        U::ColorDodge => BlendMode::ColorDodge,
+        U::ColorBurn => BlendMode::ColorBurn,
+        U::HardLight => BlendMode::HardLight,
+        U::SoftLight => BlendMode::SoftLight,
+        U::Difference => BlendMode::Difference,
+        U::Exclusion => BlendMode::Exclusion,
+        U::Hue => BlendMode::Hue,
+        U::Saturation => BlendMode::Saturation,
+        U::Color => BlendMode::Color,
+        U::Luminosity => BlendMode::Luminosity,
+        U::PlusLighter => BlendMode::PlusLighter,
+    }
+}
+
 impl Builder {
     fn new(width: u32, height: u32, clip_mode: bool) -> Builder {
         Builder {
@@ -117,7 +162,25 @@ impl Builder {
         }
     }
 
-    fn group(&mut self, g: &usvg::Group, base: Affine, walk: &mut Walk) -> Result<(), EncodeError> {
+    /// A group: its transform composed onto `parent`'s.
+    fn group(
+        &mut self,
+        g: &usvg::Group,
+        parent: Affine,
+        walk: &mut Walk,
+    ) -> Result<(), EncodeError> {
+        let ts = parent.then_apply(Affine::from_usvg(g.transform()));
+        self.group_at(g, ts, walk)
+    }
+
+    /// A group whose transform to output pixels is `ts` (its own already
+    /// composed, or, for the root of a clip path, not applied).
+    fn group_at(
+        &mut self,
+        g: &usvg::Group,
+        ts: Affine,
+        walk: &mut Walk,
+    ) -> Result<(), EncodeError> {
         let scene_at = self.out.enc.scene.len();
         let draws_at = self.out.enc.draws.len();
         let opacity = if self.clip_mode {
@@ -125,53 +188,41 @@ impl Builder {
         } else {
             g.opacity().get()
         };
+        // Clips take coverage only: no opacity, blending or masks inside.
+        let (blend, isolate) = if self.clip_mode {
+            (BlendMode::Normal, false)
+        } else {
+            (blend_mode(g.blend_mode()), g.isolate())
+        };
         let idx = self.out.begin_group(Group {
             opacity,
-            clipped: false,
-            unsupported: Vec::new(),
+            blend,
+            isolate,
+            ..Group::plain()
         });
-        if !self.clip_mode {
-            if g.mask().is_some() {
-                self.mark_unsupported(idx, "mask");
-            }
-            if !g.filters().is_empty() {
-                self.mark_unsupported(idx, "filter");
-            }
-            if g.blend_mode() != usvg::BlendMode::Normal {
-                self.mark_unsupported(idx, "blend-mode");
-            }
+        if !self.clip_mode && !g.filters().is_empty() {
+            self.mark_unsupported(idx, "filter");
         }
+        // A transform that overflows f32 is an error where it is used (a
+        // path, a clip), which names that element.
         let mut clip = None;
         if let Some(c) = g.clip_path() {
-            let group_base = base.then_apply(Affine::from_usvg(g.abs_transform()));
-            let name = if g.id().is_empty() {
-                format!("group #{idx}")
-            } else {
-                g.id().to_string()
-            };
-            if group_base.to_f32().is_none() {
+            if ts.to_f32().is_none() {
+                let name = if g.id().is_empty() {
+                    format!("group #{idx}")
+                } else {
+                    g.id().to_string()
+                };
                 return Err(non_finite(name, "transform"));
             }
-            clip = Some(self.clip(c, group_base, walk)?);
+            clip = Some(self.clip(c, ts, walk)?);
         }
+        let masks = match g.mask() {
+            Some(m) if !self.clip_mode => self.masks(m, ts, walk)?,
+            _ => Vec::new(),
+        };
         for child in g.children() {
-            match child {
-                usvg::Node::Group(cg) => self.group(cg, base, walk)?,
-                usvg::Node::Path(p) => self.path(p, base, walk)?,
-                usvg::Node::Image(_) => {
-                    // Clips ignore images (resvg draws only paths and text).
-                    if !self.clip_mode {
-                        self.mark_unsupported(idx, "image");
-                    }
-                }
-                usvg::Node::Text(t) => {
-                    if t.flattened().children().is_empty() {
-                        self.mark_unsupported(idx, "text");
-                    } else {
-                        self.group(t.flattened(), base, walk)?;
-                    }
-                }
-            }
+            self.child(child, idx, ts, walk)?;
         }
         if self.out.enc.draws.len() == draws_at {
             // The group draws nothing, so neither it nor its clip can change
@@ -184,8 +235,202 @@ impl Builder {
             self.out.enc.groups[idx as usize].clipped = true;
             self.write_clip(c);
         }
+        if !masks.is_empty() {
+            self.out.enc.groups[idx as usize].masked = true;
+            for (kind, enc) in masks {
+                self.out.begin_mask(kind);
+                self.out.append(enc);
+                self.out.end_mask();
+            }
+        }
         self.out.end_group();
         Ok(())
+    }
+
+    /// Encodes a mask and the masks of that mask, each on its own, to be
+    /// written after the masked group's content (and clip) as sequential
+    /// mask spans. As resvg: a mask's content is its root's children drawn
+    /// with the masked group's transform `ts`, clipped to the mask's region
+    /// (`mask.rect()`, in the same user space); a mask with no content masks
+    /// everything out; a mask's own mask multiplies the group's layer too.
+    fn masks(
+        &mut self,
+        first: &usvg::Mask,
+        ts: Affine,
+        walk: &mut Walk,
+    ) -> Result<Vec<(MaskKind, Encoding)>, EncodeError> {
+        let mut out = Vec::new();
+        let mut next = Some(first);
+        while let Some(m) = next {
+            let name = || format!("mask {}", m.id());
+            let region = ts.to_f32().ok_or_else(|| non_finite(name(), "transform"))?;
+            let mut sub = Builder::new(self.out.enc.width, self.out.enc.height, false);
+            let root = sub.out.begin_group(Group::plain());
+            let draws_at = sub.out.enc.draws.len();
+            for child in m.root().children() {
+                sub.child(child, root, ts, walk)?;
+            }
+            if sub.out.enc.draws.len() == draws_at {
+                // Nothing drawn: the mask hides the whole group.
+                sub.out.enc.scene.clear();
+                sub.out.enc.groups.clear();
+            } else {
+                sub.out.enc.groups[root as usize].clipped = true;
+                let r = m.rect();
+                let rect = crate::builder::Subpath::polyline(
+                    &[
+                        [r.left(), r.top()],
+                        [r.right(), r.top()],
+                        [r.right(), r.bottom()],
+                        [r.left(), r.bottom()],
+                    ],
+                    true,
+                );
+                sub.out.begin_clip();
+                sub.out
+                    .try_path(
+                        region,
+                        &crate::style::fill_style(usvg::FillRule::NonZero),
+                        clip_draw(m.id()),
+                        &[rect],
+                    )
+                    .map_err(|w| non_finite(name(), w))?;
+                sub.out.end_clip();
+                sub.out.end_group();
+            }
+            let enc = sub.finish();
+            self.unsupported.extend(enc.unsupported.iter().copied());
+            let kind = match m.kind() {
+                usvg::MaskType::Luminance => MaskKind::Luminance,
+                usvg::MaskType::Alpha => MaskKind::Alpha,
+            };
+            out.push((kind, enc));
+            next = m.mask();
+        }
+        Ok(out)
+    }
+
+    /// One child of group `idx`, whose transform is `ts`.
+    fn child(
+        &mut self,
+        child: &usvg::Node,
+        idx: u32,
+        ts: Affine,
+        walk: &mut Walk,
+    ) -> Result<(), EncodeError> {
+        match child {
+            usvg::Node::Group(cg) => self.group(cg, ts, walk),
+            usvg::Node::Path(p) => self.path(p, ts, walk),
+            // Clips ignore images (resvg draws only paths and text).
+            usvg::Node::Image(_) if self.clip_mode => Ok(()),
+            usvg::Node::Image(img) => self.image(img, ts, walk),
+            usvg::Node::Text(t) => {
+                if t.flattened().children().is_empty() {
+                    self.mark_unsupported(idx, "text");
+                    Ok(())
+                } else {
+                    self.group(t.flattened(), ts, walk)
+                }
+            }
+        }
+    }
+
+    /// An image, drawn with its group's transform `ts` as resvg draws it: a
+    /// nested SVG document as a layer of its own holding the document's
+    /// content; a raster image as its `width × height` rectangle in image
+    /// pixels, filled with the image (its pixels are the renderer's to
+    /// decode), sampled as its `image-rendering` says.
+    fn image(&mut self, img: &usvg::Image, ts: Affine, walk: &mut Walk) -> Result<(), EncodeError> {
+        if !img.is_visible() {
+            return Ok(());
+        }
+        let name = || {
+            if img.id().is_empty() {
+                "image".to_string()
+            } else {
+                img.id().to_string()
+            }
+        };
+        if let usvg::ImageKind::SVG(tree) = img.kind() {
+            let scene_at = self.out.enc.scene.len();
+            let draws_at = self.out.enc.draws.len();
+            let idx = self.out.begin_group(Group {
+                isolate: true,
+                ..Group::plain()
+            });
+            let root = ts.then_apply(Affine::from_usvg(tree.root().transform()));
+            for child in tree.root().children() {
+                self.child(child, idx, root, walk)?;
+            }
+            if self.out.enc.draws.len() == draws_at {
+                self.out.enc.scene.truncate(scene_at);
+                self.out.enc.groups.truncate(idx as usize);
+            } else {
+                self.out.end_group();
+            }
+            return Ok(());
+        }
+        let size = img.size();
+        let (w, h) = (size.width(), size.height());
+        if !(w.is_finite() && h.is_finite() && w > 0.0 && h > 0.0) {
+            return Ok(());
+        }
+        let transform = ts.to_f32().ok_or_else(|| non_finite(name(), "transform"))?;
+        let corners = [[0.0, 0.0], [w, 0.0], [w, h], [0.0, h]];
+        if self.skip_unseen {
+            let mut b = [
+                f32::INFINITY,
+                f32::INFINITY,
+                f32::NEG_INFINITY,
+                f32::NEG_INFINITY,
+            ];
+            for c in corners {
+                let o = transform.apply(c);
+                b = [
+                    b[0].min(o[0]),
+                    b[1].min(o[1]),
+                    b[2].max(o[0]),
+                    b[3].max(o[1]),
+                ];
+            }
+            if !self.may_touch_output(b, 0.0) {
+                self.out.enc.skipped.culled += 1;
+                return Ok(());
+            }
+        }
+        let image = self.out.enc.images.len() as u32;
+        self.out.enc.images.push(ImageSource::Encoded {
+            kind: Box::new(img.kind().clone()),
+            width: w.round().max(1.0) as u32,
+            height: h.round().max(1.0) as u32,
+        });
+        let quality = match img.rendering_mode() {
+            usvg::ImageRendering::OptimizeQuality | usvg::ImageRendering::HighQuality => {
+                ImageQuality::Bicubic
+            }
+            usvg::ImageRendering::Smooth => ImageQuality::Bilinear,
+            usvg::ImageRendering::OptimizeSpeed
+            | usvg::ImageRendering::CrispEdges
+            | usvg::ImageRendering::Pixelated => ImageQuality::Nearest,
+        };
+        let draw = Draw {
+            paint: Paint::Image(ImagePaint {
+                image,
+                transform,
+                quality,
+                extend: Extend::Pad,
+            }),
+            opacity: 1.0,
+            id: img.id().to_string(),
+        };
+        let rect = crate::builder::Subpath::polyline(&corners, true);
+        self.push(
+            &[rect],
+            transform,
+            crate::style::fill_style(usvg::FillRule::NonZero),
+            draw,
+        )
+        .map_err(|w| non_finite(name(), w))
     }
 
     /// Encodes a clip path on its own, for [`Builder::write_clip`].
@@ -200,7 +445,7 @@ impl Builder {
             return Err(non_finite(format!("clipPath {}", clip.id()), "transform"));
         }
         let mut sub = Builder::new(self.out.enc.width, self.out.enc.height, true);
-        sub.group(clip.root(), base, walk)?;
+        sub.group_at(clip.root(), base, walk)?;
         let inner = match clip.clip_path() {
             Some(c2) => Some(Box::new(self.clip(c2, group_base, walk)?)),
             None => None,
@@ -221,7 +466,9 @@ impl Builder {
         self.out.end_clip();
     }
 
-    fn path(&mut self, p: &usvg::Path, base: Affine, walk: &mut Walk) -> Result<(), EncodeError> {
+    /// A path drawn with its group's transform `full` (usvg paths have no
+    /// transform of their own).
+    fn path(&mut self, p: &usvg::Path, full: Affine, walk: &mut Walk) -> Result<(), EncodeError> {
         let n = walk.paths_seen;
         walk.paths_seen += 1;
         if !p.is_visible() {
@@ -234,7 +481,6 @@ impl Builder {
                 p.id().to_string()
             }
         };
-        let full = base.then_apply(Affine::from_usvg(p.abs_transform()));
         let transform = full
             .to_f32()
             .ok_or_else(|| non_finite(element(), "transform"))?;
@@ -270,16 +516,7 @@ impl Builder {
 
         if self.clip_mode {
             if let Some(f) = p.fill() {
-                let draw = Draw {
-                    paint: Paint::Solid(Color {
-                        r: 0.0,
-                        g: 0.0,
-                        b: 0.0,
-                        a: 1.0,
-                    }),
-                    opacity: 1.0,
-                    id: p.id().to_string(),
-                };
+                let draw = clip_draw(p.id());
                 let prepared: Vec<_> = subs.iter().filter_map(subpath::prepare_fill).collect();
                 self.push(
                     &prepared,

@@ -82,7 +82,15 @@ fn judge(out: &Png, reference: &Png) -> (bool, String) {
 fn run(suite: &Path, flags: &[&str]) -> (BTreeMap<String, (usize, usize)>, Vec<String>) {
     let t = TempDir::new();
     let text = suite.join("tests/text");
-    let mut args = vec!["-q", "render", text.to_str().unwrap(), "-o", "out", "-w", "300"];
+    let mut args = vec![
+        "-q",
+        "render",
+        text.to_str().unwrap(),
+        "-o",
+        "out",
+        "-w",
+        "300",
+    ];
     args.extend_from_slice(flags);
     let r = strokex_in(t.path(), &args);
     // A file usvg refuses would fail the batch; none of these does.
@@ -98,7 +106,12 @@ fn run(suite: &Path, flags: &[&str]) -> (BTreeMap<String, (usize, usize)>, Vec<S
         svgs.sort();
         for svg in svgs {
             let name = svg.file_stem().unwrap().to_string_lossy().into_owned();
-            let out = Png::read(&t.path().join("out").join(folder).join(format!("{name}.png")));
+            let out = Png::read(
+                &t.path()
+                    .join("out")
+                    .join(folder)
+                    .join(format!("{name}.png")),
+            );
             let reference = Png::read(&svg.with_extension("png"));
             let (passed, note) = judge(&out, &reference);
             let e = tally.entry(folder.to_string()).or_default();
@@ -147,5 +160,8 @@ fn text_folders_render_as_the_references_with_the_font_flags() {
     let (plain, _) = run(&suite, &[]);
     let with: usize = tally.values().map(|v| v.1).sum();
     let without: usize = plain.values().map(|v| v.1).sum();
-    assert!(without < with, "{without} pass without the font flags, {with} with");
+    assert!(
+        without < with,
+        "{without} pass without the font flags, {with} with"
+    );
 }

@@ -162,14 +162,19 @@ pub enum Expected {
     Begin {
         opacity: f32,
         clipped: bool,
+        masked: bool,
+        blend: strokex_encode::BlendMode,
+        isolate: bool,
     },
     End,
     BeginClip,
     EndClip,
-    /// A path; `clip` for a clip path (fill only, opaque black, its
-    /// transform a product computed in f64 and rounded, so compared to
-    /// within 1e-5 relative), else a painted path (its transform is usvg's
-    /// own, compared exactly).
+    BeginMask(strokex_encode::MaskKind),
+    EndMask,
+    /// A path; `clip` for a clip path (fill only, opaque black), else a
+    /// painted path. Its transform is the product of the group transforms
+    /// down the tree (resvg's composition), computed in f64 and rounded, so
+    /// it is compared to within 1e-5 relative.
     Path {
         path: ExpectedPath,
         clip: bool,
@@ -181,7 +186,13 @@ pub enum Expected {
 /// their clip; a group that draws nothing is left out with its clip.
 pub fn expected_scene(tree: &usvg::Tree) -> Vec<Expected> {
     let mut out = Vec::new();
-    group(tree.root(), None, &mut out);
+    let id = ts_array(usvg::Transform::identity()).map(f64::from);
+    group(
+        tree.root(),
+        mul(to_ts(id), tree.root().transform()),
+        false,
+        &mut out,
+    );
     out
 }
 
@@ -196,36 +207,26 @@ pub fn expected_paths(tree: &usvg::Tree) -> Vec<ExpectedPath> {
         .collect()
 }
 
-/// `clip`: inside a clip path, with the transform of the clip's content.
-fn group(g: &usvg::Group, clip: Option<[f64; 6]>, out: &mut Vec<Expected>) {
+/// A group whose transform to pixels is `ts` (its own included); `clip`:
+/// inside a clip path.
+fn group(g: &usvg::Group, ts: [f64; 6], clip: bool, out: &mut Vec<Expected>) {
     let start = out.len();
-    let opacity = if clip.is_some() {
-        1.0
+    let opacity = if clip { 1.0 } else { g.opacity().get() };
+    let (blend, isolate) = if clip {
+        (strokex_encode::BlendMode::Normal, false)
     } else {
-        g.opacity().get()
+        (blend_mode(g.blend_mode()), g.isolate())
     };
     out.push(Expected::Begin {
         opacity,
         clipped: false,
+        masked: false,
+        blend,
+        isolate,
     });
-    let clip_items = g.clip_path().map(|c| {
-        let base = clip.map_or(ts_array(g.abs_transform()).map(f64::from), |b| {
-            mul(to_ts(b), g.abs_transform())
-        });
-        clip_stream(c, base)
-    });
-    for n in g.children() {
-        match n {
-            usvg::Node::Group(c) => group(c, clip, out),
-            usvg::Node::Text(t) => {
-                if !t.flattened().children().is_empty() {
-                    group(t.flattened(), clip, out)
-                }
-            }
-            usvg::Node::Image(_) => {}
-            usvg::Node::Path(p) => path(p, clip, out),
-        }
-    }
+    let clip_items = g.clip_path().map(|c| clip_stream(c, ts));
+    let mask_items = g.mask().filter(|_| !clip).map(|m| mask_streams(m, ts));
+    children(g, ts, clip, out);
     let drew = out[start..]
         .iter()
         .any(|e| matches!(e, Expected::Path { .. }));
@@ -233,16 +234,118 @@ fn group(g: &usvg::Group, clip: Option<[f64; 6]>, out: &mut Vec<Expected>) {
         out.truncate(start);
         return;
     }
+    let clipped = clip_items.is_some();
+    let masked = mask_items.is_some();
+    out[start] = Expected::Begin {
+        opacity,
+        clipped,
+        masked,
+        blend,
+        isolate,
+    };
     if let Some(items) = clip_items {
-        out[start] = Expected::Begin {
-            opacity,
-            clipped: true,
-        };
         out.push(Expected::BeginClip);
         out.extend(items);
         out.push(Expected::EndClip);
     }
+    if let Some(items) = mask_items {
+        out.extend(items);
+    }
     out.push(Expected::End);
+}
+
+/// The children of `g` drawn with `ts`.
+fn children(g: &usvg::Group, ts: [f64; 6], clip: bool, out: &mut Vec<Expected>) {
+    for n in g.children() {
+        match n {
+            usvg::Node::Group(c) => group(c, mul(to_ts(ts), c.transform()), clip, out),
+            usvg::Node::Text(t) => {
+                let f = t.flattened();
+                if !f.children().is_empty() {
+                    group(f, mul(to_ts(ts), f.transform()), clip, out)
+                }
+            }
+            usvg::Node::Image(_) => {}
+            usvg::Node::Path(p) => path(p, ts, clip, out),
+        }
+    }
+}
+
+/// The mask spans of a group's mask chain: each a plain group holding the
+/// mask's content, clipped to the mask's region (an empty span when the
+/// content draws nothing).
+fn mask_streams(first: &usvg::Mask, ts: [f64; 6]) -> Vec<Expected> {
+    let mut out = Vec::new();
+    let mut next = Some(first);
+    while let Some(m) = next {
+        let kind = match m.kind() {
+            usvg::MaskType::Luminance => strokex_encode::MaskKind::Luminance,
+            usvg::MaskType::Alpha => strokex_encode::MaskKind::Alpha,
+        };
+        out.push(Expected::BeginMask(kind));
+        let mut content = Vec::new();
+        children(m.root(), ts, false, &mut content);
+        if content.iter().any(|e| matches!(e, Expected::Path { .. })) {
+            out.push(Expected::Begin {
+                opacity: 1.0,
+                clipped: true,
+                masked: false,
+                blend: strokex_encode::BlendMode::Normal,
+                isolate: false,
+            });
+            out.extend(content);
+            let r = m.rect();
+            let rect = Sub {
+                start: [r.left(), r.top()],
+                segs: vec![
+                    Segment::Line([[r.left(), r.top()], [r.right(), r.top()]]),
+                    Segment::Line([[r.right(), r.top()], [r.right(), r.bottom()]]),
+                    Segment::Line([[r.right(), r.bottom()], [r.left(), r.bottom()]]),
+                    Segment::Line([[r.left(), r.bottom()], [r.left(), r.top()]]),
+                ],
+                closed: true,
+            };
+            out.push(Expected::BeginClip);
+            out.push(Expected::Path {
+                path: ExpectedPath {
+                    id: m.id().to_string(),
+                    stroke: false,
+                    transform: to_ts(ts),
+                    subpaths: vec![rect],
+                },
+                clip: true,
+            });
+            out.push(Expected::EndClip);
+            out.push(Expected::End);
+        }
+        out.push(Expected::EndMask);
+        next = m.mask();
+    }
+    out
+}
+
+fn blend_mode(m: usvg::BlendMode) -> strokex_encode::BlendMode {
+    use strokex_encode::BlendMode as B;
+    use usvg::BlendMode as U;
+    match m {
+        U::Normal => B::Normal,
+        U::Multiply => B::Multiply,
+        U::Screen => B::Screen,
+        U::Overlay => B::Overlay,
+        U::Darken => B::Darken,
+        U::Lighten => B::Lighten,
+        U::ColorDodge => B::ColorDodge,
+        U::ColorBurn => B::ColorBurn,
+        U::HardLight => B::HardLight,
+        U::SoftLight => B::SoftLight,
+        U::Difference => B::Difference,
+        U::Exclusion => B::Exclusion,
+        U::Hue => B::Hue,
+        U::Saturation => B::Saturation,
+        U::Color => B::Color,
+        U::Luminosity => B::Luminosity,
+        U::PlusLighter => B::PlusLighter,
+    }
 }
 
 /// A clip path's content and, nested at its end, its own clip.
@@ -250,7 +353,8 @@ fn group(g: &usvg::Group, clip: Option<[f64; 6]>, out: &mut Vec<Expected>) {
 fn clip_stream(c: &usvg::ClipPath, group_base: [f64; 6]) -> Vec<Expected> {
     let base = mul(to_ts(group_base), c.transform());
     let mut out = Vec::new();
-    group(c.root(), Some(base), &mut out);
+    // The clip's root is walked for its children only (resvg).
+    group(c.root(), base, true, &mut out);
     if let Some(inner) = c.clip_path() {
         out.push(Expected::BeginClip);
         out.extend(clip_stream(inner, group_base));
@@ -259,12 +363,12 @@ fn clip_stream(c: &usvg::ClipPath, group_base: [f64; 6]) -> Vec<Expected> {
     out
 }
 
-fn path(p: &usvg::Path, clip: Option<[f64; 6]>, out: &mut Vec<Expected>) {
+fn path(p: &usvg::Path, ts: [f64; 6], clip: bool, out: &mut Vec<Expected>) {
     if !p.is_visible() {
         return;
     }
     let src = source_subpaths(p.data());
-    if let Some(base) = clip {
+    if clip {
         // Clips draw fills only (resvg skips paths without fill).
         let subpaths = expected_fill(&src);
         if p.fill().is_some() && !subpaths.is_empty() {
@@ -272,7 +376,7 @@ fn path(p: &usvg::Path, clip: Option<[f64; 6]>, out: &mut Vec<Expected>) {
                 path: ExpectedPath {
                     id: p.id().to_string(),
                     stroke: false,
-                    transform: to_ts(mul(to_ts(base), p.abs_transform())),
+                    transform: to_ts(ts),
                     subpaths,
                 },
                 clip: true,
@@ -298,7 +402,7 @@ fn path(p: &usvg::Path, clip: Option<[f64; 6]>, out: &mut Vec<Expected>) {
             path: ExpectedPath {
                 id: p.id().to_string(),
                 stroke,
-                transform: p.abs_transform(),
+                transform: to_ts(ts),
                 subpaths,
             },
             clip: false,
@@ -360,18 +464,34 @@ pub fn check_roundtrip(tree: &usvg::Tree, enc: &Encoding) -> Result<(), String> 
     }
     for (at, (item, want)) in enc.scene.iter().zip(&expected).enumerate() {
         match (*item, want) {
-            (SceneItem::Begin(g), Expected::Begin { opacity, clipped }) => {
+            (
+                SceneItem::Begin(g),
+                Expected::Begin {
+                    opacity,
+                    clipped,
+                    masked,
+                    blend,
+                    isolate,
+                },
+            ) => {
                 let got = enc
                     .groups
                     .get(g as usize)
                     .ok_or(format!("item {at}: group {g} out of range"))?;
-                if got.opacity != *opacity || got.clipped != *clipped {
+                if got.opacity != *opacity
+                    || got.clipped != *clipped
+                    || got.masked != *masked
+                    || got.blend != *blend
+                    || got.isolate != *isolate
+                {
                     return Err(format!("item {at}: group {got:?}, expected {want:?}"));
                 }
             }
+            (SceneItem::BeginMask(k), Expected::BeginMask(w)) if k == *w => {}
             (SceneItem::End, Expected::End)
             | (SceneItem::BeginClip, Expected::BeginClip)
-            | (SceneItem::EndClip, Expected::EndClip) => {}
+            | (SceneItem::EndClip, Expected::EndClip)
+            | (SceneItem::EndMask, Expected::EndMask) => {}
             (SceneItem::Draw(k), Expected::Path { path, clip }) => {
                 let d = decoded
                     .get(k as usize)
@@ -399,15 +519,12 @@ fn check_path(
         return Err(format!("{ctx}: stroke flag"));
     }
     let want = ts_array(e.transform);
-    let same = if clip {
-        d.transform
-            .0
-            .iter()
-            .zip(want)
-            .all(|(a, b)| (a - b).abs() <= 1e-5 * (1.0 + b.abs()))
-    } else {
-        d.transform.0 == want
-    };
+    let same = d
+        .transform
+        .0
+        .iter()
+        .zip(want)
+        .all(|(a, b)| (a - b).abs() <= 1e-5 * (1.0 + b.abs()));
     if !same {
         return Err(format!(
             "{ctx}: transform {:?} vs {:?}",
