@@ -31,7 +31,10 @@
 //   TileBin  { start: u32, count, backdrop: i32, fill }, 16 bytes = crate::TileEntry + fill
 //   pieces   vec4<f32> (p0.xy, p1.xy), tile-local         = crate::Piece
 //   Totals   { pieces: atomic<u32>, tiles: u32, _pad: 2 x u32 }
+//
+// twin: crates/raster/src/bin.rs
 
+// rust: crate::gpu::BinConfig
 struct Config {
     n_lines: u32,
     n_paths: u32,
@@ -44,6 +47,7 @@ struct Config {
     groups_x: u32,
 }
 
+// rust: crate::gpu::GpuLine
 struct Line {
     p0: vec2<f32>,
     p1: vec2<f32>,
@@ -51,17 +55,17 @@ struct Line {
     _pad: u32,
 }
 
+// rust: crate::gpu::GpuPath
 struct PathBin {
-    x0: atomic<u32>,
-    y0: atomic<u32>,
-    x1: atomic<u32>,
-    y1: atomic<u32>,
+    // [x0, y0, x1, y1), in tiles.
+    bbox: array<atomic<u32>, 4>,
     tile_offset: u32,
     rule: u32,
     paint: u32,
     _pad: u32,
 }
 
+// rust-size: crate::gpu::TILE_BYTES
 struct TileBin {
     start: u32,
     count: atomic<u32>,
@@ -69,6 +73,7 @@ struct TileBin {
     fill: atomic<u32>,
 }
 
+// wgsl-only: the host reads it back as four u32 (crates/raster/src/gpu/mod.rs).
 struct Totals {
     pieces: atomic<u32>,
     tiles: u32,
@@ -84,9 +89,11 @@ struct Totals {
 @group(0) @binding(5) var<storage, read_write> totals: Totals;
 
 const TILE: f32 = 16.0;
-const MODE_BBOX: u32 = 0u;
-const MODE_COUNT: u32 = 1u;
-const MODE_SCATTER: u32 = 2u;
+// The per-line pass's modes (see the header). wgsl-only: the host picks
+// the entry point, not the mode.
+const MODE_BBOX: u32 = 0u; // wgsl-only
+const MODE_COUNT: u32 = 1u; // wgsl-only
+const MODE_SCATTER: u32 = 2u; // wgsl-only
 
 // Per-thread state of the DDA's current line.
 var<private> mode: u32;
@@ -268,10 +275,10 @@ fn thread_index(wg: vec3<u32>, lid: u32) -> u32 {
 
 fn load_path(p: u32) {
     pb = vec4<u32>(
-        atomicLoad(&paths[p].x0),
-        atomicLoad(&paths[p].y0),
-        atomicLoad(&paths[p].x1),
-        atomicLoad(&paths[p].y1)
+        atomicLoad(&paths[p].bbox[0]),
+        atomicLoad(&paths[p].bbox[1]),
+        atomicLoad(&paths[p].bbox[2]),
+        atomicLoad(&paths[p].bbox[3])
     );
     p_offset = paths[p].tile_offset;
 }
@@ -289,10 +296,10 @@ fn bbox_main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_ind
     n_pieces = 0u;
     bin_clipped(l.p0, l.p1);
     if n_pieces > 0u {
-        atomicMin(&paths[l.path].x0, box_min.x);
-        atomicMin(&paths[l.path].y0, box_min.y);
-        atomicMax(&paths[l.path].x1, box_max.x);
-        atomicMax(&paths[l.path].y1, box_max.y);
+        atomicMin(&paths[l.path].bbox[0], box_min.x);
+        atomicMin(&paths[l.path].bbox[1], box_min.y);
+        atomicMax(&paths[l.path].bbox[2], box_max.x);
+        atomicMax(&paths[l.path].bbox[3], box_max.y);
         atomicAdd(&totals.pieces, n_pieces);
     }
 }
@@ -354,10 +361,10 @@ fn alloc_main(@builtin(local_invocation_index) lid: u32) {
         let i = base + lid;
         var area = 0u;
         if i < n {
-            let x0 = atomicLoad(&paths[i].x0);
-            let y0 = atomicLoad(&paths[i].y0);
-            let x1 = atomicLoad(&paths[i].x1);
-            let y1 = atomicLoad(&paths[i].y1);
+            let x0 = atomicLoad(&paths[i].bbox[0]);
+            let y0 = atomicLoad(&paths[i].bbox[1]);
+            let x1 = atomicLoad(&paths[i].bbox[2]);
+            let y1 = atomicLoad(&paths[i].bbox[3]);
             if x1 > x0 && y1 > y0 {
                 area = (x1 - x0) * (y1 - y0);
             }

@@ -24,7 +24,10 @@
 //   Paint   6 x vec4, 96 bytes                                = paint::PaintRecord
 //   stops   2 x vec4<f32> per stop: [offset, 0, 0, 0], straight colour
 //   out     one u32 per pixel, RGBA8 little-endian, un-premultiplied
+//
+// twin: crates/raster/src/fine.rs
 
+// rust: crate::gpu::FineConfig
 struct Config {
     width: u32,
     height: u32,
@@ -37,6 +40,7 @@ struct Config {
     bg: vec4<f32>,
 }
 
+// rust: crate::scene::Cmd
 struct Cmd {
     tag: u32,
     arg: u32,
@@ -45,6 +49,7 @@ struct Cmd {
     bbox: vec4<u32>,
 }
 
+// rust: crate::gpu::GpuPath
 struct Path {
     bbox: vec4<u32>,
     tile_offset: u32,
@@ -53,6 +58,7 @@ struct Path {
     _pad: u32,
 }
 
+// rust-size: crate::gpu::TILE_BYTES
 struct Tile {
     start: u32,
     count: u32,
@@ -60,6 +66,7 @@ struct Tile {
     fill: u32,
 }
 
+// rust: crate::paint::PaintRecord
 struct Paint {
     head: vec4<u32>,
     color: vec4<f32>,
@@ -78,23 +85,23 @@ struct Paint {
 @group(0) @binding(6) var<storage, read> stops: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read_write> out: array<u32>;
 
-const CMD_DRAW: u32 = 0u;
-const CMD_BEGIN: u32 = 1u;
-const CMD_END: u32 = 2u;
-const CMD_BEGIN_CLIP: u32 = 3u;
-const CMD_END_CLIP: u32 = 4u;
-const FLAG_LAYER: u32 = 1u;
-const FLAG_NEVER: u32 = 2u;
+const CMD_DRAW: u32 = 0u; // rust: crate::scene::CMD_DRAW
+const CMD_BEGIN: u32 = 1u; // rust: crate::scene::CMD_BEGIN
+const CMD_END: u32 = 2u; // rust: crate::scene::CMD_END
+const CMD_BEGIN_CLIP: u32 = 3u; // rust: crate::scene::CMD_BEGIN_CLIP
+const CMD_END_CLIP: u32 = 4u; // rust: crate::scene::CMD_END_CLIP
+const FLAG_LAYER: u32 = 1u; // rust: crate::scene::FLAG_LAYER
+const FLAG_NEVER: u32 = 2u; // rust: crate::scene::FLAG_NEVER
 
-const PAINT_NOTHING: u32 = 0u;
-const PAINT_SOLID: u32 = 1u;
-const PAINT_LINEAR: u32 = 2u;
-const PAINT_RADIAL: u32 = 3u;
-const PAINT_RING: u32 = 4u;
+const PAINT_NOTHING: u32 = 0u; // rust: crate::paint::PAINT_NOTHING
+const PAINT_SOLID: u32 = 1u; // rust: crate::paint::PAINT_SOLID
+const PAINT_LINEAR: u32 = 2u; // rust: crate::paint::PAINT_LINEAR
+const PAINT_RADIAL: u32 = 3u; // rust: crate::paint::PAINT_RADIAL
+const PAINT_RING: u32 = 4u; // rust: crate::paint::PAINT_RING
 
 // Layers a pixel can stack (gpu::MAX_LAYERS; deeper scenes are drawn by the
 // CPU twin).
-const MAX_LAYERS: u32 = 8u;
+const MAX_LAYERS: u32 = 8u; // rust: crate::gpu::MAX_LAYERS
 
 // fine.rs: AREA_ONE, quantize, edge_term, fold, area_of.
 const AREA_ONE: f32 = 1048576.0;

@@ -28,23 +28,19 @@
 // | 3 | prefix      | `array<TagMonoid>`, one exclusive prefix per block |
 // | 4 | out         | `array<TagMonoid>`, block totals (reduce) or exclusive prefixes (scan) |
 //
-// `TagMonoid` is five u32 (20 bytes, align 4, no padding), the field order of
-// `strokex_encode::TagMonoid`: trans_ix, pathseg_offset, style_ix, path_ix,
-// subpath_ix. Addition wraps, as in the CPU twin.
+// `TagMonoid` (shaders/shared/tag.wgsl) is five u32, 20 bytes, the field
+// order of `strokex_encode::TagMonoid`.
+//
+// twin: crates/stroke/src/cpu/pathtag_scan.rs
 
+#import tag
+
+// rust: crate::gpu::pathtag_scan::Params
 struct Params {
     n: u32,
     _pad0: u32,
     _pad1: u32,
     _pad2: u32,
-}
-
-struct TagMonoid {
-    trans_ix: u32,
-    pathseg_offset: u32,
-    style_ix: u32,
-    path_ix: u32,
-    subpath_ix: u32,
 }
 
 @group(0) @binding(0) var<uniform> params: Params;
@@ -53,31 +49,10 @@ struct TagMonoid {
 @group(0) @binding(3) var<storage, read> prefix: array<TagMonoid>;
 @group(0) @binding(4) var<storage, read_write> out: array<TagMonoid>;
 
-const WG: u32 = 256u;
+// Workgroup size: tags per block.
+const WG: u32 = 256u; // rust: crate::gpu::pathtag_scan::WG
 
-var<workgroup> sh: array<TagMonoid, 256>;
-
-fn identity() -> TagMonoid {
-    return TagMonoid(0u, 0u, 0u, 0u, 0u);
-}
-
-fn combine(a: TagMonoid, b: TagMonoid) -> TagMonoid {
-    return TagMonoid(
-        a.trans_ix + b.trans_ix,
-        a.pathseg_offset + b.pathseg_offset,
-        a.style_ix + b.style_ix,
-        a.path_ix + b.path_ix,
-        a.subpath_ix + b.subpath_ix,
-    );
-}
-
-// Table 1 bits (see crates/encode/src/tag.rs): 0-1 count, 2 subpath end,
-// 4 path end, 5 transform, 6 style. A subpath end adds one point: the next
-// subpath's first point belongs to no segment of this one.
-fn tag_monoid(tag: u32) -> TagMonoid {
-    let end = (tag >> 2u) & 1u;
-    return TagMonoid((tag >> 5u) & 1u, (tag & 3u) + end, (tag >> 6u) & 1u, (tag >> 4u) & 1u, end);
-}
+var<workgroup> sh: array<TagMonoid, WG>;
 
 fn block_index(wid: vec3<u32>, nwg: vec3<u32>) -> u32 {
     return wid.x + wid.y * nwg.x;
@@ -91,7 +66,7 @@ fn scan_shared(lid: u32, value: TagMonoid) -> TagMonoid {
     for (var stride = 1u; stride < WG; stride = stride << 1u) {
         workgroupBarrier();
         if lid >= stride {
-            agg = combine(sh[lid - stride], agg);
+            agg = monoid_combine(sh[lid - stride], agg);
         }
         workgroupBarrier();
         sh[lid] = agg;
@@ -104,14 +79,14 @@ fn load_tag(ix: u32) -> TagMonoid {
     if ix < params.n {
         return tag_monoid(tags[ix]);
     }
-    return identity();
+    return monoid_identity();
 }
 
 fn load_monoid(ix: u32) -> TagMonoid {
     if ix < params.n {
         return monoids_in[ix];
     }
-    return identity();
+    return monoid_identity();
 }
 
 // Block totals: the last invocation's inclusive value. Blocks past the end
@@ -122,7 +97,7 @@ fn write_total(block: u32, lid: u32) {
     }
 }
 
-@compute @workgroup_size(256)
+@compute @workgroup_size(WG)
 fn reduce_tags(
     @builtin(local_invocation_index) lid: u32,
     @builtin(workgroup_id) wid: vec3<u32>,
@@ -133,7 +108,7 @@ fn reduce_tags(
     write_total(block, lid);
 }
 
-@compute @workgroup_size(256)
+@compute @workgroup_size(WG)
 fn reduce_monoids(
     @builtin(local_invocation_index) lid: u32,
     @builtin(workgroup_id) wid: vec3<u32>,
@@ -151,13 +126,13 @@ fn write_exclusive(block: u32, lid: u32) {
     if ix < params.n {
         var excl = prefix[block];
         if lid > 0u {
-            excl = combine(excl, sh[lid - 1u]);
+            excl = monoid_combine(excl, sh[lid - 1u]);
         }
         out[ix] = excl;
     }
 }
 
-@compute @workgroup_size(256)
+@compute @workgroup_size(WG)
 fn scan_tags(
     @builtin(local_invocation_index) lid: u32,
     @builtin(workgroup_id) wid: vec3<u32>,
@@ -168,7 +143,7 @@ fn scan_tags(
     write_exclusive(block, lid);
 }
 
-@compute @workgroup_size(256)
+@compute @workgroup_size(WG)
 fn scan_monoids(
     @builtin(local_invocation_index) lid: u32,
     @builtin(workgroup_id) wid: vec3<u32>,

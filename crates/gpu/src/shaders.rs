@@ -1,10 +1,12 @@
-//! The shader registry: every `shaders/*.wgsl`, embedded with `include_str!`.
+//! The shader registry: every kernel `shaders/*.wgsl`, with the shared
+//! modules it `#import`s from `shaders/shared/` expanded in
+//! ([`crate::imports`]), embedded with `include_str!`.
 //!
-//! `build.rs` generates one constant per file (`shaders/smoke.wgsl` becomes
+//! `build.rs` generates one constant per kernel (`shaders/smoke.wgsl` becomes
 //! [`SMOKE`], `shaders/pathtag-scan.wgsl` would become `PATHTAG_SCAN`) and the
-//! list [`ALL`]. Each source was parsed and validated by naga when this crate
-//! was built (see `src/validate_wgsl.rs` for the capabilities allowed), so a
-//! shader that reaches the device is at least valid WGSL.
+//! list [`ALL`]. Each expanded source was parsed and validated by naga when
+//! this crate was built (see `src/validate_wgsl.rs` for the capabilities
+//! allowed), so a shader that reaches the device is at least valid WGSL.
 
 /// One embedded shader.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -43,9 +45,10 @@ mod tests {
         assert!(get("no-such-shader").is_none());
     }
 
-    /// The registry holds exactly the `.wgsl` files now in `shaders/`: a
-    /// shader added after the last build would be missing until cargo reruns
-    /// build.rs, which the rerun-if-changed on the directory guarantees.
+    /// The registry holds exactly the kernels now in `shaders/` (not the
+    /// modules of `shaders/shared/`): a shader added after the last build
+    /// would be missing until cargo reruns build.rs, which the
+    /// rerun-if-changed on the directory guarantees.
     #[test]
     fn registry_matches_directory() {
         let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shaders");
@@ -62,18 +65,25 @@ mod tests {
     }
 
     /// Every registered shader validates again here (the same check build.rs
-    /// ran), and the sources are the files' current contents.
+    /// ran), and the sources are the expansions of the files' current
+    /// contents, without an `#import` line left.
     #[test]
     fn every_shader_validates() {
-        for s in ALL {
-            let path = format!(
-                "{}/../../shaders/{}.wgsl",
-                env!("CARGO_MANIFEST_DIR"),
-                s.name
+        let root = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."));
+        let set = crate::twins::extract(&root.join("shaders"), root)
+            .unwrap_or_else(|e| panic!("{}", e.join("\n")));
+        assert_eq!(set.kernels.len(), ALL.len());
+        for (s, (stem, e)) in ALL.iter().zip(&set.kernels) {
+            assert_eq!(s.name, stem);
+            assert_eq!(
+                e.source, s.source,
+                "shaders/{stem}.wgsl changed since the build"
             );
-            let text = std::fs::read_to_string(&path).unwrap();
-            assert_eq!(text, s.source, "{path} changed since the build");
-            crate::validate_wgsl::validate_wgsl(std::path::Path::new(&path), s.source)
+            assert!(!s
+                .source
+                .lines()
+                .any(|l| crate::imports::import_of(l).is_some()));
+            crate::validate_wgsl::validate_wgsl(std::path::Path::new(stem), s.source)
                 .unwrap_or_else(|e| panic!("{e}"));
         }
     }

@@ -98,10 +98,14 @@ mod tests {
         assert_eq!(expected(&[0, 1, 5, u32::MAX]), vec![1, 3, 11, u32::MAX]);
     }
 
-    /// The WGSL declares the same workgroup size as the host-side constant.
+    /// The entry point runs workgroups of the shader's `WORKGROUP_SIZE`,
+    /// whose value the build checks against the host's (`crate::twins`).
     #[test]
     fn workgroup_size_matches_shader() {
-        let decl = format!("@workgroup_size({WORKGROUP_SIZE})");
-        assert!(crate::shaders::SMOKE.contains(&decl));
+        assert!(crate::shaders::SMOKE.contains("@workgroup_size(WORKGROUP_SIZE)"));
+        assert!(crate::WGSL_TWINS
+            .iter()
+            .any(|m| m.key == "smoke.wgsl const WORKGROUP_SIZE"
+                && m.value == f64::from(WORKGROUP_SIZE)));
     }
 }

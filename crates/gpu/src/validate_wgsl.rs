@@ -1,6 +1,7 @@
 //! WGSL validation shared by `build.rs` (which fails the build on any invalid
-//! shader in `shaders/`) and this crate's unit tests (which check that an
-//! invalid shader really is rejected).
+//! shader in `shaders/`, after the `#import` step of [`crate::imports`]) and
+//! this crate's tests (which check that an invalid shader really is
+//! rejected).
 //!
 //! Shaders are validated with naga's WGSL front end and its full validator
 //! (`ValidationFlags::all()`) against `Capabilities::default()`, the baseline
@@ -10,6 +11,8 @@
 //! device would reject.
 
 use std::path::Path;
+
+use crate::imports::Expanded;
 
 /// The naga capabilities shaders may use. See the module docs.
 pub fn capabilities() -> naga::valid::Capabilities {
@@ -26,6 +29,36 @@ pub fn validate_wgsl(path: &Path, source: &str) -> Result<(), String> {
         .validate(&module)
         .map_err(|e| e.emit_to_string_with_path(source, &shown))?;
     Ok(())
+}
+
+/// Parse and validate an expanded kernel, returning naga's module (for
+/// [`crate::twins`]). A diagnostic is rendered against the expansion and
+/// names the file and line its first span comes from.
+pub fn parse_and_validate(e: &Expanded, shown: &str) -> Result<naga::Module, String> {
+    let label = format!("{shown} (imports expanded)");
+    let source = &e.source;
+    let at = |loc: Option<naga::SourceLocation>| {
+        loc.and_then(|l| e.locate(l.line_number as usize))
+            .map(|(f, n)| format!("\n  (the expanded line is {f}:{n})"))
+            .unwrap_or_default()
+    };
+    let module = naga::front::wgsl::parse_str(source).map_err(|err| {
+        format!(
+            "{}{}",
+            err.emit_to_string_with_path(source, &label),
+            at(err.location(source))
+        )
+    })?;
+    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), capabilities())
+        .validate(&module)
+        .map_err(|err| {
+            format!(
+                "{}{}",
+                err.emit_to_string_with_path(source, &label),
+                at(err.location(source))
+            )
+        })?;
+    Ok(module)
 }
 
 /// The Rust constant name for a shader file stem: `pathtag_scan` ->

@@ -34,6 +34,10 @@ pub mod validate;
 
 pub use soup::{Line, LineSoup};
 
+// Every constant and host-shared struct of the WGSL kernels equals its Rust
+// twin here, or the build fails (`strokex_gpu::twins`).
+strokex_gpu::wgsl_twins!(strokex_stroke);
+
 use std::ops::Range;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -44,12 +48,13 @@ use strokex_encode::{Cap, Encoding, Join, Style, TagMonoid, Transform};
 pub const MAX_LINES: usize = 1 << 24;
 
 /// The tolerance strokex renders with unless told otherwise (device
-/// pixels), the CLI's `--tolerance` default. At 0.25 px, the flattening
-/// error of curved edges showed in the 16× ground truth comparison
-/// (`crates/raster/tests/ground_truth.rs`): strokex's mean error on the
-/// corpus' shape tests was above tiny-skia's (0.626 against 0.595); at
-/// 0.1 px it is below (BENCHMARKS.md has the figures). The price is about
-/// √2.5 ≈ 1.6 times the lines.
+/// pixels), the CLI's `--tolerance` default. It is chosen against the 16×
+/// ground truth (`crates/raster/tests/ground_truth.rs`): at the coarser
+/// 0.25 px the flattening error of curved edges made strokex's mean error
+/// on the corpus' shape tests exceed tiny-skia's, at 0.1 px it does not
+/// (BENCHMARKS.md, "Rendering against a 16× ground truth", has the figures
+/// and how they were made). The line count grows as 1/√tol, so this costs
+/// √(0.25/0.1) ≈ 1.6 times the lines of 0.25 px.
 pub const DEFAULT_TOLERANCE: f32 = 0.1;
 
 /// Tolerances below this (device pixels) are raised to it: f32 device

@@ -113,6 +113,9 @@ pub struct GpuPath {
 
 /// Bytes of one tile record (`TileBin` / `Tile`).
 const TILE_BYTES: u64 = 16;
+
+// bin.wgsl's and fine.wgsl's constants and structs equal these (build-checked).
+strokex_gpu::wgsl_twins!(strokex_raster);
 /// Bytes of one piece.
 const PIECE_BYTES: u64 = 16;
 

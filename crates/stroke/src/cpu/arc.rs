@@ -11,7 +11,7 @@
 //! next to 1 (test `step_identity_matches_acos_form`).
 
 use super::emit::{Chain, Emitter};
-use super::vec::{add, rotate, scale, V2};
+use crate::euler::Vec2;
 use crate::soup::Line;
 
 /// Most chords in one arc: bounds the output of a round join or cap when
@@ -46,21 +46,21 @@ pub fn arc_steps(angle: f32, r: f32, tol: f32) -> u32 {
 #[allow(clippy::too_many_arguments)]
 pub fn emit_arc<F: FnMut(Line)>(
     em: &mut Emitter<'_, F>,
-    center: V2,
+    center: Vec2,
     h: f32,
-    u0: V2,
+    u0: Vec2,
     angle: f32,
     n: u32,
-    start: V2,
-    end: V2,
+    start: Vec2,
+    end: Vec2,
     reversed: bool,
 ) {
     let mut chain = Chain::new(start, reversed);
     let d = angle / n as f32;
     for k in 1..n {
         let a = d * k as f32;
-        let v = rotate(u0, a.cos(), a.sin());
-        chain.push(em, add(center, scale(v, h)));
+        let v = u0.rotate(a.cos(), a.sin());
+        chain.push(em, center + v * h);
     }
     // The last pushed vertex is dropped by `finish`, so push a placeholder
     // for the final vertex which `end` replaces.

@@ -19,7 +19,7 @@ use strokex_encode::Cap;
 use super::arc::{arc_steps, emit_arc};
 use super::emit::Emitter;
 use super::tangent::{offset_point, unit_normal};
-use super::vec::{add, normalize, scale, V2};
+use crate::euler::Vec2;
 use crate::soup::Line;
 
 /// Cap parameters, in local units except `r_dev`/`tol_dev`.
@@ -32,37 +32,37 @@ pub struct CapStyle {
 }
 
 /// The cap at the end of a subpath ending at `p` with end tangent `t`.
-pub fn emit_end_cap<F: FnMut(Line)>(em: &mut Emitter<'_, F>, p: V2, t: V2, st: &CapStyle) {
+pub fn emit_end_cap<F: FnMut(Line)>(em: &mut Emitter<'_, F>, p: Vec2, t: Vec2, st: &CapStyle) {
     let a = offset_point(p, t, st.h);
     let c = offset_point(p, t, -st.h);
-    cap_shape(em, p, normalize(t), unit_normal(t), a, c, st);
+    cap_shape(em, p, t.normalize(), unit_normal(t), a, c, st);
 }
 
 /// The cap at the start of a subpath starting at `p` with start tangent `t`.
-pub fn emit_start_cap<F: FnMut(Line)>(em: &mut Emitter<'_, F>, p: V2, t: V2, st: &CapStyle) {
+pub fn emit_start_cap<F: FnMut(Line)>(em: &mut Emitter<'_, F>, p: Vec2, t: Vec2, st: &CapStyle) {
     let a = offset_point(p, t, st.h);
     let c = offset_point(p, t, -st.h);
     // Mirror of the end cap: outward direction −u, starting normal −n.
-    let u = normalize(t);
+    let u = t.normalize();
     let n = unit_normal(t);
-    cap_shape(em, p, scale(u, -1.0), scale(n, -1.0), c, a, st);
+    cap_shape(em, p, u * -1.0, n * -1.0, c, a, st);
 }
 
 /// Cap from `from` (= p + h·v) to `to` (= p − h·v) bulging along `out`.
 fn cap_shape<F: FnMut(Line)>(
     em: &mut Emitter<'_, F>,
-    p: V2,
-    out: V2,
-    v: V2,
-    from: V2,
-    to: V2,
+    p: Vec2,
+    out: Vec2,
+    v: Vec2,
+    from: Vec2,
+    to: Vec2,
     st: &CapStyle,
 ) {
     match st.cap {
         Cap::Butt => em.line(from, to),
         Cap::Square => {
-            let e = scale(out, st.h);
-            em.polyline(&[from, add(from, e), add(to, e), to], false);
+            let e = out * st.h;
+            em.polyline(&[from, from + e, to + e, to], false);
         }
         Cap::Round => {
             let n = arc_steps(PI, st.r_dev, st.tol_dev);

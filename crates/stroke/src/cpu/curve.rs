@@ -18,7 +18,6 @@
 //! last vertex of the last spiral is replaced by the canonical end point.
 
 use super::emit::{Chain, Emitter};
-use super::vec::V2;
 use crate::euler::{for_each_euler, split_tolerance, EulerError, OffsetFlattener, Vec2};
 use crate::soup::Line;
 use crate::StrokeError;
@@ -35,20 +34,19 @@ impl From<EulerError> for StrokeError {
 pub fn offset_interior<F: FnMut(Line)>(
     em: &mut Emitter<'_, F>,
     chain: &mut Chain,
-    pts: &[V2],
+    pts: &[Vec2],
     h: f32,
     tol_local: f32,
 ) -> Result<(), StrokeError> {
     if pts.len() == 2 {
         return Ok(());
     }
-    let (buf, n) = euler_points(pts);
     let (es_tol, flat_tol) = split_tolerance(tol_local);
     let mut flat = OffsetFlattener::new(h, flat_tol)?;
-    for_each_euler(&buf[..n], es_tol, &mut |es| {
-        flat.push(es, &mut |v: Vec2| chain.push(em, v.to_array()));
+    for_each_euler(pts, es_tol, &mut |es| {
+        flat.push(es, &mut |v: Vec2| chain.push(em, v));
     })?;
-    flat.finish(&mut |v: Vec2| chain.push(em, v.to_array()));
+    flat.finish(&mut |v: Vec2| chain.push(em, v));
     Ok(())
 }
 
@@ -59,33 +57,22 @@ pub fn offset_interior<F: FnMut(Line)>(
 pub fn offset_interior_both<F: FnMut(Line)>(
     em: &mut Emitter<'_, F>,
     chains: [&mut Chain; 2],
-    pts: &[V2],
+    pts: &[Vec2],
     h: f32,
     tol_local: f32,
 ) -> Result<(), StrokeError> {
     if pts.len() == 2 {
         return Ok(());
     }
-    let (buf, n) = euler_points(pts);
     let (es_tol, flat_tol) = split_tolerance(tol_local);
     let [left, right] = chains;
     let mut fl = OffsetFlattener::new(h, flat_tol)?;
     let mut fr = OffsetFlattener::new(-h, flat_tol)?;
-    for_each_euler(&buf[..n], es_tol, &mut |es| {
-        fl.push(es, &mut |v: Vec2| left.push(em, v.to_array()));
-        fr.push(es, &mut |v: Vec2| right.push(em, v.to_array()));
+    for_each_euler(pts, es_tol, &mut |es| {
+        fl.push(es, &mut |v: Vec2| left.push(em, v));
+        fr.push(es, &mut |v: Vec2| right.push(em, v));
     })?;
-    fl.finish(&mut |v: Vec2| left.push(em, v.to_array()));
-    fr.finish(&mut |v: Vec2| right.push(em, v.to_array()));
+    fl.finish(&mut |v: Vec2| left.push(em, v));
+    fr.finish(&mut |v: Vec2| right.push(em, v));
     Ok(())
-}
-
-/// The segment's points (2 to 4) as the geometry core's vectors.
-fn euler_points(pts: &[V2]) -> ([Vec2; 4], usize) {
-    let mut buf = [Vec2::ZERO; 4];
-    let n = pts.len().min(4);
-    for (b, p) in buf.iter_mut().zip(pts) {
-        *b = Vec2::from_array(*p);
-    }
-    (buf, n)
 }

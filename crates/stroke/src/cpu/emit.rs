@@ -11,7 +11,7 @@
 
 use strokex_encode::Transform;
 
-use super::vec::V2;
+use crate::euler::Vec2;
 use crate::soup::Line;
 
 /// Where one thread's lines go.
@@ -32,9 +32,9 @@ impl<F: FnMut(Line)> std::fmt::Debug for Emitter<'_, F> {
 
 impl<F: FnMut(Line)> Emitter<'_, F> {
     /// Emit the directed line `a -> b` (local coordinates).
-    pub fn line(&mut self, a: V2, b: V2) {
-        let p0 = self.transform.apply(a);
-        let p1 = self.transform.apply(b);
+    pub fn line(&mut self, a: Vec2, b: Vec2) {
+        let p0 = self.transform.apply(a.to_array());
+        let p1 = self.transform.apply(b.to_array());
         if p0 != p1 {
             (self.out)(Line {
                 path_ix: self.path_ix,
@@ -46,7 +46,7 @@ impl<F: FnMut(Line)> Emitter<'_, F> {
 
     /// Emit the polyline through `pts` in order (`reversed`: every line
     /// flipped, i.e. the polyline walked backwards).
-    pub fn polyline(&mut self, pts: &[V2], reversed: bool) {
+    pub fn polyline(&mut self, pts: &[Vec2], reversed: bool) {
         for w in pts.windows(2) {
             if reversed {
                 self.line(w[1], w[0]);
@@ -65,13 +65,13 @@ impl<F: FnMut(Line)> Emitter<'_, F> {
 /// caps compute.
 #[derive(Debug)]
 pub struct Chain {
-    prev: V2,
-    pending: Option<V2>,
+    prev: Vec2,
+    pending: Option<Vec2>,
     reversed: bool,
 }
 
 impl Chain {
-    pub fn new(start: V2, reversed: bool) -> Chain {
+    pub fn new(start: Vec2, reversed: bool) -> Chain {
         Chain {
             prev: start,
             pending: None,
@@ -81,7 +81,7 @@ impl Chain {
 
     /// Append a vertex. The previously pushed vertex, now known not to be
     /// the last one, is emitted.
-    pub fn push<F: FnMut(Line)>(&mut self, em: &mut Emitter<'_, F>, v: V2) {
+    pub fn push<F: FnMut(Line)>(&mut self, em: &mut Emitter<'_, F>, v: Vec2) {
         if let Some(p) = self.pending {
             self.emit(em, p);
         }
@@ -90,13 +90,13 @@ impl Chain {
 
     /// Close the chain at the canonical end point, dropping the last pushed
     /// vertex (it approximates `end`).
-    pub fn finish<F: FnMut(Line)>(self, em: &mut Emitter<'_, F>, end: V2) {
+    pub fn finish<F: FnMut(Line)>(self, em: &mut Emitter<'_, F>, end: Vec2) {
         let mut s = self;
         s.pending = None;
         s.emit(em, end);
     }
 
-    fn emit<F: FnMut(Line)>(&mut self, em: &mut Emitter<'_, F>, v: V2) {
+    fn emit<F: FnMut(Line)>(&mut self, em: &mut Emitter<'_, F>, v: Vec2) {
         if self.reversed {
             em.line(v, self.prev);
         } else {

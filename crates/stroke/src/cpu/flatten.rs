@@ -40,8 +40,8 @@ use super::cap::{emit_end_cap, emit_start_cap, CapStyle};
 use super::curve::{offset_interior, offset_interior_both};
 use super::emit::{Chain, Emitter};
 use super::join::{emit_join, JoinStyle};
-use super::tangent::{first_tangent, last_tangent, offset_point};
-use super::vec::V2;
+use super::tangent::{end_tangent, offset_point, start_tangent};
+use crate::euler::Vec2;
 use crate::soup::Line;
 use crate::StrokeError;
 
@@ -58,7 +58,12 @@ fn malformed(ix: usize, what: &str) -> StrokeError {
 
 /// The points of segment `ix`: `count + 1` points from `point` (a cap
 /// marker reads 3: last point, start point, start tangent).
-fn read_points(enc: &Encoding, ix: usize, tag: PathTag, point: u32) -> Result<&[V2], StrokeError> {
+fn read_points(
+    enc: &Encoding,
+    ix: usize,
+    tag: PathTag,
+    point: u32,
+) -> Result<&[Vec2], StrokeError> {
     let n = tag.count() as usize;
     if n == 0 {
         return Err(malformed(ix, "coordinate count 0"));
@@ -66,6 +71,7 @@ fn read_points(enc: &Encoding, ix: usize, tag: PathTag, point: u32) -> Result<&[
     let s = point as usize;
     enc.path_data
         .get(s..s + n + 1)
+        .map(bytemuck::cast_slice)
         .ok_or_else(|| malformed(ix, "path data too short"))
 }
 
@@ -119,7 +125,7 @@ pub fn flatten_segment(
     };
     let mag = pts
         .iter()
-        .fold(h_style, |m, p| m.max(p[0].abs()).max(p[1].abs()));
+        .fold(h_style, |m, p| m.max(p.x.abs()).max(p.y.abs()));
     // The output vertices are rounded to f32 in device space, which moves
     // them by up to half an ulp of the device coordinates per coordinate
     // (and the transform adds a few more roundings): keep that much of the
@@ -157,8 +163,8 @@ pub fn flatten_segment(
             }
             let p0 = pts[0];
             let p3 = pts[pts.len() - 1];
-            let t_first = first_tangent(pts);
-            let t_last = last_tangent(pts);
+            let t_first = start_tangent(pts);
+            let t_last = end_tangent(pts);
             // Both parallel curves from one Euler spiral conversion; the
             // right side's lines are reversed so the outline has one
             // orientation.
@@ -182,7 +188,7 @@ pub fn flatten_segment(
                     p3,
                     t_last,
                     next_pts[0],
-                    first_tangent(next_pts),
+                    start_tangent(next_pts),
                     &join_style,
                 );
             } else if next.is_closed() {

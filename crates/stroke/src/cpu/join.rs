@@ -32,7 +32,7 @@ use strokex_encode::Join;
 use super::arc::{arc_steps, emit_arc};
 use super::emit::Emitter;
 use super::tangent::{offset_point, unit_normal};
-use super::vec::{add, cross, dot, normalize, scale, V2};
+use crate::euler::Vec2;
 use crate::soup::Line;
 
 /// Join parameters, in local units except `r_dev`/`tol_dev`.
@@ -59,10 +59,10 @@ pub fn miter_within_limit(cos_theta: f32, limit: f32) -> bool {
 /// start tangent `t1`.
 pub fn emit_join<F: FnMut(Line)>(
     em: &mut Emitter<'_, F>,
-    p0: V2,
-    t0: V2,
-    p1: V2,
-    t1: V2,
+    p0: Vec2,
+    t0: Vec2,
+    p1: Vec2,
+    t1: Vec2,
     st: &JoinStyle,
 ) {
     let h = st.h;
@@ -70,10 +70,10 @@ pub fn emit_join<F: FnMut(Line)>(
     let b = offset_point(p1, t1, h);
     let c = offset_point(p0, t0, -h);
     let d = offset_point(p1, t1, -h);
-    let u0 = normalize(t0);
-    let u1 = normalize(t1);
-    let cr = cross(u0, u1);
-    let cos_theta = dot(u0, u1);
+    let u0 = t0.normalize();
+    let u1 = t1.normalize();
+    let cr = u0.cross(u1);
+    let cos_theta = u0.dot(u1);
     if cr == 0.0 && cos_theta > 0.0 {
         // Collinear, same direction: the offset points coincide up to
         // rounding; connect them.
@@ -88,8 +88,8 @@ pub fn emit_join<F: FnMut(Line)>(
     } else {
         (c, d, -1.0)
     };
-    let v0 = scale(unit_normal(t0), sgn);
-    let v1 = scale(unit_normal(t1), sgn);
+    let v0 = unit_normal(t0) * sgn;
+    let v1 = unit_normal(t1) * sgn;
     // Inner side: one line.
     if left_outer {
         em.line(d, c);
@@ -103,15 +103,15 @@ pub fn emit_join<F: FnMut(Line)>(
         Join::Bevel => outer_polyline(em, &[o0, o1], rev),
         Join::Miter | Join::MiterClip => {
             if miter_within_limit(cos_theta, st.miter_limit) {
-                let tip = add(p0, scale(add(v0, v1), h / (1.0 + cos_theta)));
+                let tip = p0 + (v0 + v1) * (h / (1.0 + cos_theta));
                 outer_polyline(em, &[o0, tip, o1], rev);
             } else if st.join == Join::MiterClip {
                 let cos_half = ((1.0 + cos_theta) * 0.5).max(0.0).sqrt();
                 let sin_half = ((1.0 - cos_theta) * 0.5).max(0.0).sqrt();
                 if sin_half > 0.0 {
                     let len = (st.miter_limit * h - h * cos_half) / sin_half;
-                    let q0 = add(o0, scale(u0, len));
-                    let q1 = add(o1, scale(u1, -len));
+                    let q0 = o0 + u0 * len;
+                    let q1 = o1 + u1 * -len;
                     outer_polyline(em, &[o0, q0, q1, o1], rev);
                 } else {
                     outer_polyline(em, &[o0, o1], rev);
@@ -132,7 +132,7 @@ pub fn emit_join<F: FnMut(Line)>(
     }
 }
 
-fn outer_polyline<F: FnMut(Line)>(em: &mut Emitter<'_, F>, pts: &[V2], reversed: bool) {
+fn outer_polyline<F: FnMut(Line)>(em: &mut Emitter<'_, F>, pts: &[Vec2], reversed: bool) {
     em.polyline(pts, reversed);
 }
 
@@ -167,8 +167,8 @@ mod tests {
         // limit·h, recomputed in f64 from the emitted points.
         let h = 3.0f32;
         let limit = 1.5f32;
-        let t0 = [1.0f32, 0.0];
-        let t1 = [-0.9f32, -0.2]; // a sharp clockwise turn
+        let t0 = Vec2::new(1.0, 0.0);
+        let t1 = Vec2::new(-0.9, -0.2); // a sharp clockwise turn
         let mut lines = Vec::new();
         let mut out = |l: Line| lines.push(l);
         let mut em = Emitter {
@@ -183,15 +183,15 @@ mod tests {
             r_dev: h,
             tol_dev: 0.25,
         };
-        emit_join(&mut em, [0.0, 0.0], t0, [0.0, 0.0], t1, &st);
+        emit_join(&mut em, Vec2::ZERO, t0, Vec2::ZERO, t1, &st);
         // Outer side is the left side; its polyline has 3 lines.
         let n0 = unit_normal(t0);
         let n1 = unit_normal(t1);
-        let m = normalize(add(n0, n1));
+        let m = (n0 + n1).normalize();
         let far: Vec<f64> = lines
             .iter()
             .flat_map(|l| [l.p0, l.p1])
-            .map(|p| p[0] as f64 * m[0] as f64 + p[1] as f64 * m[1] as f64)
+            .map(|p| p[0] as f64 * m.x as f64 + p[1] as f64 * m.y as f64)
             .collect();
         let max = far.iter().cloned().fold(f64::MIN, f64::max);
         assert!((max - (limit * h) as f64).abs() < 1e-4, "{max}");

@@ -11,4 +11,3 @@ pub mod flatten;
 pub mod join;
 pub mod pathtag_scan;
 pub mod tangent;
-pub mod vec;

@@ -19,22 +19,32 @@
 //! Quadratics and lines follow the same rule with their own points; the last
 //! tangent is the mirror image.
 
-use super::vec::{add, normalize, perp, scale, V2};
+use crate::euler::Vec2;
 
 /// The encoder's tangent rules, used verbatim: the cap marker's tangent is
 /// `strokex_encode::first_tangent` of the first segment, so the stroker must
 /// compute the same bits.
 pub use strokex_encode::{first_tangent, last_tangent};
 
-/// Unit left normal of a tangent: `perp(normalize(t))`.
-pub fn unit_normal(t: V2) -> V2 {
-    perp(normalize(t))
+/// [`first_tangent`] of a segment's points as the stroker holds them.
+pub fn start_tangent(pts: &[Vec2]) -> Vec2 {
+    Vec2::from(first_tangent(bytemuck::cast_slice(pts)))
+}
+
+/// [`last_tangent`] of a segment's points as the stroker holds them.
+pub fn end_tangent(pts: &[Vec2]) -> Vec2 {
+    Vec2::from(last_tangent(bytemuck::cast_slice(pts)))
+}
+
+/// Unit left normal of a tangent: `normalize(t).perp()`.
+pub fn unit_normal(t: Vec2) -> Vec2 {
+    t.normalize().perp()
 }
 
 /// The canonical offset point `p + h · n(t)`. Negative `h` gives the right
 /// side. The one function every thread uses for endpoint offsets.
-pub fn offset_point(p: V2, t: V2, h: f32) -> V2 {
-    add(p, scale(unit_normal(t), h))
+pub fn offset_point(p: Vec2, t: Vec2, h: f32) -> Vec2 {
+    p + unit_normal(t) * h
 }
 
 #[cfg(test)]
@@ -55,13 +65,13 @@ mod tests {
 
     #[test]
     fn negated_offset_is_the_mirror_point_bit_for_bit() {
-        let p = [10.3f32, -7.1];
-        let t = [0.3f32, 0.9];
+        let p = Vec2::new(10.3, -7.1);
+        let t = Vec2::new(0.3, 0.9);
         let n = unit_normal(t);
         let h = 2.7f32;
         let l = offset_point(p, t, h);
         let r = offset_point(p, t, -h);
-        assert_eq!(l, [p[0] + n[0] * h, p[1] + n[1] * h]);
-        assert_eq!(r, [p[0] - n[0] * h, p[1] - n[1] * h]);
+        assert_eq!(l, Vec2::new(p.x + n.x * h, p.y + n.y * h));
+        assert_eq!(r, Vec2::new(p.x - n.x * h, p.y - n.y * h));
     }
 }

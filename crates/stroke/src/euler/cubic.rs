@@ -167,21 +167,31 @@ fn tangent_at(c: &[Vec2; 4], t: f32, dir: f32, thresh: f32) -> (Vec2, f32) {
     (Vec2::new(1.0, 0.0), mag)
 }
 
+/// Coefficients of the §7.1 estimate (module docs): the spiral against its
+/// own cubic fit (σ⁵ and σ²|δ| terms), the weight of the area difference
+/// and of the arm imbalance (σ and δ terms), and the 3/20 of the fit area.
+pub const FIT_SIGMA5: f32 = 4.6255e-6;
+pub const FIT_SIGMA2_DELTA: f32 = 7.5e-3;
+pub const AREA_WEIGHT: f32 = 1.55;
+pub const IMBALANCE_SIGMA: f32 = 0.005;
+pub const IMBALANCE_DELTA: f32 = 0.07;
+pub const FIT_AREA_FACTOR: f32 = 0.15;
+
 /// Cubic-fit area (§7.1) of a unit-chord cubic with arms d0, d1 at the
 /// chord-relative angles th0, th1.
 fn fit_area(d0: f32, d1: f32, th0: f32, th1: f32) -> f32 {
-    0.15 * (2.0 * d0 * th0.sin() + 2.0 * d1 * th1.sin() - d0 * d1 * (th0 + th1).sin())
+    FIT_AREA_FACTOR * (2.0 * d0 * th0.sin() + 2.0 * d1 * th1.sin() - d0 * d1 * (th0 + th1).sin())
 }
 
 /// The chord-normalized §7.1 estimate.
 pub fn es_fit_error_normalized(th0: f32, th1: f32, d0: f32, d1: f32) -> f32 {
     let s = (th0 + th1).abs();
     let dd = (th1 - th0).abs();
-    let fit = 4.6255e-6 * s.powi(5) + 7.5e-3 * s * s * dd;
+    let fit = FIT_SIGMA5 * s.powi(5) + FIT_SIGMA2_DELTA * s * s * dd;
     let db0 = 2.0 / (3.0 * (1.0 + th0.cos()));
     let db1 = 2.0 / (3.0 * (1.0 + th1.cos()));
-    let area = 1.55 * (fit_area(d0, d1, th0, th1) - fit_area(db0, db1, th0, th1)).abs();
-    let imb = (0.005 * s + 0.07 * dd) * ((db0 - d0).hypot(db1 - d1));
+    let area = AREA_WEIGHT * (fit_area(d0, d1, th0, th1) - fit_area(db0, db1, th0, th1)).abs();
+    let imb = (IMBALANCE_SIGMA * s + IMBALANCE_DELTA * dd) * ((db0 - d0).hypot(db1 - d1));
     fit + area + imb
 }
 

@@ -37,6 +37,15 @@ pub const C2: f32 = 0.914_811_8;
 pub const C3: f32 = 0.161_457_79;
 /// 2√2/3.
 pub const SQRT8_3: f32 = 0.942_809_04;
+/// The quadratic pieces of the §4.3 approximation: Q2_A x² − Q2_B x + C2
+/// on [X2, X3) and Q3_A x² − Q3_B x + C3 beyond (the inverse of the last
+/// uses Q3_A = 1/2).
+pub const Q2_A: f32 = 0.6406;
+pub const Q2_B: f32 = 0.81;
+pub const Q3_A: f32 = 0.5;
+pub const Q3_B: f32 = 0.156;
+/// [`espc_int_inv`] stops refining where F' = √|1 − x²| is below this.
+pub const NEWTON_MIN_SLOPE: f32 = 1e-2;
 /// Piece boundaries in x and the approximation's values there.
 pub const X1: f32 = 0.8;
 pub const X2: f32 = 1.25;
@@ -62,9 +71,9 @@ pub fn espc_int_approx(x: f32) -> f32 {
         let t = a - 1.0;
         SQRT8_3 * t * t.abs().sqrt() + FRAC_PI_4
     } else if a < X3 {
-        (0.6406 * a - 0.81) * a + C2
+        (Q2_A * a - Q2_B) * a + C2
     } else {
-        (0.5 * a - 0.156) * a + C3
+        (Q3_A * a - Q3_B) * a + C3
     };
     y.copysign(x)
 }
@@ -84,11 +93,11 @@ pub fn espc_int_inv_approx(y: f32) -> f32 {
         let c = t.abs().cbrt();
         1.0 + (c * c).copysign(t)
     } else if a < y3 {
-        let disc = (0.81 * 0.81 - 4.0 * 0.6406 * (C2 - a)).max(0.0);
-        (0.81 + disc.sqrt()) * (1.0 / (2.0 * 0.6406))
+        let disc = (Q2_B * Q2_B - 4.0 * Q2_A * (C2 - a)).max(0.0);
+        (Q2_B + disc.sqrt()) * (1.0 / (2.0 * Q2_A))
     } else {
-        let disc = (0.156 * 0.156 - 2.0 * (C3 - a)).max(0.0);
-        0.156 + disc.sqrt()
+        let disc = (Q3_B * Q3_B - 2.0 * (C3 - a)).max(0.0);
+        Q3_B + disc.sqrt()
     };
     x.copysign(y)
 }
@@ -107,7 +116,7 @@ pub fn espc_int_inv(y: f32) -> f32 {
         let d = (1.0 - x * x).abs().sqrt();
         // Near |x| = 1 the derivative vanishes; the approximation's piece
         // there is F's own leading term, so the guess is kept.
-        if !(d > 1e-2) {
+        if !(d > NEWTON_MIN_SLOPE) {
             break;
         }
         x -= (espc_int_exact(x) - y) / d;

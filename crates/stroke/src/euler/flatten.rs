@@ -44,7 +44,10 @@ pub const SMALL_HK: f32 = 1e-2;
 pub const FLAT_RANGE: f32 = 1e-3;
 /// A straight piece whose end tangents have a smaller dot product than
 /// this holds a corner (see [`OffsetFlattener`]).
-const CUSP_PIECE_DOT: f32 = 0.9999;
+pub const CUSP_PIECE_DOT: f32 = 0.9999;
+/// A corner of the offset curve that turns by more than π minus this is
+/// taken as a half turn (see `OffsetFlattener::corner`).
+pub const HALF_TURN_MARGIN: f32 = 1e-3;
 /// Most lines one spiral contributes.
 pub const MAX_LINES_PER_SEG: u32 = 1 << 16;
 /// The §2.1 estimate (1/8)(∫√|κ| ds)² of a chord's distance from its curve is
@@ -81,10 +84,10 @@ pub fn flatten_offset(
 /// Vertices are spaced by the subdivision-density integral ∫ √|κ_h| ds_h,
 /// one step `Δ = √(8 tol / FLATTEN_SAFETY)` per line, with the remainder
 /// (`carry`) taken from one spiral into the next. Flattening each spiral on
-/// its own would round its line count up once per spiral: a cubic
-/// typically becomes 5–10 spirals of one to three lines each, and that
-/// rounding alone added ~40% to the line count (`tests/oracle_strokex.rs`
-/// reports the distribution against n_opt).
+/// its own would round its line count up once per spiral, and a cubic
+/// typically becomes several spirals of a few lines each, so that rounding
+/// would be a large share of the output (`tests/oracle_strokex.rs` measures
+/// the line count against n_opt; BENCHMARKS.md has the figures).
 ///
 /// Inside one spiral the curvature profile is linear, and the §2.1 estimate
 /// is then within [`FLATTEN_SAFETY`] of the true distance. A chord that runs
@@ -156,7 +159,7 @@ struct Portion {
 /// Most spirals one chord may span.
 pub const MAX_SPAN: usize = 4;
 /// Interior samples per portion in the direct check: the quarter points.
-const PORTION_SAMPLES: usize = 4;
+pub const PORTION_SAMPLES: usize = 4;
 
 impl OffsetFlattener {
     /// A flattener for signed offset `h` at tolerance `tol` (local units).
@@ -272,7 +275,7 @@ impl OffsetFlattener {
         let (va, vb) = (a - c, b - c);
         let mut angle = va.cross(vb).atan2(va.dot(vb));
         let r = self.h.abs();
-        let near_half_turn = angle.abs() > core::f32::consts::PI - 1e-3;
+        let near_half_turn = angle.abs() > core::f32::consts::PI - HALF_TURN_MARGIN;
         if near_half_turn {
             // Turn towards the front: from va, the rotation whose first
             // step moves along t_in.

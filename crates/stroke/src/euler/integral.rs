@@ -20,9 +20,10 @@ pub const MAX_PHASE_PER_PIECE: f32 = 1.0;
 /// Upper bound on pieces (bounded work per call).
 pub const MAX_PIECES: u32 = 16;
 
-// 5-point Gauss–Legendre nodes and weights on [-1, 1].
-const GL_X: [f32; 5] = [-0.906_179_85, -0.538_469_3, 0.0, 0.538_469_3, 0.906_179_85];
-const GL_W: [f32; 5] = [
+/// 5-point Gauss–Legendre nodes on [-1, 1].
+pub const GL_X: [f32; 5] = [-0.906_179_85, -0.538_469_3, 0.0, 0.538_469_3, 0.906_179_85];
+/// Their weights.
+pub const GL_W: [f32; 5] = [
     0.236_926_88,
     0.478_628_67,
     0.568_888_9,

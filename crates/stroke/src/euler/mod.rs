@@ -1,6 +1,7 @@
 //! Euler-spiral geometry core of stroke expansion ("GPU-friendly Stroke
 //! Expansion", Levien & Uguray 2024, §2.2, §4, §7). CPU twin of the WGSL
-//! kernel: per-segment functions, f32 arithmetic, no recursion, no heap
+//! kernel's modules `shaders/shared/euler/*.wgsl` (one per file here, of the
+//! same name): per-segment functions, f32 arithmetic, no recursion, no heap
 //! allocation per segment (output goes through callbacks).
 //!
 //! # API contract

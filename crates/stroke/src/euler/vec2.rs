@@ -1,11 +1,22 @@
-//! A plain 2-vector of `f32`, the value type of the Euler-spiral core and the
-//! stroker. It maps one to one onto WGSL `vec2<f32>`, so the CPU twin and the
-//! shader do the same arithmetic in the same order.
+//! The one 2-vector of `f32` of the stroker: the value type of the
+//! Euler-spiral core, the joins, caps and arcs. It maps one to one onto WGSL
+//! `vec2<f32>` (twin: `shaders/shared/euler/vec2.wgsl`), and every method is
+//! written operation by operation as the shader computes it, so the CPU
+//! twin and the kernel round alike.
+//!
+//! `#[repr(C)]` and `Pod`: a slice of the encoding's `[f32; 2]` points is a
+//! slice of `Vec2` (`bytemuck::cast_slice`), without a copy.
 
 use core::ops::{Add, Mul, Neg, Sub};
 
+/// [`Vec2::length`] takes the plain square root for squared lengths
+/// strictly between these (far from f32's overflow and underflow).
+pub const LENGTH_SQ_MAX: f32 = 1e36;
+pub const LENGTH_SQ_MIN: f32 = 1e-36;
+
 /// A point or vector in local (path) coordinates.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C)]
 pub struct Vec2 {
     pub x: f32,
     pub y: f32,
@@ -45,7 +56,7 @@ impl Vec2 {
     /// `hypot`, which dominated profiles); `hypot` otherwise.
     pub fn length(self) -> f32 {
         let l2 = self.dot(self);
-        if l2 < 1e36 && l2 > 1e-36 {
+        if l2 < LENGTH_SQ_MAX && l2 > LENGTH_SQ_MIN {
             l2.sqrt()
         } else {
             self.x.hypot(self.y)
@@ -60,6 +71,26 @@ impl Vec2 {
     /// The left normal (-y, x): 90 degrees counter-clockwise (y up).
     pub fn perp(self) -> Vec2 {
         Vec2::new(-self.y, self.x)
+    }
+
+    /// `self` rotated by the angle whose cosine and sine are `c` and `s`.
+    pub fn rotate(self, c: f32, s: f32) -> Vec2 {
+        Vec2::new(self.x * c - self.y * s, self.x * s + self.y * c)
+    }
+
+    /// Unit vector along `self`, robust against overflow and underflow of
+    /// the squared length (the components are first divided by the larger
+    /// magnitude). A zero (or non-finite) vector gives +x, the same
+    /// fallback as the encoder's tangent rule (SVG 2: a zero-length subpath
+    /// is oriented along +x).
+    pub fn normalize(self) -> Vec2 {
+        let m = self.x.abs().max(self.y.abs());
+        if !(m > 0.0) || !m.is_finite() {
+            return Vec2::new(1.0, 0.0);
+        }
+        let b = Vec2::new(self.x / m, self.y / m);
+        let len = (b.x * b.x + b.y * b.y).sqrt();
+        Vec2::new(b.x / len, b.y / len)
     }
 
     /// Complex multiplication (rotation and scale when `o` is a rotor).
@@ -118,5 +149,42 @@ impl Neg for Vec2 {
 impl From<[f32; 2]> for Vec2 {
     fn from(a: [f32; 2]) -> Vec2 {
         Vec2::from_array(a)
+    }
+}
+
+impl From<Vec2> for [f32; 2] {
+    fn from(v: Vec2) -> [f32; 2] {
+        v.to_array()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn normalize_survives_extreme_magnitudes() {
+        for v in [[3e30f32, 4e30], [3e-40, 4e-40], [0.0, -5.0], [1e-45, 0.0]] {
+            let v = Vec2::from(v);
+            let u = v.normalize();
+            let len = (u.x as f64).hypot(u.y as f64);
+            assert!((len - 1.0).abs() < 1e-6, "{v:?} -> {u:?}");
+            assert!(u.dot(v) > 0.0);
+        }
+        assert_eq!(Vec2::ZERO.normalize(), Vec2::new(1.0, 0.0));
+    }
+
+    #[test]
+    fn perp_is_ccw_and_cross_sign_matches() {
+        let a = Vec2::new(1.0, 0.0);
+        assert_eq!(a.perp(), Vec2::new(0.0, 1.0));
+        assert!(a.cross(a.perp()) > 0.0);
+    }
+
+    #[test]
+    fn points_cast_to_vectors_in_place() {
+        let pts = [[1.0f32, 2.0], [3.0, 4.0]];
+        let v: &[Vec2] = bytemuck::cast_slice(&pts);
+        assert_eq!(v, &[Vec2::new(1.0, 2.0), Vec2::new(3.0, 4.0)]);
     }
 }

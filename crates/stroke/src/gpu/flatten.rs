@@ -1,4 +1,5 @@
-//! Host side of `shaders/flatten.wgsl`: the GPU twin of
+//! Host side of `shaders/flatten.wgsl` (with the shared modules it imports,
+//! `shaders/shared/euler/` and `shaders/shared/stroke/`): the GPU twin of
 //! [`crate::cpu::flatten::flatten_segment`], one thread per path tag (paper
 //! §8.1, Algorithm 1), with the Euler spiral conversion (§7), the parallel
 //! curve flattener (§2.1, §4), joins and caps ported line for line.
@@ -13,7 +14,7 @@
 //! | 3 | `var<storage, read> path_data: array<vec2<f32>>` | points |
 //! | 4 | `var<storage, read> transforms: array<f32>` | 6 f32 per transform `[a b c d e f]` |
 //! | 5 | `var<storage, read> styles: array<Style>` | `GpuStyle`, 16 bytes ([`super::streams::GpuStyleWords`]) |
-//! | 6 | `var<storage, read_write> lines: array<Line>` | `struct Line { path_ix: u32, x0: f32, y0: f32, x1: f32, y1: f32 }`, 20 bytes = [`Line`] |
+//! | 6 | `var<storage, read_write> lines: array<Line>` | `struct Line { path_ix: u32, p0: array<f32, 2>, p1: array<f32, 2> }` (`shaders/shared/soup.wgsl`), 20 bytes = [`Line`] |
 //! | 7 | `var<storage, read_write> bump: Bump` | `struct Bump { lines: atomic<u32> }` |
 //!
 //! Bindings 1-5 come from [`GpuStreams`] and the monoid buffer (e.g.
@@ -513,26 +514,14 @@ mod tests {
         assert_eq!(LINE_BYTES, 20);
     }
 
-    /// The shader declares the constants the host relies on.
+    /// The shader declares the overrides the host sets, and its entry point
+    /// runs workgroups of `WORKGROUP_SIZE` (whose value, like every shared
+    /// constant's, the build checks: `strokex_gpu::twins`).
     #[test]
-    fn shader_matches_host_constants() {
+    fn shader_has_the_host_overrides() {
         let src = strokex_gpu::shaders::FLATTEN;
-        assert!(src.contains(&format!("@workgroup_size({WORKGROUP_SIZE})")));
+        assert!(src.contains("@workgroup_size(WORKGROUP_SIZE)"));
         assert!(src.contains("override STROKES: bool = true;"));
         assert!(src.contains("override CURVES: bool = true;"));
-        assert!(src.contains(&format!("const BUMP_SATURATE: u32 = {BUMP_SATURATE:#x}u;")));
-        for (name, value) in [
-            ("MAX_ARC_STEPS", crate::cpu::arc::MAX_ARC_STEPS),
-            ("MAX_DEPTH", crate::euler::cubic::MAX_DEPTH),
-            (
-                "MAX_LINES_PER_SEG",
-                crate::euler::flatten::MAX_LINES_PER_SEG,
-            ),
-        ] {
-            assert!(
-                src.contains(&format!("const {name}: u32 = {value}u;")),
-                "{name} = {value}"
-            );
-        }
     }
 }

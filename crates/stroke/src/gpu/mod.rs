@@ -1,5 +1,10 @@
 //! The GPU twin of [`crate::cpu`]: the same stages as WGSL compute shaders on
-//! wgpu, one file per stage in `shaders/` beside the Rust host code here.
+//! wgpu, one kernel per stage in `shaders/` beside the Rust host code here.
+//! The kernels' helpers are WGSL modules in `shaders/shared/`, each the twin
+//! of the Rust file of the same name (`shaders/shared/euler/cubic.wgsl` of
+//! [`crate::euler::cubic`], `shaders/shared/stroke/join.wgsl` of
+//! [`crate::cpu::join`]); their constants and host-shared layouts are
+//! checked against the Rust side by the build (`strokex_gpu::twins`).
 //!
 //! * [`streams`]: the encoding's streams uploaded as storage buffers;
 //! * [`pathtag_scan`]: `shaders/pathtag_scan.wgsl`, the tag-monoid reduce and

@@ -27,8 +27,18 @@ use wgpu::util::DeviceExt;
 /// Workgroup size and block length of the scan (`WG` in the shader).
 pub const WG: u32 = 256;
 
-/// Bytes of one [`TagMonoid`] on the GPU.
-pub const MONOID_BYTES: u64 = 20;
+/// Bytes of one [`TagMonoid`] on the GPU (its `#[repr(C)]` size, which the
+/// build checks against the shader's struct).
+pub const MONOID_BYTES: u64 = std::mem::size_of::<TagMonoid>() as u64;
+
+/// The uniform `Params` of each level: its element count, padded to the
+/// 16 bytes a uniform binding needs.
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C)]
+pub struct Params {
+    pub n: u32,
+    pub _pad: [u32; 3],
+}
 
 /// One scanned chunk of a tag stream ([`PathtagScan::scan_chunk`]).
 #[derive(Debug)]
@@ -178,7 +188,7 @@ impl PathtagScan {
                 .map(|&n| {
                     device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                         label: Some("pathtag scan params"),
-                        contents: bytemuck::cast_slice(&[n, 0, 0, 0]),
+                        contents: bytemuck::bytes_of(&Params { n, _pad: [0; 3] }),
                         usage: wgpu::BufferUsages::UNIFORM,
                     })
                 })
@@ -389,11 +399,12 @@ mod tests {
         assert_eq!(grid(0, 7), (0, 0));
     }
 
-    /// The WGSL block size is the host's.
+    /// Every entry point runs blocks of the host's `WG` (whose value the
+    /// build checks against the shader's).
     #[test]
-    fn workgroup_size_matches_shader() {
+    fn every_entry_point_uses_the_block_size() {
         let src = strokex_gpu::shaders::PATHTAG_SCAN;
-        assert!(src.contains(&format!("const WG: u32 = {WG}u;")));
-        assert_eq!(src.matches("@workgroup_size(256)").count(), 4);
+        assert_eq!(src.matches("@workgroup_size(WG)").count(), 4);
+        assert_eq!(src.matches("@workgroup_size").count(), 4);
     }
 }
