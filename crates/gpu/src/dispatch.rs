@@ -21,6 +21,9 @@ mod tests {
         assert_eq!(grid(0, 65535), Some((1, 1)));
         assert_eq!(grid(1, 65535), Some((1, 1)));
         assert_eq!(grid(65536, 65535), Some((65535, 2)));
+        assert_eq!(grid(65535, 65535), Some((65535, 1)));
+        assert_eq!(grid(5, 3), Some((3, 2)));
+        assert_eq!(grid(4, 2), Some((2, 2)));
         assert_eq!(grid(5, 2), None);
         assert_eq!(grid(u32::MAX, 65535), None);
         for max_dim in 1..6u32 {

@@ -1,4 +1,5 @@
-//! Host side of `shaders/flatten.wgsl`: the GPU twin of
+//! Host side of `shaders/flatten.wgsl` (with the shared modules it imports,
+//! `shaders/shared/euler/` and `shaders/shared/stroke/`): the GPU twin of
 //! [`crate::cpu::flatten::flatten_segment`], one thread per path tag (paper
 //! §8.1, Algorithm 1), with the Euler spiral conversion (§7), the parallel
 //! curve flattener (§2.1, §4), joins and caps ported line for line.
@@ -13,7 +14,7 @@
 //! | 3 | `var<storage, read> path_data: array<vec2<f32>>` | points |
 //! | 4 | `var<storage, read> transforms: array<f32>` | 6 f32 per transform `[a b c d e f]` |
 //! | 5 | `var<storage, read> styles: array<Style>` | `GpuStyle`, 16 bytes ([`super::streams::GpuStyleWords`]) |
-//! | 6 | `var<storage, read_write> lines: array<Line>` | `struct Line { path_ix: u32, x0: f32, y0: f32, x1: f32, y1: f32 }`, 20 bytes = [`Line`] |
+//! | 6 | `var<storage, read_write> lines: array<Line>` | `struct Line { path_ix: u32, p0: array<f32, 2>, p1: array<f32, 2> }` (`shaders/shared/soup.wgsl`), 20 bytes = [`Line`] |
 //! | 7 | `var<storage, read_write> bump: Bump` | `struct Bump { lines: atomic<u32> }` |
 //!
 //! Bindings 1-5 come from [`GpuStreams`] and the monoid buffer (e.g.
@@ -91,15 +92,7 @@ pub struct RunOptions {
     pub max_workgroups_per_dim: Option<u32>,
 }
 
-/// Workgroups (x, y) covering `total` workgroups with at most `max_dim` per
-/// dimension: x = min(total, max_dim), y = ⌈total / x⌉ (the shader skips
-/// the excess threads). `None` when y would exceed `max_dim` too.
-pub fn grid(total: u32, max_dim: u32) -> Option<(u32, u32)> {
-    let max_dim = max_dim.max(1);
-    let x = total.clamp(1, max_dim);
-    let y = total.div_ceil(x).max(1);
-    (y <= max_dim).then_some((x, y))
-}
+pub use strokex_gpu::dispatch::grid;
 
 fn gpu_err(e: GpuError) -> StrokeError {
     StrokeError::Gpu(e.to_string())
@@ -470,27 +463,6 @@ mod tests {
     use super::*;
 
     #[test]
-    fn grid_covers_every_workgroup() {
-        assert_eq!(grid(1, 65535), Some((1, 1)));
-        assert_eq!(grid(65535, 65535), Some((65535, 1)));
-        assert_eq!(grid(65536, 65535), Some((65535, 2)));
-        assert_eq!(grid(5, 3), Some((3, 2)));
-        assert_eq!(grid(4, 2), Some((2, 2)));
-        assert_eq!(grid(5, 2), None);
-        assert_eq!(grid(u32::MAX, 65535), None);
-        for total in 1..200u32 {
-            for max_dim in 1..20u32 {
-                if let Some((x, y)) = grid(total, max_dim) {
-                    assert!(x <= max_dim && y <= max_dim);
-                    assert!(x * y >= total && x * (y - 1) < total, "{total} {max_dim}");
-                } else {
-                    assert!(total > max_dim * max_dim);
-                }
-            }
-        }
-    }
-
-    #[test]
     fn soup_is_grouped_by_path_in_a_fixed_order() {
         let l = |p: u32, x: f32| Line {
             path_ix: p,
@@ -513,26 +485,14 @@ mod tests {
         assert_eq!(LINE_BYTES, 20);
     }
 
-    /// The shader declares the constants the host relies on.
+    /// The shader declares the overrides the host sets, and its entry point
+    /// runs workgroups of `WORKGROUP_SIZE` (whose value, like every shared
+    /// constant's, the build checks: `strokex_gpu::twins`).
     #[test]
-    fn shader_matches_host_constants() {
+    fn shader_has_the_host_overrides() {
         let src = strokex_gpu::shaders::FLATTEN;
-        assert!(src.contains(&format!("@workgroup_size({WORKGROUP_SIZE})")));
+        assert!(src.contains("@workgroup_size(WORKGROUP_SIZE)"));
         assert!(src.contains("override STROKES: bool = true;"));
         assert!(src.contains("override CURVES: bool = true;"));
-        assert!(src.contains(&format!("const BUMP_SATURATE: u32 = {BUMP_SATURATE:#x}u;")));
-        for (name, value) in [
-            ("MAX_ARC_STEPS", crate::cpu::arc::MAX_ARC_STEPS),
-            ("MAX_DEPTH", crate::euler::cubic::MAX_DEPTH),
-            (
-                "MAX_LINES_PER_SEG",
-                crate::euler::flatten::MAX_LINES_PER_SEG,
-            ),
-        ] {
-            assert!(
-                src.contains(&format!("const {name}: u32 = {value}u;")),
-                "{name} = {value}"
-            );
-        }
     }
 }
