@@ -13,7 +13,7 @@
 // bin.wgsl leaves to thread timing.
 //
 // Shared structs (Rust side in crates/raster/src/gpu/mod.rs and scene.rs):
-//   Config  { width, height, tiles_x, tiles_y, n_cmds, groups_x, _pad x2: u32,
+//   Config  { width, height, tiles_x, tiles_y, n_cmds, groups_x, premultiplied, _pad: u32,
 //             bg: vec4<f32> }, 48 bytes                       = gpu::FineConfig
 //   Cmd     { tag, arg: u32, opacity: f32, flags: u32, bbox: vec4<u32> }, 32 bytes = scene::Cmd
 //           (a DRAW's bbox is its path's tile box, a BEGIN's and its END's
@@ -242,10 +242,627 @@ fn coverage(p: Path, tx: u32, ty: u32, c: u32, r: u32) -> f32 {
         return k;
     }
     var acc = 0i;
+    var n = 0u;
+    var touching: array<u32, 16>;
     for (var j = t.start; j < t.start + t.count; j += 1u) {
         acc += piece_pixel_area(pieces[j], c, r);
+        if piece_touches(pieces[j], c, r) {
+            if n < MAX_TOUCH {
+                touching[n] = j;
+            }
+            n += 1u;
+        }
+    }
+    if n >= 2u && n <= MAX_TOUCH && is_complex(touching, n, c, r) {
+        let k = overlap_coverage(t.start, t.count, t.backdrop, c, r, p.rule);
+        if k >= 0.0 {
+            return k;
+        }
     }
     return fold(f32(t.backdrop) + f32(acc) * (1.0 / AREA_ONE), p.rule);
+}
+
+// overlap.rs: exact coverage where a path's edges overlap inside a pixel.
+// The same expressions as the Rust twin, in the same order; pieces are
+// addressed in the global piece buffer (`start`, `count` of the tile).
+const MAX_TOUCH: u32 = 16u; // rust: crate::overlap::MAX_TOUCH as u32
+const MAX_SMALL: u32 = 6u; // rust: crate::overlap::MAX_SMALL as u32
+const SAMPLE_OFFSET: f32 = 0.0009765625; // rust: crate::overlap::SAMPLE_OFFSET
+const MAX_EXACT: u32 = 8u; // rust: crate::overlap::MAX_EXACT as u32
+const MAX_RELEVANT: u32 = 16u; // rust: crate::overlap::MAX_RELEVANT as u32
+const FALLBACK_SLABS: u32 = 16u; // rust: crate::overlap::FALLBACK_SLABS as u32
+const MAX_CUTS: u32 = 80u; // rust: crate::overlap::MAX_CUTS as u32
+
+struct RowSeg {
+    ok: bool,
+    sign: f32,
+    top: vec2<f32>,
+    bot: vec2<f32>,
+    slope: f32,
+    ya: f32,
+    yb: f32,
+    lo: f32,
+    hi: f32,
+}
+
+fn row_seg(p: vec4<f32>, r: u32) -> RowSeg {
+    var s: RowSeg;
+    s.ok = false;
+    if p.y == p.w {
+        return s;
+    }
+    s.sign = -1.0;
+    s.top = p.zw;
+    s.bot = p.xy;
+    if p.w > p.y {
+        s.sign = 1.0;
+        s.top = p.xy;
+        s.bot = p.zw;
+    }
+    s.slope = (s.bot.x - s.top.x) / (s.bot.y - s.top.y);
+    s.ya = max(s.top.y, f32(r));
+    s.yb = min(s.bot.y, f32(r + 1u));
+    if s.yb <= s.ya {
+        return s;
+    }
+    let xa = x_at(s.top, s.bot, s.slope, s.ya);
+    let xb = x_at(s.top, s.bot, s.slope, s.yb);
+    s.lo = min(xa, xb);
+    s.hi = max(xa, xb);
+    s.ok = true;
+    return s;
+}
+
+// overlap.rs: touch_range and piece_touches, for one cell.
+fn piece_touches(p: vec4<f32>, c: u32, r: u32) -> bool {
+    if p.y == p.w {
+        // overlap.rs: flat_touches.
+        if !(p.y > f32(r) && p.y < f32(r + 1u)) {
+            return false;
+        }
+        let lo = min(p.x, p.z);
+        let hi = max(p.x, p.z);
+        let first = i32(floor(lo));
+        var last = first;
+        if hi > lo {
+            last = -i32(floor(-hi)) - 1;
+        }
+        let f = max(first, 0);
+        let l = min(last, 15);
+        return f <= l && i32(c) >= f && i32(c) <= l;
+    }
+    let s = row_seg(p, r);
+    if !s.ok {
+        return false;
+    }
+    let full = s.ya == f32(r) && s.yb == f32(r + 1u);
+    let first = i32(floor(s.lo));
+    var last = first;
+    if s.hi > s.lo {
+        last = -i32(floor(-s.hi)) - 1;
+    } else if full && s.lo == f32(first) {
+        return false;
+    }
+    let f = max(first, 0);
+    let l = min(last, 15);
+    return f <= l && i32(c) >= f && i32(c) <= l;
+}
+
+fn in_box(q: vec2<f32>, c: u32, r: u32) -> bool {
+    let cf = f32(c);
+    let rf = f32(r);
+    return q.x >= cf && q.x <= cf + 1.0 && q.y >= rf && q.y <= rf + 1.0;
+}
+
+fn cross3(o: vec2<f32>, a: vec2<f32>, b: vec2<f32>) -> f32 {
+    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+fn segments_meet(a: vec4<f32>, b: vec4<f32>) -> bool {
+    let d1 = cross3(b.xy, b.zw, a.xy);
+    let d2 = cross3(b.xy, b.zw, a.zw);
+    let d3 = cross3(a.xy, a.zw, b.xy);
+    let d4 = cross3(a.xy, a.zw, b.zw);
+    return d1 * d2 <= 0.0 && d3 * d4 <= 0.0;
+}
+
+// overlap.rs: mid_in_pixel; w = -1 where the piece misses the pixel.
+fn mid_in_pixel(p: vec4<f32>, c: u32, r: u32) -> vec3<f32> {
+    let d = p.zw - p.xy;
+    var t0 = 0.0;
+    var t1 = 1.0;
+    let dens = array<f32, 4>(-d.x, d.x, -d.y, d.y);
+    let nums = array<f32, 4>(p.x - f32(c), f32(c) + 1.0 - p.x, p.y - f32(r), f32(r) + 1.0 - p.y);
+    for (var i = 0u; i < 4u; i += 1u) {
+        let den = dens[i];
+        let num = nums[i];
+        if den == 0.0 {
+            if num < 0.0 {
+                return vec3<f32>(0.0, 0.0, -1.0);
+            }
+        } else {
+            let t = num / den;
+            if den < 0.0 {
+                t0 = max(t0, t);
+            } else {
+                t1 = min(t1, t);
+            }
+        }
+    }
+    if t0 > t1 {
+        return vec3<f32>(0.0, 0.0, -1.0);
+    }
+    let t = 0.5 * (t0 + t1);
+    return vec3<f32>(p.x + t * d.x, p.y + t * d.y, 1.0);
+}
+
+fn is_chain(ix: array<u32, 16>, n: u32, c: u32, r: u32) -> bool {
+    var links = 0u;
+    for (var a = 0u; a < n; a += 1u) {
+        let pa = pieces[ix[a]];
+        for (var b = 0u; b < n; b += 1u) {
+            if a == b {
+                continue;
+            }
+            let pb = pieces[ix[b]];
+            if all(pa.xy == pb.xy) || all(pa.zw == pb.zw) {
+                return false;
+            }
+            if all(pa.zw == pb.xy) {
+                if !in_box(pa.zw, c, r) {
+                    return false;
+                }
+                links += 1u;
+            }
+        }
+    }
+    if links + 1u < n {
+        return false;
+    }
+    for (var a = 0u; a < n; a += 1u) {
+        let pa = pieces[ix[a]];
+        for (var b = a + 1u; b < n; b += 1u) {
+            let pb = pieces[ix[b]];
+            if !linked(pa, pb) && segments_meet(pa, pb) {
+                return false;
+            }
+        }
+    }
+    return true;
+}
+
+fn linked(a: vec4<f32>, b: vec4<f32>) -> bool {
+    return all(a.zw == b.xy) || all(b.zw == a.xy);
+}
+
+// overlap.rs: windings_adjacent.
+fn windings_adjacent(ix: array<u32, 16>, n: u32, c: u32, r: u32) -> bool {
+    for (var a = 0u; a < n; a += 1u) {
+        for (var b = a + 1u; b < n; b += 1u) {
+            let pa = pieces[ix[a]];
+            let pb = pieces[ix[b]];
+            if !linked(pa, pb) && segments_meet(pa, pb) {
+                return false;
+            }
+        }
+    }
+    var samples: array<vec2<f32>, 12>;
+    for (var j = 0u; j < n; j += 1u) {
+        let p = pieces[ix[j]];
+        let m = mid_in_pixel(p, c, r);
+        if m.z < 0.0 {
+            return false;
+        }
+        let d = p.zw - p.xy;
+        let k = SAMPLE_OFFSET / max(abs(d.x), abs(d.y));
+        let off = vec2<f32>(-d.y * k, d.x * k);
+        samples[2u * j] = vec2<f32>(m.x + off.x, m.y + off.y);
+        samples[2u * j + 1u] = vec2<f32>(m.x - off.x, m.y - off.y);
+    }
+    let q = samples[0];
+    var lo = 0i;
+    var hi = 0i;
+    for (var i = 1u; i < 2u * n; i += 1u) {
+        let p = samples[i];
+        var w = 0i;
+        for (var j = 0u; j < n; j += 1u) {
+            let pc = pieces[ix[j]];
+            let o1 = cross3(pc.xy, pc.zw, q);
+            let o2 = cross3(pc.xy, pc.zw, p);
+            let o3 = cross3(q, p, pc.xy);
+            let o4 = cross3(q, p, pc.zw);
+            if o1 == 0.0 || o2 == 0.0 || o3 == 0.0 || o4 == 0.0 {
+                return false;
+            }
+            if (o1 > 0.0) != (o2 > 0.0) && (o3 > 0.0) != (o4 > 0.0) {
+                w += select(-1, 1, o2 > 0.0);
+            }
+        }
+        lo = min(lo, w);
+        hi = max(hi, w);
+    }
+    return hi - lo <= 1;
+}
+
+fn is_complex(ix: array<u32, 16>, n: u32, c: u32, r: u32) -> bool {
+    if n <= 1u {
+        return false;
+    }
+    if n > MAX_TOUCH {
+        return true;
+    }
+    if n <= MAX_SMALL && is_chain(ix, n, c, r) {
+        return false;
+    }
+    let chords = nested_chords(ix, n, c, r);
+    if chords >= 0 {
+        return chords == 0;
+    }
+    return !(n <= MAX_SMALL && windings_adjacent(ix, n, c, r));
+}
+
+// overlap.rs: boundary_point; z = 0 where the walk runs along the chord.
+fn boundary_point(q: vec2<f32>, edge: u32, d: vec2<f32>, c: u32, r: u32) -> vec2<f32> {
+    let cf = f32(c);
+    let rf = f32(r);
+    var u: f32;
+    var t: vec2<f32>;
+    switch edge {
+        case 0u: {
+            u = 3.0 + clamp(rf + 1.0 - q.y, 0.0, 1.0);
+            t = vec2<f32>(0.0, -1.0);
+        }
+        case 1u: {
+            u = 1.0 + clamp(q.y - rf, 0.0, 1.0);
+            t = vec2<f32>(0.0, 1.0);
+        }
+        case 2u: {
+            u = clamp(q.x - cf, 0.0, 1.0);
+            t = vec2<f32>(1.0, 0.0);
+        }
+        default: {
+            u = 2.0 + clamp(cf + 1.0 - q.x, 0.0, 1.0);
+            t = vec2<f32>(-1.0, 0.0);
+        }
+    }
+    let k = d.x * t.y - d.y * t.x;
+    return vec2<f32>(u, sign(k));
+}
+
+// overlap.rs: edge_of; 4 where none.
+fn edge_of(q: vec2<f32>, c: u32, r: u32) -> u32 {
+    let cf = f32(c);
+    let rf = f32(r);
+    if q.x == cf {
+        return 0u;
+    } else if q.x == cf + 1.0 {
+        return 1u;
+    } else if q.y == rf {
+        return 2u;
+    } else if q.y == rf + 1.0 {
+        return 3u;
+    }
+    return 4u;
+}
+
+struct Chord {
+    ok: bool,
+    q0: vec2<f32>,
+    e0: u32,
+    q1: vec2<f32>,
+    e1: u32,
+}
+
+// overlap.rs: clip_to_pixel.
+fn clip_to_pixel(p: vec4<f32>, c: u32, r: u32) -> Chord {
+    var out: Chord;
+    out.ok = false;
+    let d = p.zw - p.xy;
+    var t0 = 0.0;
+    var t1 = 1.0;
+    var e0 = 4u;
+    var e1 = 4u;
+    let dens = array<f32, 4>(-d.x, d.x, -d.y, d.y);
+    let nums = array<f32, 4>(p.x - f32(c), f32(c) + 1.0 - p.x, p.y - f32(r), f32(r) + 1.0 - p.y);
+    for (var e = 0u; e < 4u; e += 1u) {
+        let den = dens[e];
+        let num = nums[e];
+        if den == 0.0 {
+            if num < 0.0 {
+                return out;
+            }
+        } else {
+            let t = num / den;
+            if den < 0.0 {
+                if t > t0 {
+                    t0 = t;
+                    e0 = e;
+                }
+            } else if t < t1 {
+                t1 = t;
+                e1 = e;
+            }
+        }
+    }
+    if t0 >= t1 {
+        return out;
+    }
+    out.q0 = vec2<f32>(p.x + t0 * d.x, p.y + t0 * d.y);
+    out.q1 = vec2<f32>(p.x + t1 * d.x, p.y + t1 * d.y);
+    if e0 == 4u {
+        e0 = edge_of(p.xy, c, r);
+    }
+    if e1 == 4u {
+        e1 = edge_of(p.zw, c, r);
+    }
+    if e0 == 4u || e1 == 4u {
+        return out;
+    }
+    out.e0 = e0;
+    out.e1 = e1;
+    out.ok = true;
+    return out;
+}
+
+// overlap.rs: nested_chords: 1 simple, 0 complex, -1 unknown.
+fn nested_chords(ix: array<u32, 16>, n: u32, c: u32, r: u32) -> i32 {
+    var u: array<f32, 32>;
+    var step: array<i32, 32>;
+    var id: array<u32, 32>;
+    for (var j = 0u; j < n; j += 1u) {
+        let p = pieces[ix[j]];
+        let ch = clip_to_pixel(p, c, r);
+        if !ch.ok {
+            return -1;
+        }
+        let d = p.zw - p.xy;
+        let a = boundary_point(ch.q0, ch.e0, d, c, r);
+        let b = boundary_point(ch.q1, ch.e1, d, c, r);
+        if a.y == 0.0 || b.y == 0.0 {
+            return -1;
+        }
+        u[2u * j] = a.x;
+        step[2u * j] = i32(a.y);
+        id[2u * j] = j;
+        u[2u * j + 1u] = b.x;
+        step[2u * j + 1u] = i32(b.y);
+        id[2u * j + 1u] = j;
+    }
+    let m = 2u * n;
+    for (var i = 1u; i < m; i += 1u) {
+        var j = i;
+        while j > 0u && u[j - 1u] > u[j] {
+            let tu = u[j - 1u];
+            u[j - 1u] = u[j];
+            u[j] = tu;
+            let ts = step[j - 1u];
+            step[j - 1u] = step[j];
+            step[j] = ts;
+            let ti = id[j - 1u];
+            id[j - 1u] = id[j];
+            id[j] = ti;
+            j -= 1u;
+        }
+    }
+    var stack: array<u32, 16>;
+    var depth = 0u;
+    var open: array<bool, 16>;
+    var w = 0i;
+    var lo = 0i;
+    var hi = 0i;
+    for (var i = 0u; i < m; i += 1u) {
+        if i > 0u && u[i] == u[i - 1u] {
+            return -1;
+        }
+        let j = id[i];
+        if open[j] {
+            if depth == 0u || stack[depth - 1u] != j {
+                return 0;
+            }
+            depth -= 1u;
+        } else {
+            open[j] = true;
+            stack[depth] = j;
+            depth += 1u;
+        }
+        w += step[i];
+        lo = min(lo, w);
+        hi = max(hi, w);
+    }
+    return select(0, 1, hi - lo <= 1);
+}
+
+fn fills(w: i32, rule: u32) -> f32 {
+    var on = w != 0;
+    if rule != 0u {
+        on = (w & 1) != 0;
+    }
+    return select(0.0, 1.0, on);
+}
+
+fn column_integral(s: RowSeg, y0: f32, y1: f32, c: f32) -> f32 {
+    let xa = x_at(s.top, s.bot, s.slope, y0);
+    let xb = x_at(s.top, s.bot, s.slope, y1);
+    let lo = min(xa, xb);
+    let hi = max(xa, xb);
+    let inv2w = 1.0 / (2.0 * (hi - lo));
+    let h = y1 - y0;
+    return h - h * (ramp_mean(c + 1.0, lo, hi, inv2w) - ramp_mean(c, lo, hi, inv2w));
+}
+
+// overlap.rs: key_order; -1, 0, 1.
+fn key_order(a: RowSeg, b: RowSeg) -> i32 {
+    let ka = array<f32, 6>(a.slope, a.top.x, a.top.y, a.bot.x, a.bot.y, a.sign);
+    let kb = array<f32, 6>(b.slope, b.top.x, b.top.y, b.bot.x, b.bot.y, b.sign);
+    for (var i = 0u; i < 6u; i += 1u) {
+        if ka[i] < kb[i] {
+            return -1;
+        }
+        if ka[i] > kb[i] {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+fn before(a: RowSeg, xa: f32, ia: u32, b: RowSeg, xb: f32, ib: u32) -> bool {
+    if xa != xb {
+        return xa < xb;
+    }
+    let o = key_order(a, b);
+    if o != 0 {
+        return o < 0;
+    }
+    return ia < ib;
+}
+
+// overlap.rs: crossing; -1 where none (heights in a tile are >= 0).
+fn crossing(a0: RowSeg, b0: RowSeg) -> f32 {
+    var a = a0;
+    var b = b0;
+    if key_order(a0, b0) > 0 {
+        a = b0;
+        b = a0;
+    }
+    let den = a.slope - b.slope;
+    if den == 0.0 {
+        return -1.0;
+    }
+    let y = (b.top.x - a.top.x + a.top.y * a.slope - b.top.y * b.slope) / den;
+    let lo = max(a.ya, b.ya);
+    let hi = min(a.yb, b.yb);
+    if y > lo && y < hi {
+        return y;
+    }
+    return -1.0;
+}
+
+fn winding_left(start: u32, count: u32, backdrop: i32, c: f32, r: u32, ym: f32) -> i32 {
+    var w = backdrop;
+    for (var j = start; j < start + count; j += 1u) {
+        let p = pieces[j];
+        if p.x == 0.0 && p.y < ym {
+            w -= 1;
+        }
+        if p.z == 0.0 && p.w < ym {
+            w += 1;
+        }
+        let s = row_seg(p, r);
+        if s.ok && s.hi < c && s.top.y < ym && s.bot.y > ym {
+            w += i32(s.sign);
+        }
+    }
+    return w;
+}
+
+// overlap.rs: overlap_coverage; -1 where more than MAX_RELEVANT pieces
+// reach the column (the accumulated value stands).
+fn overlap_coverage(start: u32, count: u32, backdrop: i32, c: u32, r: u32, rule: u32) -> f32 {
+    let cf = f32(c);
+    var segs: array<RowSeg, 16>;
+    var rel: array<u32, 16>;
+    var n = 0u;
+    for (var j = start; j < start + count; j += 1u) {
+        let s = row_seg(pieces[j], r);
+        if s.ok && s.hi >= cf && s.lo < cf + 1.0 {
+            if n == MAX_RELEVANT {
+                return -1.0;
+            }
+            rel[n] = j - start;
+            segs[n] = s;
+            n += 1u;
+        }
+    }
+    var cuts: array<f32, 80>;
+    var m = 0u;
+    cuts[m] = f32(r);
+    m += 1u;
+    cuts[m] = f32(r + 1u);
+    m += 1u;
+    for (var a = 0u; a < n; a += 1u) {
+        cuts[m] = segs[a].ya;
+        m += 1u;
+        cuts[m] = segs[a].yb;
+        m += 1u;
+    }
+    let room = MAX_CUTS - 2u - 2u * MAX_RELEVANT - max(MAX_EXACT * (MAX_EXACT - 1u) / 2u, FALLBACK_SLABS);
+    var flat = 0u;
+    for (var j = start; j < start + count; j += 1u) {
+        let p = pieces[j];
+        if p.w == p.y && p.y > f32(r) && p.y < f32(r + 1u) && max(p.x, p.z) >= cf
+            && min(p.x, p.z) < cf + 1.0 {
+            if flat == room {
+                return -1.0;
+            }
+            cuts[m] = p.y;
+            m += 1u;
+            flat += 1u;
+        }
+    }
+    if n <= MAX_EXACT {
+        for (var a = 0u; a < n; a += 1u) {
+            for (var b = a + 1u; b < n; b += 1u) {
+                let y = crossing(segs[a], segs[b]);
+                if y >= 0.0 {
+                    cuts[m] = y;
+                    m += 1u;
+                }
+            }
+        }
+    } else {
+        for (var k = 1u; k < FALLBACK_SLABS; k += 1u) {
+            cuts[m] = f32(r) + f32(k) / f32(FALLBACK_SLABS);
+            m += 1u;
+        }
+    }
+    for (var i = 1u; i < m; i += 1u) {
+        var j = i;
+        while j > 0u && cuts[j - 1u] > cuts[j] {
+            let t = cuts[j - 1u];
+            cuts[j - 1u] = cuts[j];
+            cuts[j] = t;
+            j -= 1u;
+        }
+    }
+    var acc = 0i;
+    for (var k = 0u; k + 1u < m; k += 1u) {
+        let y0 = cuts[k];
+        let y1 = cuts[k + 1u];
+        if y1 <= y0 {
+            continue;
+        }
+        let ym = 0.5 * (y0 + y1);
+        let w_left = winding_left(start, count, backdrop, cf, r, ym);
+        var w_end = w_left;
+        var xm: array<f32, 16>;
+        for (var a = 0u; a < n; a += 1u) {
+            xm[a] = x_at(segs[a].top, segs[a].bot, segs[a].slope, ym);
+            if segs[a].top.y < ym && segs[a].bot.y > ym {
+                w_end += i32(segs[a].sign);
+            }
+        }
+        acc += quantize((y1 - y0) * fills(w_end, rule));
+        for (var a = 0u; a < n; a += 1u) {
+            let sa = segs[a];
+            if !(sa.top.y < ym && sa.bot.y > ym) {
+                continue;
+            }
+            var w_before = w_left;
+            for (var b = 0u; b < n; b += 1u) {
+                let sb = segs[b];
+                if b != a && sb.top.y < ym && sb.bot.y > ym
+                    && before(sb, xm[b], rel[b], sa, xm[a], rel[a]) {
+                    w_before += i32(sb.sign);
+                }
+            }
+            let df = fills(w_before + i32(sa.sign), rule) - fills(w_before, rule);
+            if df != 0.0 {
+                let jj = column_integral(sa, y0, y1, cf);
+                acc -= quantize(jj * df);
+            }
+        }
+    }
+    return clamp(f32(acc) * (1.0 / AREA_ONE), 0.0, 1.0);
 }
 
 // gradient.rs: spread.

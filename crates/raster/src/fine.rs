@@ -41,6 +41,9 @@
 
 pub use crate::fixed::AREA_ONE;
 use crate::fixed::{floor_i32, quantize};
+use crate::overlap::{
+    flat_touches, is_complex, overlap_coverage, touch_range, RowCache, MAX_TOUCH,
+};
 use crate::tile::{Piece, RowSpans, TILE, TILE_PIXELS};
 use strokex_encode::FillRule;
 
@@ -70,7 +73,7 @@ pub fn fold(a: f32, rule: FillRule) -> f32 {
 
 /// `H(t)` of the module docs; `inv2w = 1 / (2 (hi − lo))`, computed once per
 /// piece row (it is only used when `lo < t < hi`, so never infinite there).
-fn ramp_mean(t: f32, lo: f32, hi: f32, inv2w: f32) -> f32 {
+pub(crate) fn ramp_mean(t: f32, lo: f32, hi: f32, inv2w: f32) -> f32 {
     if t <= lo {
         0.0
     } else if t >= hi {
@@ -105,7 +108,7 @@ struct PieceRow {
 /// A piece's direction, top and bottom end points, and `dx/dy`: computed
 /// once per piece (one division), shared by all its rows.
 #[inline]
-fn piece_frame(p: &Piece) -> (f32, [f32; 2], [f32; 2], f32) {
+pub(crate) fn piece_frame(p: &Piece) -> (f32, [f32; 2], [f32; 2], f32) {
     let (sign, top, bot) = if p.p1[1] > p.p0[1] {
         (1.0, p.p0, p.p1)
     } else {
@@ -114,22 +117,27 @@ fn piece_frame(p: &Piece) -> (f32, [f32; 2], [f32; 2], f32) {
     (sign, top, bot, (bot[0] - top[0]) / (bot[1] - top[1]))
 }
 
+/// The abscissa of a piece (top end `top`, bottom end `bot`, `slope` =
+/// dx/dy) at height `y`, held to the piece's ends (`x_at` in `fine.wgsl`).
+#[inline]
+pub(crate) fn x_at(top: [f32; 2], bot: [f32; 2], slope: f32, y: f32) -> f32 {
+    if y <= top[1] {
+        top[0]
+    } else if y >= bot[1] {
+        bot[0]
+    } else {
+        let x = top[0] + (y - top[1]) * slope;
+        x.clamp(top[0].min(bot[0]), top[0].max(bot[0]))
+    }
+}
+
 /// The part of a piece in pixel row `r`, if any. Shared by the CPU
 /// accumulation and its WGSL twin's per-pixel form (`piece_pixel_area` in
 /// `fine.wgsl`), which evaluate the same expressions.
 #[inline]
 fn piece_row(frame: &(f32, [f32; 2], [f32; 2], f32), r: usize) -> Option<PieceRow> {
     let &(sign, top, bot, slope) = frame;
-    let x_at = |y: f32| {
-        if y <= top[1] {
-            top[0]
-        } else if y >= bot[1] {
-            bot[0]
-        } else {
-            let x = top[0] + (y - top[1]) * slope;
-            x.clamp(top[0].min(bot[0]), top[0].max(bot[0]))
-        }
-    };
+    let x_at = |y: f32| x_at(top, bot, slope, y);
     let ya = top[1].max(r as f32);
     let yb = bot[1].min((r + 1) as f32);
     if yb <= ya {
@@ -173,7 +181,7 @@ fn piece_rows(p: &Piece) -> (usize, usize) {
 /// gets its area, each later cell up to `c1` the change from its left
 /// neighbour, so the row prefix sum gives every cell its area (telescoping,
 /// exact in integers). `touched[r]` widens to the cells written in row `r`.
-fn accumulate(p: &Piece, acc: &mut [i32; TILE_PIXELS], touched: &mut [(u8, u8); T]) {
+fn accumulate(p: &Piece, ix: u16, s: &mut TileSums) {
     let (r0, r1) = piece_rows(p);
     let frame = piece_frame(p);
     for r in r0..=r1 {
@@ -184,9 +192,12 @@ fn accumulate(p: &Piece, acc: &mut [i32; TILE_PIXELS], touched: &mut [(u8, u8); 
         if c0 > c1 {
             continue;
         }
-        let t = &mut touched[r];
+        let t = &mut s.touched[r];
         *t = (t.0.min(c0 as u8), t.1.max(c1 as u8 + 1));
-        let row = &mut acc[r * T..(r + 1) * T];
+        if let Some((first, last)) = touch_range(w.lo, w.hi, w.dy.abs() == 1.0) {
+            s.touch(r * T + first..=r * T + last, ix);
+        }
+        let row = &mut s.acc[r * T..(r + 1) * T];
         let mut prev = 0i32;
         // `ramp_mean(c + 1)` of one cell is `ramp_mean(c)` of the next: the
         // same value `cell_area` would compute again.
@@ -243,6 +254,26 @@ struct TileSums {
     acc: [i32; TILE_PIXELS],
     row_start: [i32; T],
     touched: [(u8, u8); T],
+    /// Per pixel, the pieces that touch it ([`crate::overlap`]): how many,
+    /// and the first and last (by index; with two, they are the two).
+    touch_n: [u8; TILE_PIXELS],
+    touch_first: [u16; TILE_PIXELS],
+    touch_last: [u16; TILE_PIXELS],
+}
+
+impl TileSums {
+    /// Piece `ix` touches the cells `cells` ([`crate::overlap`]).
+    #[inline]
+    fn touch(&mut self, cells: std::ops::RangeInclusive<usize>, ix: u16) {
+        for cell in cells {
+            let n = &mut self.touch_n[cell];
+            if *n == 0 {
+                self.touch_first[cell] = ix;
+            }
+            self.touch_last[cell] = ix;
+            *n = n.saturating_add(1);
+        }
+    }
 }
 
 fn tile_sums(pieces: &[Piece]) -> TileSums {
@@ -250,6 +281,9 @@ fn tile_sums(pieces: &[Piece]) -> TileSums {
         acc: [0i32; TILE_PIXELS],
         row_start: [0i32; T],
         touched: [(T as u8, 0u8); T],
+        touch_n: [0u8; TILE_PIXELS],
+        touch_first: [0u16; TILE_PIXELS],
+        touch_last: [0u16; TILE_PIXELS],
     };
     // Left-edge terms: `edge_term(s, y, r)` is 0 for rows with `r + 1 ≤ y`,
     // the quantized fraction in row `⌊y⌋` (y is tile-local, in [0, 16]),
@@ -259,7 +293,7 @@ fn tile_sums(pieces: &[Piece]) -> TileSums {
     // integers as adding `edge_term` row by row (test
     // `edge_steps_match_edge_terms`).
     let mut tail = [0i32; T + 1];
-    for p in pieces {
+    for (ix, p) in pieces.iter().enumerate() {
         for (q, sign) in [(p.p0, -1.0f32), (p.p1, 1.0f32)] {
             if q[0] == 0.0 {
                 let y = q[1];
@@ -274,8 +308,20 @@ fn tile_sums(pieces: &[Piece]) -> TileSums {
                 }
             }
         }
-        if p.p0[1] != p.p1[1] {
-            accumulate(p, &mut s.acc, &mut s.touched);
+        if p.p0[1] == p.p1[1] {
+            let r = (floor_i32(p.p0[1]).max(0) as usize).min(T - 1);
+            if let Some((first, last)) = flat_touches(p, r) {
+                s.touch(r * T + first..=r * T + last, ix as u16);
+                // The cells are visited one by one, so that an overlap
+                // there is found.
+                let t = &mut s.touched[r];
+                *t = (t.0.min(first as u8), t.1.max(last as u8 + 1));
+            }
+        } else {
+            // Tiles hold far fewer than 2¹⁶ pieces of one path in practice;
+            // past that the index wraps, which only makes the overlap test
+            // look at other pieces (still a correct, if slower, answer).
+            accumulate(p, ix as u16, &mut s);
         }
     }
     let mut run = 0i32;
@@ -284,6 +330,40 @@ fn tile_sums(pieces: &[Piece]) -> TileSums {
         *v = v.wrapping_add(run);
     }
     s
+}
+
+/// The coverage of pixel `(c, r)` where two or more pieces touch it and
+/// the accumulated value may be wrong ([`crate::overlap`]); `None` where
+/// it stands.
+fn overlap_fix(
+    pieces: &[Piece],
+    backdrop: i32,
+    rule: FillRule,
+    s: &TileSums,
+    row: &mut Option<RowCache>,
+    c: usize,
+    r: usize,
+) -> Option<f32> {
+    let i = r * T + c;
+    let n = s.touch_n[i] as usize;
+    if n > MAX_TOUCH {
+        // More pieces than `overlap_coverage` takes: the accumulated value
+        // stands, without building the row.
+        return None;
+    }
+    let mut touching = [0u32; MAX_TOUCH];
+    if n == 2 {
+        touching[0] = u32::from(s.touch_first[i]);
+        touching[1] = u32::from(s.touch_last[i]);
+    } else if n <= MAX_TOUCH {
+        let row = row.get_or_insert_with(|| RowCache::new(pieces, r));
+        row.touching(c, &mut touching);
+    }
+    if !is_complex(pieces, &touching, n, c, r) {
+        return None;
+    }
+    let row = row.get_or_insert_with(|| RowCache::new(pieces, r));
+    overlap_coverage(row, backdrop, c, r, rule)
 }
 
 /// Coverage in `0..=1` of a tile, row-major 16 × 16, and the span of each
@@ -307,6 +387,9 @@ pub fn tile_coverage_spans(
         let mut a = s.row_start[r];
         let (lo, hi) = (s.touched[r].0 as usize, s.touched[r].1 as usize);
         let row = &mut out[r * T..(r + 1) * T];
+        // The row's pieces for the overlap fix, made at its first complex
+        // pixel.
+        let mut row_cache = None;
         let k_left = fold(area_of(backdrop, a), rule);
         if lo >= hi {
             row.fill(k_left);
@@ -323,7 +406,11 @@ pub fn tile_coverage_spans(
             .skip(lo)
         {
             a = a.wrapping_add(*d);
-            let k = fold(area_of(backdrop, a), rule);
+            let mut k = fold(area_of(backdrop, a), rule);
+            let i = r * T + c;
+            if s.touch_n[i] >= 2 {
+                k = overlap_fix(pieces, backdrop, rule, &s, &mut row_cache, c, r).unwrap_or(k);
+            }
             *cell = k;
             if k > 0.0 {
                 first = first.min(c);

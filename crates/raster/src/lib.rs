@@ -28,6 +28,8 @@ pub mod gpu;
 pub mod gradient;
 pub mod image;
 pub mod line;
+pub mod overlap;
+
 pub mod paint;
 mod render;
 pub mod scene;

@@ -223,3 +223,28 @@ fn gpu_errors_are_the_cpus_and_deep_scenes_are_refused() {
     let cpu = render(&enc, &soup, None).unwrap();
     assert!(cpu.image.pixel(15, 15)[3] > 0, "the CPU twin draws it");
 }
+
+/// A scene that draws nothing (a path with neither fill nor stroke) still
+/// binds its empty buffers: the GPU renders it transparent, as the CPU
+/// does, instead of failing validation.
+#[test]
+fn an_empty_scene_renders_on_the_gpu() {
+    if !crate::util::gpu_or_skip() {
+        return;
+    }
+    let svg = br#"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="10"><path d="M1 1 L9 9 Z" fill="none"/></svg>"#;
+    for backend in [strokex::Backend::Cpu, strokex::Backend::Gpu] {
+        let opts = strokex::Options {
+            backend,
+            ..strokex::Options::default()
+        };
+        let img = crate::util::renderer()
+            .render_svg(svg, &opts)
+            .unwrap_or_else(|e| panic!("{backend:?}: {e}"));
+        assert_eq!((img.width(), img.height()), (20, 10));
+        assert!(
+            img.pixels().iter().all(|&b| b == 0),
+            "{backend:?} drew something"
+        );
+    }
+}

@@ -266,3 +266,64 @@ fn stroke_and_shape_tests_against_16x_truth() {
     });
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// The worst channel of any pixel of `img` against `truth`, premultiplied,
+/// 0–255, and where.
+fn worst_pixel(truth: &crate::truth::Truth, img: &crate::util::Rgba) -> (f64, u32, u32) {
+    let mut worst = (0.0, 0, 0);
+    for y in 0..truth.height {
+        for x in 0..truth.width {
+            let i = (y * truth.width + x) as usize;
+            let got = crate::truth::premultiply(&img.data[i * 4..i * 4 + 4]);
+            for ch in 0..4 {
+                let e = (got[ch] - truth.data[i][ch]).abs();
+                if e > worst.0 {
+                    worst = (e, x, y);
+                }
+            }
+        }
+    }
+    worst
+}
+
+/// Edges that overlap inside a pixel (`testdata/overlap/`: the zig-zag
+/// stroke whose segment outlines overlap, thin self-crossing star strokes,
+/// self-crossing fills under both rules, cross-hatching): no channel of
+/// any pixel of strokex's render more than 24/255 from the 16× truth, on
+/// the CPU and (where an adapter exists) the GPU rasterizer. resvg's worst
+/// pixel is printed beside it.
+#[test]
+fn overlapping_edges_stay_near_the_truth() {
+    let mut files = Vec::new();
+    svgs(&workspace().join("testdata/overlap"), &mut files);
+    assert!(
+        files.len() >= 4,
+        "testdata/overlap has {} SVGs",
+        files.len()
+    );
+    let mut failures = Vec::new();
+    for f in &files {
+        let name = f.file_name().unwrap().to_string_lossy().into_owned();
+        let cpu = render_pair(f, Sizing::Own).unwrap();
+        let t = truth(f, cpu.actual.width).unwrap();
+        let mut renders = vec![("cpu", cpu.actual.clone())];
+        if crate::util::gpu_or_skip() {
+            let gpu =
+                crate::util::render_pair_with(f, Sizing::Own, crate::util::Backend::Gpu).unwrap();
+            renders.push(("gpu", gpu.actual));
+        }
+        let (re, rx, ry) = worst_pixel(&t, &cpu.expected);
+        for (backend, img) in &renders {
+            let (e, x, y) = worst_pixel(&t, img);
+            println!(
+                "{name} ({backend}): worst pixel {e:.1}/255 at ({x}, {y}); resvg {re:.1}/255 at ({rx}, {ry})"
+            );
+            if e > 24.0 {
+                failures.push(format!(
+                    "{name} ({backend}): pixel ({x}, {y}) off by {e:.1}/255"
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

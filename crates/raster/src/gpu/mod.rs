@@ -175,8 +175,8 @@ fn upload(
 ) -> wgpu::Buffer {
     // Only a short buffer is copied (to pad it); the others go as they are.
     let padded;
-    let contents = if data.len() < 16 {
-        padded = [data, &[0u8; 16][data.len()..]].concat();
+    let contents = if data.len() < MIN_BUFFER as usize {
+        padded = [data, &[0u8; MIN_BUFFER as usize][data.len()..]].concat();
         &padded[..]
     } else {
         data
@@ -188,10 +188,15 @@ fn upload(
     })
 }
 
+/// The least size of a buffer: an empty array still binds one element of
+/// the largest struct a shader reads (the 96-byte paint record), or the
+/// device refuses the binding (an empty scene has no paths).
+const MIN_BUFFER: u64 = 128;
+
 fn zeroed(device: &wgpu::Device, label: &str, size: u64) -> wgpu::Buffer {
     device.create_buffer(&wgpu::BufferDescriptor {
         label: Some(label),
-        size: size.max(16),
+        size: size.max(MIN_BUFFER),
         usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
         mapped_at_creation: false,
     })
@@ -418,12 +423,14 @@ impl GpuRasterizer {
         let totals = gpu
             .read_bytes(&totals_buf, 16, "binning totals")
             .map_err(gpu_err)?;
-        let totals: &[u32] = bytemuck::cast_slice(&totals);
+        let totals: Vec<u32> = bytemuck::pod_collect_to_vec(&totals);
         let (n_pieces, n_tiles) = (u64::from(totals[0]), u64::from(totals[1]));
         let path_bytes = gpu
             .read_bytes(&path_buf, u64::from(n_paths) * 32, "path boxes")
             .map_err(gpu_err)?;
-        let gpu_paths: Vec<GpuPath> = bytemuck::cast_slice(&path_bytes).to_vec();
+        // pod_collect copies: the bytes need not be aligned (an empty read
+        // has a dangling pointer that `cast_slice` refuses).
+        let gpu_paths: Vec<GpuPath> = bytemuck::pod_collect_to_vec(&path_bytes);
         if n_tiles >= u64::from(u32::MAX) || n_pieces >= u64::from(u32::MAX) {
             return Err(RasterError::DeviceLimit(format!(
                 "the scene needs {n_tiles} tiles and {n_pieces} pieces, more than 32-bit indices address"

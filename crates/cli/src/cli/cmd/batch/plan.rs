@@ -73,16 +73,28 @@ fn folder_bases(dirs: &[&PathBuf]) -> Vec<Option<PathBuf>> {
         return dirs.iter().map(|_| Some(PathBuf::new())).collect();
     }
     let names: Vec<PathBuf> = dirs.iter().map(|d| folder_name(d)).collect();
+    // A folder given twice is one folder: only first mentions count when
+    // names are compared.
     let mut seen_canonical = BTreeSet::new();
+    let first: Vec<bool> = dirs
+        .iter()
+        .map(|d| {
+            seen_canonical.insert(std::fs::canonicalize(d).unwrap_or_else(|_| d.to_path_buf()))
+        })
+        .collect();
     let mut taken = BTreeSet::new();
     let mut out = Vec::new();
     for (i, d) in dirs.iter().enumerate() {
-        let canonical = std::fs::canonicalize(d).unwrap_or_else(|_| d.to_path_buf());
-        if !seen_canonical.insert(canonical) {
+        if !first[i] {
             out.push(None);
             continue;
         }
-        let unique_name = names.iter().filter(|n| **n == names[i]).count() == 1;
+        let unique_name = names
+            .iter()
+            .zip(&first)
+            .filter(|(n, f)| **f && **n == names[i])
+            .count()
+            == 1;
         let base = if unique_name {
             names[i].clone()
         } else {

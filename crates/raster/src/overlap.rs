@@ -1,0 +1,810 @@
+//! Exact coverage where a path's edges overlap inside a pixel.
+//!
+//! The fine stage ([`crate::fine`]) integrates the winding number over a
+//! pixel and folds the integral: exact while the pixel's winding takes two
+//! adjacent values (one edge through it, or one chain of edges), but not
+//! where the winding takes three or more values or mixed signs: two strokes
+//! of a thin self-crossing polyline in one pixel (winding 0, 1, 2) gave
+//! up to +118/255 too much ink. Such pixels are found while the areas are
+//! accumulated and recomputed here, on both backends (`overlap_coverage`
+//! in `shaders/fine.wgsl` evaluates the same expressions).
+//!
+//! # Which pixels
+//!
+//! A piece *touches* pixel `(c, r)` when its part in row `r` has positive
+//! height and reaches into the open column `(c, c + 1)`, or it is a
+//! horizontal piece strictly inside the row that reaches into the column
+//! (it carries no area, but the winding changes across it) ([`touch_range`];
+//! a vertical piece on the column's left edge that spans the whole row only
+//! adds a constant to the pixel's winding and does not count). The
+//! accumulated value is exact for both rules wherever the pixel's winding
+//! takes at most two adjacent values (the fold is linear between adjacent
+//! integers), so a pixel is *complex* ([`is_complex`]) unless one of these
+//! proves it does:
+//!
+//! * at most one piece touches it;
+//! * its touching pieces (at most [`MAX_SMALL`]) form one chain or loop
+//!   (each shared end point inside the closed pixel, no two pieces sharing
+//!   a start or an end, no two that are not neighbours meeting): the chain
+//!   cuts the pixel in two;
+//! * its touching pieces (at most [`MAX_TOUCH`]) are chords of the pixel
+//!   (each runs through it from edge to edge, with no end inside) that do
+//!   not cross (their ends along the pixel's boundary nest like
+//!   parentheses, which for straight chords of a convex cell is the same),
+//!   and the windings along the boundary, stepped at each chord end, span
+//!   at most two adjacent values (every region of such chords reaches the
+//!   boundary): the many parallel sides of thin strokes drawn close
+//!   together, in one linear pass after sorting;
+//! * its touching pieces (at most [`MAX_SMALL`]) meet only where one ends
+//!   and the next starts, and the windings sampled on both sides of each
+//!   piece's middle (the regions they bound, each next to some piece;
+//!   relative windings counted as signed crossings along the segment from
+//!   one sample to the others) span at most two adjacent values: the two
+//!   sides of a thin stroke (`w`, `w ± 1`, `w`), parallel edges of
+//!   neighbouring strokes.
+//!
+//! # Exact coverage of a complex pixel
+//!
+//! Cut the pixel's row at every end point of the relevant pieces (those of
+//! the row reaching `x ≥ c` and starting left of `c + 1`) and at every
+//! crossing of two of them: inside one slab `[y0, y1]` no relevant piece
+//! starts, ends or passes another, and no horizontal piece reaches the
+//! column (a horizontal piece carries no area but is a boundary of the
+//! winding where it runs), so their left-to-right order is fixed
+//! and, at every height, the covered length of the pixel's row is
+//!
+//! `∫_c^{c+1} f(w(x)) dx = f(W_end) − Σ_j clamp(x_j − c, 0, 1) (f(W_j⁺) − f(W_j⁻))`
+//!
+//! (integration by parts of the step function `f(w(x))`: `f` is 1 where
+//! the rule fills, `W_j⁻`, `W_j⁺` the winding just left and right of piece
+//! `j`, `W_end` right of all of them). Integrated over the slab, each piece
+//! contributes `J_j = ∫ clamp(x_j(y) − c, 0, 1) dy`, which is exact for a
+//! linear `x_j` with the ramp integral of [`crate::fine`]. The winding
+//! entering the slab from the left is `W_L(y)` (the tile's backdrop plus
+//! its left-edge ends above `y`, the derivation in [`crate::bin`]) plus the
+//! pieces that lie wholly left of the column in this row; pieces wholly to
+//! the right cannot change the pixel. Pieces that cross left or right of
+//! the column still change the order where one of them is inside it, so
+//! every crossing of two relevant pieces in the row is a cut.
+//!
+//! Each term is rounded to fixed point and summed in integers, so the
+//! result does not depend on the order of the tile's pieces (which the
+//! GPU's binning leaves to thread timing); ties in the left-to-right order
+//! are broken by the pieces' coordinates, and only identical pieces, whose
+//! terms are equal, fall back to their index.
+//!
+//! With more than [`MAX_EXACT`] relevant pieces the crossings are not
+//! sought: the row is cut at the end points and into [`FALLBACK_SLABS`]
+//! equal slabs, which bounds the error by the slabs that hold a crossing.
+//! With more than [`MAX_RELEVANT`] the accumulated value stands (a pixel
+//! crossed by so many edges of one path is a texture, not an edge).
+
+use crate::fine::{piece_frame, ramp_mean, x_at};
+use crate::fixed::{floor_i32, quantize};
+use crate::tile::{Piece, TILE};
+use strokex_encode::FillRule;
+
+/// Touching pieces up to which a pixel is tested as a chain or by sampled
+/// windings (both cost the square of the count).
+pub const MAX_SMALL: usize = 6;
+/// Touching pieces up to which a pixel is tested at all: past that the
+/// accumulated value stands (as [`overlap_coverage`] would leave it).
+pub const MAX_TOUCH: usize = MAX_RELEVANT;
+/// Relevant pieces up to which every crossing is a cut (exact result).
+pub const MAX_EXACT: usize = 8;
+/// Relevant pieces up to which a complex pixel is recomputed at all.
+pub const MAX_RELEVANT: usize = 16;
+/// Equal slabs of the fallback for more than [`MAX_EXACT`] pieces.
+pub const FALLBACK_SLABS: usize = 16;
+/// Cut heights a pixel can have: its row's two edges, two ends per
+/// relevant piece, either the crossings of [`MAX_EXACT`] pieces or the
+/// fallback's slabs, and the horizontal pieces through the column (what
+/// room is left; past that the accumulated value stands).
+pub const MAX_CUTS: usize = 80;
+/// Offset of the winding samples from a piece's middle, in pixels.
+pub const SAMPLE_OFFSET: f32 = 1.0 / 1024.0;
+
+const T: usize = TILE as usize;
+
+/// The part of a piece in pixel row `r`: direction, ends, slope, and the
+/// abscissas it spans there.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RowSeg {
+    sign: f32,
+    top: [f32; 2],
+    bot: [f32; 2],
+    slope: f32,
+    /// Heights of the part in the row.
+    ya: f32,
+    yb: f32,
+    lo: f32,
+    hi: f32,
+}
+
+#[inline]
+fn row_seg(p: &Piece, r: usize) -> Option<RowSeg> {
+    if p.p0[1] == p.p1[1] {
+        return None;
+    }
+    let (sign, top, bot, slope) = piece_frame(p);
+    let ya = top[1].max(r as f32);
+    let yb = bot[1].min((r + 1) as f32);
+    if yb <= ya {
+        return None;
+    }
+    let xa = x_at(top, bot, slope, ya);
+    let xb = x_at(top, bot, slope, yb);
+    Some(RowSeg {
+        sign,
+        top,
+        bot,
+        slope,
+        ya,
+        yb,
+        lo: xa.min(xb),
+        hi: xa.max(xb),
+    })
+}
+
+/// The cells `[first, last]` of its row that a piece's part in the row
+/// (abscissas `lo ≤ hi`, spanning the whole row when `full`) touches, as
+/// the module docs define it; `None` when it touches none of the tile's.
+#[inline]
+pub fn touch_range(lo: f32, hi: f32, full: bool) -> Option<(usize, usize)> {
+    let first = floor_i32(lo);
+    let last = if hi > lo {
+        -floor_i32(-hi) - 1
+    } else if full && lo == first as f32 {
+        // A vertical piece on a column edge through the whole row.
+        return None;
+    } else {
+        first
+    };
+    let first = first.max(0);
+    let last = last.min(T as i32 - 1);
+    (first <= last).then_some((first as usize, last as usize))
+}
+
+/// The touch range of piece `p` in row `r` (see [`touch_range`]). A
+/// horizontal piece strictly inside the row touches the cells it runs
+/// through: it carries no area, but the winding changes across it.
+#[inline]
+pub fn piece_touches(p: &Piece, r: usize) -> Option<(usize, usize)> {
+    if p.p0[1] == p.p1[1] {
+        return flat_touches(p, r);
+    }
+    let s = row_seg(p, r)?;
+    touch_range(s.lo, s.hi, s.ya == r as f32 && s.yb == (r + 1) as f32)
+}
+
+/// [`piece_touches`] of a horizontal piece.
+#[inline]
+pub fn flat_touches(p: &Piece, r: usize) -> Option<(usize, usize)> {
+    let y = p.p0[1];
+    if !(y > r as f32 && y < (r + 1) as f32) {
+        return None;
+    }
+    touch_range(p.p0[0].min(p.p1[0]), p.p0[0].max(p.p1[0]), false)
+}
+
+fn in_box(q: [f32; 2], c: usize, r: usize) -> bool {
+    let (c, r) = (c as f32, r as f32);
+    q[0] >= c && q[0] <= c + 1.0 && q[1] >= r && q[1] <= r + 1.0
+}
+
+fn cross(o: [f32; 2], a: [f32; 2], b: [f32; 2]) -> f32 {
+    (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+}
+
+/// Whether two segments meet (touching and collinear overlap included: the
+/// test is used to prove that pieces do not meet).
+fn segments_meet(a: &Piece, b: &Piece) -> bool {
+    let d1 = cross(b.p0, b.p1, a.p0);
+    let d2 = cross(b.p0, b.p1, a.p1);
+    let d3 = cross(a.p0, a.p1, b.p0);
+    let d4 = cross(a.p0, a.p1, b.p1);
+    d1 * d2 <= 0.0 && d3 * d4 <= 0.0
+}
+
+/// The midpoint of the part of `p` inside pixel `(c, r)` (Liang–Barsky
+/// clipping), if it has one.
+fn mid_in_pixel(p: &Piece, c: usize, r: usize) -> Option<[f32; 2]> {
+    let d = [p.p1[0] - p.p0[0], p.p1[1] - p.p0[1]];
+    let (mut t0, mut t1) = (0.0f32, 1.0f32);
+    let bounds = [
+        (-d[0], p.p0[0] - c as f32),
+        (d[0], c as f32 + 1.0 - p.p0[0]),
+        (-d[1], p.p0[1] - r as f32),
+        (d[1], r as f32 + 1.0 - p.p0[1]),
+    ];
+    for (den, num) in bounds {
+        if den == 0.0 {
+            if num < 0.0 {
+                return None;
+            }
+        } else {
+            let t = num / den;
+            if den < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+        }
+    }
+    if t0 > t1 {
+        return None;
+    }
+    let t = 0.5 * (t0 + t1);
+    Some([p.p0[0] + t * d[0], p.p0[1] + t * d[1]])
+}
+
+/// Whether pixel `(c, r)` needs [`overlap_coverage`]: `n` pieces touch it,
+/// the first `min(n, MAX_TOUCH)` of them listed in `touching` (module
+/// docs, "Which pixels"). The answer does not depend on the order of
+/// `touching`.
+pub fn is_complex(pieces: &[Piece], touching: &[u32], n: usize, c: usize, r: usize) -> bool {
+    if n <= 1 {
+        return false;
+    }
+    if n > MAX_TOUCH {
+        return true;
+    }
+    let mut ps = [&pieces[0]; MAX_TOUCH];
+    for (p, &i) in ps.iter_mut().zip(&touching[..n]) {
+        *p = &pieces[i as usize];
+    }
+    let ps = &ps[..n];
+    if n <= MAX_SMALL && is_chain(ps, c, r) {
+        return false;
+    }
+    match nested_chords(ps, c, r) {
+        Some(simple) => !simple,
+        None => !(n <= MAX_SMALL && windings_adjacent(ps, c, r)),
+    }
+}
+
+/// Where a chord meets the boundary of pixel `(c, r)`: the position along
+/// the boundary (clockwise from the top-left corner, one unit per edge)
+/// and the step of the winding there as the walk crosses the chord
+/// (direction `d`); `None` where the point is not on the boundary or the
+/// walk runs along the chord.
+fn boundary_point(q: [f32; 2], edge: usize, d: [f32; 2], c: usize, r: usize) -> Option<(f32, i32)> {
+    let (cf, rf) = (c as f32, r as f32);
+    // Edges: 0 left (walked upwards), 1 right (down), 2 top (rightwards),
+    // 3 bottom (leftwards).
+    let (u, t) = match edge {
+        0 => (3.0 + (rf + 1.0 - q[1]).clamp(0.0, 1.0), [0.0, -1.0]),
+        1 => (1.0 + (q[1] - rf).clamp(0.0, 1.0), [0.0, 1.0]),
+        2 => ((q[0] - cf).clamp(0.0, 1.0), [1.0, 0.0]),
+        _ => (2.0 + (cf + 1.0 - q[0]).clamp(0.0, 1.0), [-1.0, 0.0]),
+    };
+    let k = d[0] * t[1] - d[1] * t[0];
+    if k == 0.0 {
+        return None;
+    }
+    Some((u, if k > 0.0 { 1 } else { -1 }))
+}
+
+/// The edge of pixel `(c, r)` an end point of a piece lies on exactly, if
+/// any (0 left, 1 right, 2 top, 3 bottom).
+fn edge_of(q: [f32; 2], c: usize, r: usize) -> Option<usize> {
+    let (cf, rf) = (c as f32, r as f32);
+    if q[0] == cf {
+        Some(0)
+    } else if q[0] == cf + 1.0 {
+        Some(1)
+    } else if q[1] == rf {
+        Some(2)
+    } else if q[1] == rf + 1.0 {
+        Some(3)
+    } else {
+        None
+    }
+}
+
+/// Whether the pieces, all chords of the pixel, bound windings of at most
+/// two adjacent values (module docs): `Some(false)` where they cross or the
+/// boundary windings span more (either makes the pixel complex), `None`
+/// where some piece is not a chord or the boundary walk is degenerate.
+fn nested_chords(ps: &[&Piece], c: usize, r: usize) -> Option<bool> {
+    let mut u = [0f32; 2 * MAX_TOUCH];
+    let mut step = [0i32; 2 * MAX_TOUCH];
+    let mut id = [0usize; 2 * MAX_TOUCH];
+    let n = ps.len();
+    for (j, p) in ps.iter().enumerate() {
+        let ((q0, e0), (q1, e1)) = clip_to_pixel(p, c, r)?;
+        let d = [p.p1[0] - p.p0[0], p.p1[1] - p.p0[1]];
+        let a = boundary_point(q0, e0, d, c, r)?;
+        let b = boundary_point(q1, e1, d, c, r)?;
+        (u[2 * j], step[2 * j], id[2 * j]) = (a.0, a.1, j);
+        (u[2 * j + 1], step[2 * j + 1], id[2 * j + 1]) = (b.0, b.1, j);
+    }
+    let m = 2 * n;
+    for i in 1..m {
+        let mut j = i;
+        while j > 0 && u[j - 1] > u[j] {
+            u.swap(j - 1, j);
+            step.swap(j - 1, j);
+            id.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+    let mut stack = [0usize; MAX_TOUCH];
+    let mut depth = 0;
+    let mut open = [false; MAX_TOUCH];
+    let (mut w, mut lo, mut hi) = (0i32, 0i32, 0i32);
+    for i in 0..m {
+        if i > 0 && u[i] == u[i - 1] {
+            return None;
+        }
+        let j = id[i];
+        if open[j] {
+            if depth == 0 || stack[depth - 1] != j {
+                // Interleaved ends: two chords cross.
+                return Some(false);
+            }
+            depth -= 1;
+        } else {
+            open[j] = true;
+            stack[depth] = j;
+            depth += 1;
+        }
+        w += step[i];
+        lo = lo.min(w);
+        hi = hi.max(w);
+    }
+    Some(hi - lo <= 1)
+}
+
+/// An end of a chord: the point and the pixel edge it lies on.
+type ChordEnd = ([f32; 2], usize);
+
+/// The part of `p` in pixel `(c, r)` as a chord: its two ends on the
+/// boundary with their edges, or `None` where an end lies strictly inside
+/// or the piece misses the pixel (Liang–Barsky, remembering which edge cut
+/// each end).
+fn clip_to_pixel(p: &Piece, c: usize, r: usize) -> Option<(ChordEnd, ChordEnd)> {
+    let d = [p.p1[0] - p.p0[0], p.p1[1] - p.p0[1]];
+    let (mut t0, mut t1) = (0.0f32, 1.0f32);
+    let (mut e0, mut e1) = (usize::MAX, usize::MAX);
+    let bounds = [
+        (-d[0], p.p0[0] - c as f32),
+        (d[0], c as f32 + 1.0 - p.p0[0]),
+        (-d[1], p.p0[1] - r as f32),
+        (d[1], r as f32 + 1.0 - p.p0[1]),
+    ];
+    for (e, (den, num)) in bounds.into_iter().enumerate() {
+        if den == 0.0 {
+            if num < 0.0 {
+                return None;
+            }
+        } else {
+            let t = num / den;
+            if den < 0.0 {
+                if t > t0 {
+                    (t0, e0) = (t, e);
+                }
+            } else if t < t1 {
+                (t1, e1) = (t, e);
+            }
+        }
+    }
+    if t0 >= t1 {
+        return None;
+    }
+    let q0 = [p.p0[0] + t0 * d[0], p.p0[1] + t0 * d[1]];
+    let q1 = [p.p0[0] + t1 * d[0], p.p0[1] + t1 * d[1]];
+    let e0 = if e0 == usize::MAX {
+        edge_of(p.p0, c, r)?
+    } else {
+        e0
+    };
+    let e1 = if e1 == usize::MAX {
+        edge_of(p.p1, c, r)?
+    } else {
+        e1
+    };
+    Some(((q0, e0), (q1, e1)))
+}
+
+fn linked(a: &Piece, b: &Piece) -> bool {
+    a.p1 == b.p0 || b.p1 == a.p0
+}
+
+/// One chain or loop (module docs).
+fn is_chain(ps: &[&Piece], c: usize, r: usize) -> bool {
+    let n = ps.len();
+    let mut links = 0;
+    for a in 0..n {
+        for b in 0..n {
+            if a == b {
+                continue;
+            }
+            if ps[a].p0 == ps[b].p0 || ps[a].p1 == ps[b].p1 {
+                return false;
+            }
+            if ps[a].p1 == ps[b].p0 {
+                if !in_box(ps[a].p1, c, r) {
+                    return false;
+                }
+                links += 1;
+            }
+        }
+    }
+    if links + 1 < n {
+        return false;
+    }
+    for a in 0..n {
+        for b in a + 1..n {
+            if !linked(ps[a], ps[b]) && segments_meet(ps[a], ps[b]) {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// The windings of the regions the pieces bound span at most two adjacent
+/// values (module docs); false where that cannot be shown robustly (a
+/// sample segment through an end point or along a piece).
+fn windings_adjacent(ps: &[&Piece], c: usize, r: usize) -> bool {
+    let n = ps.len();
+    for a in 0..n {
+        for b in a + 1..n {
+            if !linked(ps[a], ps[b]) && segments_meet(ps[a], ps[b]) {
+                return false;
+            }
+        }
+    }
+    let mut samples = [[0f32; 2]; 2 * MAX_TOUCH];
+    for (j, p) in ps.iter().enumerate() {
+        let Some(m) = mid_in_pixel(p, c, r) else {
+            return false;
+        };
+        let d = [p.p1[0] - p.p0[0], p.p1[1] - p.p0[1]];
+        let k = SAMPLE_OFFSET / d[0].abs().max(d[1].abs());
+        let off = [-d[1] * k, d[0] * k];
+        samples[2 * j] = [m[0] + off[0], m[1] + off[1]];
+        samples[2 * j + 1] = [m[0] - off[0], m[1] - off[1]];
+    }
+    let q = samples[0];
+    let (mut lo, mut hi) = (0i32, 0i32);
+    for &p in &samples[1..2 * n] {
+        let mut w = 0i32;
+        for piece in ps {
+            let o1 = cross(piece.p0, piece.p1, q);
+            let o2 = cross(piece.p0, piece.p1, p);
+            let o3 = cross(q, p, piece.p0);
+            let o4 = cross(q, p, piece.p1);
+            if o1 == 0.0 || o2 == 0.0 || o3 == 0.0 || o4 == 0.0 {
+                return false;
+            }
+            if (o1 > 0.0) != (o2 > 0.0) && (o3 > 0.0) != (o4 > 0.0) {
+                w += if o2 > 0.0 { 1 } else { -1 };
+            }
+        }
+        lo = lo.min(w);
+        hi = hi.max(w);
+    }
+    hi - lo <= 1
+}
+
+/// Whether the fill rule fills winding `w`, as 0 or 1.
+#[inline]
+fn fills(w: i32, rule: FillRule) -> f32 {
+    let on = match rule {
+        FillRule::NonZero => w != 0,
+        FillRule::EvenOdd => w & 1 != 0,
+    };
+    if on {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+/// `J = ∫_{y0}^{y1} clamp(x(y) − c, 0, 1) dy` of a piece over a slab.
+#[inline]
+fn column_integral(s: &RowSeg, y0: f32, y1: f32, c: f32) -> f32 {
+    let xa = x_at(s.top, s.bot, s.slope, y0);
+    let xb = x_at(s.top, s.bot, s.slope, y1);
+    let (lo, hi) = (xa.min(xb), xa.max(xb));
+    let inv2w = 1.0 / (2.0 * (hi - lo));
+    let h = y1 - y0;
+    h - h * (ramp_mean(c + 1.0, lo, hi, inv2w) - ramp_mean(c, lo, hi, inv2w))
+}
+
+/// The order of two pieces by their geometry: slope, then ends, then
+/// direction (`Less` where `a` comes first). Equal only for pieces that
+/// are the same in every coordinate.
+#[inline]
+fn key_order(a: &RowSeg, b: &RowSeg) -> std::cmp::Ordering {
+    let ka = [a.slope, a.top[0], a.top[1], a.bot[0], a.bot[1], a.sign];
+    let kb = [b.slope, b.top[0], b.top[1], b.bot[0], b.bot[1], b.sign];
+    for (u, v) in ka.iter().zip(&kb) {
+        if u < v {
+            return std::cmp::Ordering::Less;
+        }
+        if u > v {
+            return std::cmp::Ordering::Greater;
+        }
+    }
+    std::cmp::Ordering::Equal
+}
+
+/// Whether piece `a` comes before piece `b` (left to right) at the height
+/// where `a` is at `xa` and `b` at `xb`: by abscissa, then by geometry;
+/// `ia`, `ib` (indices) decide only between identical pieces, whose terms
+/// are equal.
+#[inline]
+fn before(a: &RowSeg, xa: f32, ia: u32, b: &RowSeg, xb: f32, ib: u32) -> bool {
+    if xa != xb {
+        return xa < xb;
+    }
+    match key_order(a, b) {
+        std::cmp::Ordering::Less => true,
+        std::cmp::Ordering::Greater => false,
+        std::cmp::Ordering::Equal => ia < ib,
+    }
+}
+
+/// The height at which two row parts cross strictly inside both, if any.
+/// Evaluated with the pair in geometric order, so that it does not depend
+/// on which comes first in the tile.
+#[inline]
+fn crossing(a: &RowSeg, b: &RowSeg) -> Option<f32> {
+    let (a, b) = if key_order(a, b) == std::cmp::Ordering::Greater {
+        (b, a)
+    } else {
+        (a, b)
+    };
+    let den = a.slope - b.slope;
+    if den == 0.0 {
+        return None;
+    }
+    let y = (b.top[0] - a.top[0] + a.top[1] * a.slope - b.top[1] * b.slope) / den;
+    let (lo, hi) = (a.ya.max(b.ya), a.yb.min(b.yb));
+    (y > lo && y < hi).then_some(y)
+}
+
+/// One tile row's pieces, as [`overlap_coverage`] reads them: computed once
+/// for all the complex pixels of the row.
+#[derive(Debug, Default)]
+pub struct RowCache {
+    /// The row's non-horizontal parts, with their piece index.
+    segs: Vec<(u32, RowSeg)>,
+    /// Horizontal pieces strictly inside the row: height, abscissas and
+    /// piece index.
+    flats: Vec<(f32, f32, f32, u32)>,
+    /// The tile's piece ends on its left edge: height and `∂` (−1 at a
+    /// start, +1 at an end).
+    edge_ends: Vec<(f32, i32)>,
+    r: usize,
+}
+
+impl RowCache {
+    /// The row `r` of a tile whose pieces are `pieces`.
+    pub fn new(pieces: &[Piece], r: usize) -> RowCache {
+        let mut rc = RowCache::default();
+        for (i, p) in pieces.iter().enumerate() {
+            if p.p0[0] == 0.0 {
+                rc.edge_ends.push((p.p0[1], -1));
+            }
+            if p.p1[0] == 0.0 {
+                rc.edge_ends.push((p.p1[1], 1));
+            }
+            if p.p0[1] == p.p1[1] {
+                let y = p.p0[1];
+                if y > r as f32 && y < (r + 1) as f32 {
+                    rc.flats
+                        .push((y, p.p0[0].min(p.p1[0]), p.p0[0].max(p.p1[0]), i as u32));
+                }
+            } else if let Some(s) = row_seg(p, r) {
+                rc.segs.push((i as u32, s));
+            }
+        }
+        rc.r = r;
+        rc
+    }
+
+    /// The pieces that touch cell `c` of the row ([`piece_touches`]), at
+    /// most `out.len()`; how many were written.
+    pub fn touching(&self, c: usize, out: &mut [u32]) -> usize {
+        let r = self.r;
+        let mut k = 0;
+        let mut put = |i: u32| {
+            if k < out.len() {
+                out[k] = i;
+                k += 1;
+            }
+        };
+        for &(i, s) in &self.segs {
+            let full = s.ya == r as f32 && s.yb == (r + 1) as f32;
+            if touch_range(s.lo, s.hi, full).is_some_and(|(a, b)| a <= c && c <= b) {
+                put(i);
+            }
+        }
+        for &(_, lo, hi, i) in &self.flats {
+            if touch_range(lo, hi, false).is_some_and(|(a, b)| a <= c && c <= b) {
+                put(i);
+            }
+        }
+        k
+    }
+}
+
+/// Coverage in `0..=1` of pixel `(c, r)` of a tile whose backdrop is
+/// `backdrop` and whose row `r` is `row` (module docs), or `None` when
+/// more than [`MAX_RELEVANT`] pieces reach the pixel's column (or more
+/// horizontal pieces cross it than [`MAX_CUTS`] leaves room for).
+pub fn overlap_coverage(
+    row: &RowCache,
+    backdrop: i32,
+    c: usize,
+    r: usize,
+    rule: FillRule,
+) -> Option<f32> {
+    let cf = c as f32;
+    let mut rel = [0u32; MAX_RELEVANT];
+    let mut segs = [RowSeg::default(); MAX_RELEVANT];
+    let mut n = 0;
+    for &(i, s) in &row.segs {
+        if s.hi >= cf && s.lo < cf + 1.0 {
+            if n == MAX_RELEVANT {
+                return None;
+            }
+            rel[n] = i;
+            segs[n] = s;
+            n += 1;
+        }
+    }
+    let segs = &segs[..n];
+    let mut cuts = [0f32; MAX_CUTS];
+    let mut m = 0;
+    cuts[m] = r as f32;
+    cuts[m + 1] = (r + 1) as f32;
+    m += 2;
+    for s in segs {
+        cuts[m] = s.ya;
+        cuts[m + 1] = s.yb;
+        m += 2;
+    }
+    // A horizontal piece that reaches the column is a boundary of the
+    // winding across it (the pieces at its ends may lie outside the
+    // pixel): it cuts too, in the room the crossings or the fallback's
+    // slabs leave.
+    let room =
+        MAX_CUTS - 2 - 2 * MAX_RELEVANT - (MAX_EXACT * (MAX_EXACT - 1) / 2).max(FALLBACK_SLABS);
+    let mut flat = 0;
+    for &(y, lo, hi, _) in &row.flats {
+        if hi >= cf && lo < cf + 1.0 {
+            if flat == room {
+                return None;
+            }
+            cuts[m] = y;
+            m += 1;
+            flat += 1;
+        }
+    }
+    if n <= MAX_EXACT {
+        for a in 0..n {
+            for b in a + 1..n {
+                if let Some(y) = crossing(&segs[a], &segs[b]) {
+                    cuts[m] = y;
+                    m += 1;
+                }
+            }
+        }
+    } else {
+        for k in 1..FALLBACK_SLABS {
+            cuts[m] = r as f32 + k as f32 / FALLBACK_SLABS as f32;
+            m += 1;
+        }
+    }
+    let cuts = &mut cuts[..m];
+    // Insertion sort: the order of equal heights does not matter.
+    for i in 1..cuts.len() {
+        let mut j = i;
+        while j > 0 && cuts[j - 1] > cuts[j] {
+            cuts.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+    let mut acc = 0i32;
+    let mut xm = [0f32; MAX_RELEVANT];
+    let left = LeftWinding::new(row, backdrop, cf, r);
+    for k in 0..cuts.len() - 1 {
+        let (y0, y1) = (cuts[k], cuts[k + 1]);
+        if y1 <= y0 {
+            continue;
+        }
+        let ym = 0.5 * (y0 + y1);
+        let w_left = left.at(row, ym);
+        let mut w_end = w_left;
+        let active = |s: &RowSeg| s.top[1] < ym && s.bot[1] > ym;
+        for (x, s) in xm.iter_mut().zip(segs) {
+            *x = x_at(s.top, s.bot, s.slope, ym);
+            if active(s) {
+                w_end += s.sign as i32;
+            }
+        }
+        acc = acc.wrapping_add(quantize((y1 - y0) * fills(w_end, rule)));
+        for (j, sj) in segs.iter().enumerate() {
+            if !active(sj) {
+                continue;
+            }
+            let mut w_before = w_left;
+            for (k2, sk) in segs.iter().enumerate() {
+                if k2 != j && active(sk) && before(sk, xm[k2], rel[k2], sj, xm[j], rel[j]) {
+                    w_before += sk.sign as i32;
+                }
+            }
+            let df = fills(w_before + sj.sign as i32, rule) - fills(w_before, rule);
+            if df != 0.0 {
+                let jj = column_integral(sj, y0, y1, cf);
+                acc = acc.wrapping_sub(quantize(jj * df));
+            }
+        }
+    }
+    Some((acc as f32 * (1.0 / crate::fixed::AREA_ONE)).clamp(0.0, 1.0))
+}
+
+/// The winding just left of column `c` at heights inside the row: the
+/// tile's backdrop, its left-edge ends above the height ([`crate::bin`]),
+/// and the pieces that lie wholly left of the column in the row and span
+/// the height. What holds for the whole row is summed once; only the ends
+/// inside the row are looked at per height (the same integers as counting
+/// every term at every height, which `fine.wgsl` does).
+struct LeftWinding {
+    base: i32,
+    /// Left-edge ends inside the row, indices into `row.edge_ends`.
+    ends: Vec<usize>,
+    /// Left pieces with an end inside the row, indices into `row.segs`.
+    parts: Vec<usize>,
+}
+
+impl LeftWinding {
+    fn new(row: &RowCache, backdrop: i32, c: f32, r: usize) -> LeftWinding {
+        let (top, bot) = (r as f32, (r + 1) as f32);
+        let mut lw = LeftWinding {
+            base: backdrop,
+            ends: Vec::new(),
+            parts: Vec::new(),
+        };
+        for (i, &(y, d)) in row.edge_ends.iter().enumerate() {
+            if y <= top {
+                lw.base += d;
+            } else if y < bot {
+                lw.ends.push(i);
+            }
+        }
+        for (i, (_, s)) in row.segs.iter().enumerate() {
+            if s.hi < c {
+                if s.top[1] <= top && s.bot[1] >= bot {
+                    lw.base += s.sign as i32;
+                } else {
+                    lw.parts.push(i);
+                }
+            }
+        }
+        lw
+    }
+
+    /// The winding at height `ym`, strictly inside the row.
+    fn at(&self, row: &RowCache, ym: f32) -> i32 {
+        let mut w = self.base;
+        for &i in &self.ends {
+            let (y, d) = row.edge_ends[i];
+            if y < ym {
+                w += d;
+            }
+        }
+        for &i in &self.parts {
+            let s = &row.segs[i].1;
+            if s.top[1] < ym && s.bot[1] > ym {
+                w += s.sign as i32;
+            }
+        }
+        w
+    }
+}
