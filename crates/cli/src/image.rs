@@ -5,8 +5,13 @@ use std::time::Duration;
 use image::ImageEncoder as _;
 
 /// Something the renderer did not do as the file asks, reported with the
-/// result rather than printed. Parser warnings (the variants after
-/// `NotDrawn`) come from usvg through [`crate::log_capture`].
+/// result rather than printed. `NoFont`, `Image`, `UnknownElement` and
+/// `Parser` are the parser's warnings (from usvg, through
+/// [`crate::log_capture`]); `NotDrawn` and `Undecodable` the renderer's.
+/// The two about images read alike: `image "a.png" not drawn: no such
+/// file …` when usvg could not load it (it names the reference), `image
+/// not drawn: its PNG data does not decode: …` when strokex could not
+/// decode what usvg loaded (usvg keeps the data, not the reference).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Warning {
     /// Features of the file that are not drawn yet, sorted, each once
@@ -19,14 +24,15 @@ pub enum Warning {
     /// `problem` why (no such file, unreadable, not an image format usvg
     /// reads).
     Image { href: String, problem: String },
+    /// An image usvg loaded could not be drawn: its data does not decode,
+    /// or it is too large (why, in words: "its PNG data does not decode:
+    /// …").
+    Undecodable(String),
     /// An element in the SVG namespace that SVG does not define (ignored).
     UnknownElement(String),
     /// Any other warning of the parser or of a library it uses, in its
     /// words.
     Parser(String),
-    /// An image usvg loaded could not be drawn: its data does not decode,
-    /// or it is too large (why, in words).
-    Undecodable(String),
 }
 
 impl std::fmt::Display for Warning {
@@ -38,9 +44,9 @@ impl std::fmt::Display for Warning {
                 "no loaded font matches font-family {families}: that text is not drawn"
             ),
             Warning::Image { href, problem } => write!(f, "image {href:?} not drawn: {problem}"),
+            Warning::Undecodable(why) => write!(f, "image not drawn: {why}"),
             Warning::UnknownElement(name) => write!(f, "unknown element <{name}> ignored"),
             Warning::Parser(msg) => write!(f, "usvg: {msg}"),
-            Warning::Undecodable(why) => write!(f, "{why}; the image is not drawn"),
         }
     }
 }

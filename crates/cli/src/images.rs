@@ -48,7 +48,7 @@ pub fn decode(kind: &usvg::ImageKind) -> Result<ImagePixels, String> {
         usvg::ImageKind::JPEG(d) => (d, F::Jpeg, "JPEG"),
         usvg::ImageKind::GIF(d) => (d, F::Gif, "GIF"),
         usvg::ImageKind::WEBP(d) => (d, F::WebP, "WebP"),
-        usvg::ImageKind::SVG(_) => return Err("a nested SVG is not a raster image".into()),
+        usvg::ImageKind::SVG(_) => return Err("it is an SVG, not a raster image".into()),
     };
     let mut reader = image::ImageReader::with_format(std::io::Cursor::new(data.as_slice()), format);
     let mut limits = image::Limits::default();
@@ -56,11 +56,11 @@ pub fn decode(kind: &usvg::ImageKind) -> Result<ImagePixels, String> {
     reader.limits(limits);
     let img = reader
         .decode()
-        .map_err(|e| format!("a {name} image could not be decoded: {e}"))?;
+        .map_err(|e| format!("its {name} data does not decode: {e}"))?;
     let (w, h) = (img.width(), img.height());
     if u64::from(w) * u64::from(h) > MAX_IMAGE_PIXELS {
         return Err(format!(
-            "a {name} image of {w} x {h} pixels is larger than {MAX_IMAGE_PIXELS} pixels"
+            "it is a {name} of {w} x {h} pixels, more than the limit of {MAX_IMAGE_PIXELS}"
         ));
     }
     let mut rgba = img.into_rgba8().into_raw();
@@ -103,7 +103,7 @@ mod tests {
             usvg::ImageKind::WEBP(Arc::new(b"RIFF".to_vec())),
         ] {
             let e = decode(&kind).unwrap_err();
-            assert!(e.contains("could not be decoded"), "{e}");
+            assert!(e.contains("does not decode"), "{e}");
         }
     }
 
@@ -142,7 +142,7 @@ mod tests {
         data[29..33].copy_from_slice(&crc);
         let e = decode(&usvg::ImageKind::PNG(Arc::new(data))).unwrap_err();
         assert!(
-            e.contains("could not be decoded") || e.contains("larger"),
+            e.contains("does not decode") || e.contains("more than the limit"),
             "{e}"
         );
     }

@@ -8,7 +8,8 @@
 //! `strokex_encode::encode_all`): [`crate::Renderer::encode_outline_svg`]. Every painted path (fills included, in
 //! paint order; clip paths are not painted and left out) is a list of
 //! directed lines in output pixels that form closed loops under the
-//! nonzero rule.
+//! nonzero rule. A mask's content is not painted either: it is left out,
+//! and the mask is named among what the outlines drop.
 //!
 //! * JSON: `{"tolerance": T, "width": W, "height": H, "paths": [{"id": ID,
 //!   "kind": "fill"|"stroke", "fill_rule": "nonzero"|"evenodd", "opacity":
@@ -37,8 +38,8 @@
 //! `-3`, … ; gradients are `gradient-N`, also kept apart from element ids.
 //!
 //! What neither format keeps is listed in [`Outlines::dropped`] (group
-//! opacity, clips, and the features not drawn yet: masks, filters,
-//! patterns, images, …), so that a caller can warn: the SVG renders like
+//! opacity, clips, masks, blend modes, the pixels of images, and the
+//! features not drawn yet: filters, patterns, …), so that a caller can warn: the SVG renders like
 //! the input exactly when that list is empty.
 
 use std::collections::{BTreeSet, HashMap};
@@ -78,7 +79,7 @@ pub struct Outlines {
     /// The GPU adapter, when one expanded the strokes.
     pub adapter: Option<String>,
     pub took: Duration,
-    /// Features of the scene that are not drawn yet (masks, filters, …),
+    /// Features of the scene that are not drawn yet (filters, patterns, …),
     /// sorted, each once.
     pub not_drawn: Vec<&'static str>,
     /// What the outlines leave out (module docs): `"group opacity"`,
@@ -86,6 +87,43 @@ pub struct Outlines {
     pub dropped: Vec<&'static str>,
     /// What the parser warned about.
     pub warnings: Vec<Warning>,
+}
+
+/// Which draws and groups belong to a mask's content (between
+/// `BeginMask` and `EndMask`, at any depth): a mask is not painted, so its
+/// paths are no outlines, and what its groups do is dropped with it.
+struct MaskContent {
+    draws: Vec<bool>,
+    groups: Vec<bool>,
+}
+
+impl MaskContent {
+    fn of(enc: &Encoding) -> MaskContent {
+        use strokex_encode::SceneItem;
+        let mut out = MaskContent {
+            draws: vec![false; enc.draws.len()],
+            groups: vec![false; enc.groups.len()],
+        };
+        let mut depth = 0usize;
+        for item in &enc.scene {
+            match *item {
+                SceneItem::BeginMask(_) => depth += 1,
+                SceneItem::EndMask => depth = depth.saturating_sub(1),
+                SceneItem::Draw(i) if depth > 0 => {
+                    if let Some(d) = out.draws.get_mut(i as usize) {
+                        *d = true;
+                    }
+                }
+                SceneItem::Begin(g) if depth > 0 => {
+                    if let Some(d) = out.groups.get_mut(g as usize) {
+                        *d = true;
+                    }
+                }
+                _ => {}
+            }
+        }
+        out
+    }
 }
 
 impl Outlines {
@@ -100,10 +138,11 @@ impl Outlines {
         took: Duration,
     ) -> Result<Outlines, Error> {
         let clip = enc.clip_paths();
+        let masks = MaskContent::of(enc);
         let styles = enc.styles_per_path();
         let mut paths = Vec::new();
         for (i, draw) in enc.draws.iter().enumerate() {
-            if clip[i] {
+            if clip[i] || masks.draws[i] {
                 continue;
             }
             let lines = soup.path_lines(i);
@@ -127,20 +166,25 @@ impl Outlines {
             });
         }
         let mut dropped: BTreeSet<&'static str> = enc.unsupported.iter().copied().collect();
-        if enc.groups.iter().any(|g| g.opacity < 1.0) {
+        // The groups of a mask's content go with the mask: its region is a
+        // clip of the encoder's, not a `clip-path` of the file.
+        let painted = || {
+            enc.groups
+                .iter()
+                .zip(&masks.groups)
+                .filter(|(_, in_mask)| !**in_mask)
+                .map(|(g, _)| g)
+        };
+        if painted().any(|g| g.opacity < 1.0) {
             dropped.insert("group opacity");
         }
-        if enc.groups.iter().any(|g| g.clipped) {
+        if painted().any(|g| g.clipped) {
             dropped.insert("clip-path");
         }
-        if enc.groups.iter().any(|g| g.masked) {
+        if painted().any(|g| g.masked) {
             dropped.insert("mask");
         }
-        if enc
-            .groups
-            .iter()
-            .any(|g| g.blend != strokex_encode::BlendMode::Normal)
-        {
+        if painted().any(|g| g.blend != strokex_encode::BlendMode::Normal) {
             dropped.insert("mix-blend-mode");
         }
         for p in &paths {

@@ -569,6 +569,13 @@ impl Builder {
             if let Paint::Unsupported(what) = paint {
                 self.unsupported.insert(what);
             }
+            // resvg fills a path whose shape-rendering is optimizeSpeed or
+            // crispEdges without anti-aliasing (usvg gives glyphs of
+            // text-rendering="optimizeSpeed" crispEdges); the rasterizers
+            // here always anti-alias, so the difference is named.
+            if !p.rendering_mode().use_shape_antialiasing() {
+                self.unsupported.insert("crisp edges");
+            }
             let draw = Draw {
                 paint,
                 opacity,

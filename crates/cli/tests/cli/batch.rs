@@ -586,3 +586,64 @@ fn shards_split_the_sorted_inputs() {
     assert_eq!((n, union.len()), (10, 10), "{union:?}");
     assert_eq!(all_files(&t.path().join("out")).len(), 10);
 }
+
+/// Outputs are renamed into place, not synced to disk one by one (an
+/// `fsync` per file made a batch wait on the disk for every PNG): traced
+/// with strace, which must see the renames (so the trace is real) and no
+/// sync call. Skipped, saying why, where strace is missing or may not
+/// trace.
+#[cfg(target_os = "linux")]
+#[test]
+fn outputs_are_renamed_into_place_without_syncing() {
+    let t = TempDir::new();
+    ten_files(&t);
+    let trace = t.path().join("trace.txt");
+    let run = std::process::Command::new("strace")
+        .args([
+            "-f",
+            "-qq",
+            "-e",
+            "trace=fsync,fdatasync,sync,syncfs,sync_file_range,rename,renameat,renameat2",
+            "-e",
+            "signal=none",
+            "-o",
+        ])
+        .arg(&trace)
+        .arg(env!("CARGO_BIN_EXE_strokex"))
+        .args(["-q", "render", "src", "-o", "out", "--backend", "cpu"])
+        .current_dir(t.path())
+        .output();
+    let out = match run {
+        Ok(o) if o.status.success() && trace.is_file() => o,
+        Ok(o) => {
+            eprintln!(
+                "skipped: strace could not trace strokex ({}): {}",
+                o.status,
+                String::from_utf8_lossy(&o.stderr).trim()
+            );
+            return;
+        }
+        Err(e) => {
+            eprintln!("skipped: strace is not available ({e})");
+            return;
+        }
+    };
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("10 rendered, 0 failed"), "{stderr}");
+    let text = std::fs::read_to_string(&trace).unwrap();
+    let calls: Vec<&str> = text
+        .lines()
+        // `PID call(args) = result`; a call another thread interrupted
+        // ends on a `<... call resumed>` line, counted once.
+        .filter(|l| !l.contains(" resumed>"))
+        .filter_map(|l| l.split_whitespace().nth(1))
+        .filter_map(|c| c.split('(').next())
+        .collect();
+    let renames = calls.iter().filter(|c| c.starts_with("rename")).count();
+    assert_eq!(renames, 10, "one rename per output:\n{text}");
+    assert!(
+        calls.iter().all(|c| c.starts_with("rename")),
+        "a sync call:\n{text}"
+    );
+    assert_eq!(all_files(&t.path().join("out")).len(), 10);
+}

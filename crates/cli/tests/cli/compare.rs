@@ -271,3 +271,39 @@ fn render_expect_fails_against_a_different_image() {
     );
     assert!(t.path().join("m.png").exists());
 }
+
+/// Pixels transparent in both images never differ, whatever their colour
+/// channels hold (as resvg's test harness compares); a pixel transparent in
+/// one image only does.
+#[test]
+fn pixels_transparent_in_both_are_ignored() {
+    let t = TempDir::new();
+    write_png(&t.path().join("e.png"), 10, 10, [10, 20, 30, 0], None);
+    write_png(&t.path().join("a.png"), 10, 10, [200, 100, 50, 0], None);
+    let r = strokex_in(
+        t.path(),
+        &["compare", "e.png", "a.png", "--channel-tolerance", "0"],
+    );
+    r.expect_code(0);
+    assert_eq!(
+        r.stdout,
+        "differing pixels: 0 of 100 (0.00%), max channel difference: 0\n"
+    );
+    write_png(
+        &t.path().join("b.png"),
+        10,
+        10,
+        [200, 100, 50, 0],
+        Some((2, 2, [10, 20, 30, 1])),
+    );
+    let r = strokex_in(
+        t.path(),
+        &["compare", "e.png", "b.png", "--channel-tolerance", "0"],
+    );
+    r.expect_code(1);
+    assert!(
+        r.stdout.starts_with("differing pixels: 1 of 100"),
+        "{}",
+        r.stdout
+    );
+}

@@ -462,23 +462,23 @@ fn input_and_output_errors_name_the_file() {
 fn unsupported_features_warn_once() {
     let t = TempDir::new();
     t.write(
-        "mask.svg",
+        "pattern.svg",
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10">
-  <mask id="m"><rect width="5" height="5" fill="white"/></mask>
-  <rect width="10" height="10" mask="url(#m)"/>
+  <pattern id="p" width="4" height="4" patternUnits="userSpaceOnUse"><rect width="2" height="2"/></pattern>
+  <rect width="10" height="10" fill="url(#p)"/>
 </svg>"#,
     );
-    let r = strokex_in(t.path(), &["expand", "mask.svg", "-o", "out.json"]);
+    let r = strokex_in(t.path(), &["expand", "pattern.svg", "-o", "out.json"]);
     r.expect_code(0);
     assert_eq!(
         r.stderr
-            .matches("strokex: warning: mask.svg: the outlines leave out: mask")
+            .matches("strokex: warning: pattern.svg: the outlines leave out: pattern")
             .count(),
         1,
         "{}",
         r.stderr
     );
-    let r = strokex_in(t.path(), &["-q", "expand", "mask.svg", "-o", "out.json"]);
+    let r = strokex_in(t.path(), &["-q", "expand", "pattern.svg", "-o", "out.json"]);
     r.expect_code(0);
     assert!(r.stderr.is_empty(), "{}", r.stderr);
 }
@@ -607,5 +607,30 @@ fn what_the_outlines_drop_is_named() {
         ["strokex: warning: g.svg: the outlines leave out: clip-path, group opacity"],
         "{}",
         r.stderr
+    );
+    // A mask is named (not its region's clip), and its content is no
+    // outline: only the masked rect is.
+    t.write(
+        "m.svg",
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="20">
+  <mask id="m"><rect id="inside-mask" width="10" height="10" fill="white"/></mask>
+  <rect id="masked" width="20" height="20" mask="url(#m)"/>
+</svg>"#,
+    );
+    let r = strokex_in(t.path(), &["expand", "m.svg", "-o", "m.json"]);
+    r.expect_code(0);
+    assert_eq!(
+        r.strokex_lines(),
+        ["strokex: warning: m.svg: the outlines leave out: mask"],
+        "{}",
+        r.stderr
+    );
+    let j: Value =
+        serde_json::from_str(&std::fs::read_to_string(t.path().join("m.json")).unwrap()).unwrap();
+    let paths = j["paths"].as_array().unwrap();
+    assert_eq!(paths.len(), 1, "{j}");
+    assert_eq!(
+        paths[0]["paint"],
+        serde_json::json!({"type": "solid", "rgba": [0.0, 0.0, 0.0, 1.0]})
     );
 }

@@ -181,16 +181,107 @@ fn languages_choose_the_switch_branch() {
     );
 }
 
-/// The hints are usvg's defaults for elements that set none (the library
-/// test `options_reach_usvg` checks they arrive); here: accepted by name,
-/// bad names refused.
+/// The hints are defaults for elements that set none, as in resvg.
+/// `--image-rendering optimizeSpeed` samples images nearest-neighbour (an
+/// image upscaled 4x keeps its 4 colours), an element's own attribute
+/// wins. strokex always anti-aliases, so `--shape-rendering crispEdges` and
+/// `--text-rendering optimizeSpeed` (which usvg turns into crispEdges for
+/// glyphs) are named in a warning ("not drawn yet: crisp edges") where
+/// resvg would turn anti-aliasing off. Bad names are usage errors.
 #[test]
-fn rendering_hints_are_accepted_by_their_svg_names() {
+fn rendering_hints_are_defaults_as_in_resvg() {
     let t = TempDir::new();
+    image::RgbaImage::from_fn(2, 2, |x, y| {
+        image::Rgba([255 * x as u8, 255 * y as u8, 0, 255])
+    })
+    .save(t.path().join("quad.png"))
+    .unwrap();
+    let img = |attr: &str| {
+        format!(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" width="8" height="8"><image width="8" height="8" xlink:href="quad.png"{attr}/></svg>"#
+        )
+    };
+    t.write("i.svg", img(""));
+    t.write("own.svg", img(r#" image-rendering="optimizeQuality""#));
+    let corners = [
+        [0, 0, 0, 255],
+        [255, 0, 0, 255],
+        [0, 255, 0, 255],
+        [255, 255, 0, 255],
+    ];
+    let only_corners = |png: &Png| {
+        png.rgba
+            .chunks(4)
+            .all(|p| corners.contains(&[p[0], p[1], p[2], p[3]]))
+    };
+    strokex_in(t.path(), &["render", "i.svg", "smooth.png"]).expect_code(0);
+    assert!(!only_corners(&Png::read(&t.path().join("smooth.png"))));
+    for (file, flag_wins) in [("i.svg", true), ("own.svg", false)] {
+        strokex_in(
+            t.path(),
+            &[
+                "render",
+                file,
+                "near.png",
+                "--image-rendering",
+                "optimizeSpeed",
+            ],
+        )
+        .expect_code(0);
+        assert_eq!(
+            only_corners(&Png::read(&t.path().join("near.png"))),
+            flag_wins,
+            "{file}"
+        );
+    }
+
     t.write(
         "c.svg",
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10"><rect x="0.5" y="0.5" width="5" height="5"/></svg>"#,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10"><rect x="0.5" y="0.5" width="5" height="5"/><rect x="6" width="2" height="2" shape-rendering="geometricPrecision"/></svg>"#,
     );
+    let crisp = "strokex: warning: c.svg: not drawn yet: crisp edges";
+    let r = strokex_in(t.path(), &["render", "c.svg", "o.png"]);
+    r.expect_code(0);
+    assert!(r.stderr.is_empty(), "{}", r.stderr);
+    let r = strokex_in(
+        t.path(),
+        &[
+            "render",
+            "c.svg",
+            "o.png",
+            "--shape-rendering",
+            "crispEdges",
+        ],
+    );
+    r.expect_code(0);
+    assert_eq!(r.strokex_lines(), [crisp], "{}", r.stderr);
+    if let Some(fonts) = crate::util::suite_fonts() {
+        t.write(
+            "t.svg",
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="60" height="30"><text x="2" y="20" font-family="Noto Sans">Hi</text></svg>"#,
+        );
+        let base = [
+            "render",
+            "t.svg",
+            "o.png",
+            "--skip-system-fonts",
+            "--use-fonts-dir",
+            fonts.to_str().unwrap(),
+        ];
+        let r = strokex_in(t.path(), &base);
+        r.expect_code(0);
+        assert!(r.stderr.is_empty(), "{}", r.stderr);
+        let mut args = base.to_vec();
+        args.extend(["--text-rendering", "optimizeSpeed"]);
+        let r = strokex_in(t.path(), &args);
+        r.expect_code(0);
+        assert_eq!(
+            r.strokex_lines(),
+            ["strokex: warning: t.svg: not drawn yet: crisp edges"],
+            "{}",
+            r.stderr
+        );
+    }
     for (flag, v) in [
         ("--shape-rendering", "optimizeSpeed"),
         ("--text-rendering", "geometricPrecision"),

@@ -148,20 +148,20 @@ fn size_options_scale_the_scene() {
 fn unsupported_features_are_listed() {
     let t = TempDir::new();
     t.write(
-        "m.svg",
+        "p.svg",
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10">
-  <mask id="m"><rect width="5" height="5" fill="white"/></mask>
-  <rect width="10" height="10" mask="url(#m)"/>
+  <pattern id="p" width="4" height="4" patternUnits="userSpaceOnUse"><rect width="2" height="2"/></pattern>
+  <rect width="10" height="10" fill="url(#p)"/>
 </svg>"#,
     );
-    let j = info_json(&t, "m.svg", &[]);
+    let j = info_json(&t, "p.svg", &[]);
     let list: Vec<&str> = j["unsupported"]
         .as_array()
         .unwrap()
         .iter()
         .filter_map(Value::as_str)
         .collect();
-    assert!(list.contains(&"mask"), "{j:#}");
+    assert!(list.contains(&"pattern"), "{j:#}");
 }
 
 /// Text goes through the lazily loaded system fonts; the file must load

@@ -326,30 +326,30 @@ fn backend_gpu_falls_back_to_the_cpu_rasterizer_for_deep_scenes() {
 fn unsupported_features_warn_once_unless_quiet() {
     let t = TempDir::new();
     t.write(
-        "mask.svg",
+        "pattern.svg",
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10">
-  <mask id="m"><rect width="5" height="5" fill="white"/></mask>
-  <rect width="10" height="10" mask="url(#m)"/>
+  <pattern id="p" width="4" height="4" patternUnits="userSpaceOnUse"><rect width="2" height="2"/></pattern>
+  <rect width="10" height="10" fill="url(#p)"/>
 </svg>"#,
     );
     let r = strokex_in(
         t.path(),
-        &["render", "mask.svg", "out.png", "--backend", "cpu"],
+        &["render", "pattern.svg", "out.png", "--backend", "cpu"],
     );
     r.expect_code(0);
     assert_eq!(
         r.stderr
-            .matches("strokex: warning: mask.svg: not drawn yet: mask")
+            .matches("strokex: warning: pattern.svg: not drawn yet: pattern")
             .count(),
         1,
         "{}",
         r.stderr
     );
-    assert_eq!(r.stderr.matches("mask").count(), 2, "{}", r.stderr);
+    assert_eq!(r.stderr.matches("pattern").count(), 2, "{}", r.stderr);
     assert!(t.path().join("out.png").exists());
     let r = strokex_in(
         t.path(),
-        &["-q", "render", "mask.svg", "out.png", "--backend", "cpu"],
+        &["-q", "render", "pattern.svg", "out.png", "--backend", "cpu"],
     );
     r.expect_code(0);
     assert!(r.stderr.is_empty(), "{}", r.stderr);

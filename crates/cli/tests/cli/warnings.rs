@@ -41,6 +41,44 @@ fn missing_and_unreadable_images_are_named_once() {
     assert!(r.stderr.is_empty(), "{}", r.stderr);
 }
 
+/// An image usvg loads (its header says PNG) whose data strokex cannot
+/// decode is worded like one usvg could not load: "image … not drawn: why".
+#[test]
+fn an_image_that_does_not_decode_reads_like_one_that_is_missing() {
+    let t = TempDir::new();
+    let mut png = strokex::encode_png(2, 2, &[0, 0, 255, 255].repeat(4));
+    // Keep the signature and IHDR (usvg reads the size there); break the
+    // pixel data after it.
+    let idat = png.windows(4).position(|w| w == b"IDAT").unwrap();
+    for b in &mut png[idat + 4..idat + 12] {
+        *b ^= 0x5a;
+    }
+    t.write("broken.png", &png);
+    t.write(
+        "b.svg",
+        r#"<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" width="10" height="10">
+  <image width="5" height="5" xlink:href="broken.png"/>
+  <image x="5" width="5" height="5" xlink:href="missing.png"/>
+</svg>"#,
+    );
+    let r = strokex_in(t.path(), &["render", "b.svg", "o.png"]);
+    r.expect_code(0);
+    let lines = r.strokex_lines();
+    assert_eq!(lines.len(), 1, "one warning line per file: {}", r.stderr);
+    let l = lines[0];
+    assert!(
+        l.starts_with(r#"strokex: warning: b.svg: image "missing.png" not drawn: no such file"#),
+        "{l}"
+    );
+    assert!(
+        l.contains("; image not drawn: its PNG data does not decode: "),
+        "{l}"
+    );
+    let r = strokex_in(t.path(), &["-q", "render", "b.svg", "o.png"]);
+    r.expect_code(0);
+    assert!(r.stderr.is_empty(), "{}", r.stderr);
+}
+
 #[test]
 fn unknown_elements_are_named() {
     let t = TempDir::new();
