@@ -21,8 +21,9 @@
 //! pipelines for the renders made through it (a batch shares one).
 //! [`Options`] say how large, which [`Area`], on what background, at what
 //! tolerance and on which [`Backend`]; what was not drawn as the file asks
-//! (features not drawn yet, and usvg's warnings: text with no matching font,
-//! images not loaded, unknown elements) comes back as [`Image::warnings`],
+//! (features not drawn yet, images whose data does not decode, and usvg's
+//! warnings: text with no matching font, images not loaded, unknown
+//! elements) comes back as [`Image::warnings`],
 //! never printed ([`log_capture`] says how usvg's log is caught, and what
 //! happens when the application installed a logger of its own). [`expand_svg`] gives the outlines
 //! `strokex expand` writes.

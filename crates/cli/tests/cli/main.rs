@@ -16,6 +16,7 @@ mod golden;
 mod hostile;
 mod info;
 mod layering;
+mod readme;
 mod render;
 mod snapshots;
 mod suite_text;

@@ -12,25 +12,34 @@
 //!
 //! and judged by the suite README's rule (at most 1 % of a file's pixels
 //! off by more than 16 in some channel; pixels transparent in both never
-//! differ). resvg 0.50 passes 97 of these 98 files (color-font 9, font-family
-//! 13, text 44, tspan 31). The floors below are strokex's counts when they
-//! were set; the files that fail, and why (measured 2026-12 on the CPU
-//! twins, before issue 13's composed transforms, images and overlap
-//! coverage):
+//! differ). resvg 0.50 passes 97 of these 98 files: color-font 9 of 10,
+//! font-family 13 of 13, text 44 of 44, tspan 31 of 31 (`cargo run -p
+//! strokex --example suite -- --resvg --depth 2 --fails tests/text`,
+//! 2026-12-18). strokex passes 93 ([`FLOORS`], measured the same way on
+//! the CPU twins, and by this test); the issue asks for resvg's counts
+//! minus one, which every folder but `text` (41, not 43) meets. The files
+//! that fail ([`KNOWN_FAILURES`], with their causes; a failure not listed
+//! there fails the test):
 //!
-//! * color-font (1 of 10): `cbdt` and `sbix` draw bitmap glyphs, which
-//!   usvg makes image nodes (`strokex info`: "unsupported: image"; images
-//!   are not drawn yet); `colrv0`, `colrv1` (COLR), `svg`,
-//!   `compound-emojis`, `compound-emojis-and-coordinates-list`,
-//!   `mixed-text` (SVG-in-OpenType, Twitter Color Emoji) and
-//!   `writing-mode=tb` draw colour glyphs as nested groups with transforms
-//!   of their own, which the encoder does not compose yet (issue 13).
-//! * text (41 of 44): `filter-bbox` needs a filter,
-//!   `rotate-with-multiple-values-underline-and-pattern` a pattern;
-//!   `xml-lang=ja` (CJK glyphs, 2.0 % of pixels off by at most 45) is
-//!   edge coverage of overlapping glyph contours.
-//! * tspan (30 of 31): `pseudo-multi-line`, 1.02 % off by at most 44, the
-//!   same edge coverage.
+//! * color-font/sbix: resvg 0.50 fails it too (5,448 pixels off; strokex
+//!   5,450): both draw the bitmap glyph lower than the reference does.
+//! * text/filter-bbox: a filter (the filter crate is not wired into the
+//!   renderer yet; "not drawn yet: filter").
+//! * text/rotate-with-multiple-values-underline-and-pattern: a pattern
+//!   paint ("not drawn yet: pattern").
+//! * text/xml-lang=ja (1,795 pixels, 1.99 %, off by at most 45) and
+//!   tspan/pseudo-multi-line (916, 1.02 %, at most 44): glyph edges. The
+//!   references carry tiny-skia's anti-aliasing, which samples 4
+//!   sub-scanlines per pixel (`SUPERSAMPLE_SHIFT = 2` in its
+//!   `scan/path_aa.rs`), so a horizontal edge's coverage moves in steps of
+//!   a quarter; strokex's coverage is the exact area. Measured: each file
+//!   rendered at 16x the size (`-w 4800`) and box-filtered back to 300
+//!   px, as the coverage truth; on the pixels where strokex and the
+//!   reference differ by more than 16, strokex's alpha is off the truth
+//!   by 2.6 (xml-lang=ja) and 3.5 (pseudo-multi-line) levels on average,
+//!   the reference by 23 and 24. Dense CJK strokes and small serif text
+//!   have enough such edges to cross 1 %. Matching would take tiny-skia's
+//!   sampling in the rasterizer, not a text change.
 //!
 //! Without the font flags (system fonts, whatever they are) the counts
 //! drop, which the last assertion checks, so the flags are what makes text
@@ -41,12 +50,29 @@ use std::path::{Path, PathBuf};
 
 use crate::util::{strokex_in, Png, TempDir};
 
-/// Pass floors per folder (module docs).
+/// Pass floors per folder (module docs): strokex's counts, measured.
 const FLOORS: &[(&str, usize)] = &[
-    ("color-font", 1),
+    ("color-font", 9),
     ("font-family", 13),
     ("text", 41),
     ("tspan", 30),
+];
+
+/// resvg 0.50's passes per folder (module docs), printed beside strokex's.
+const RESVG: &[(&str, usize)] = &[
+    ("color-font", 9),
+    ("font-family", 13),
+    ("text", 44),
+    ("tspan", 31),
+];
+
+/// The files that fail, `folder/name` (module docs give the causes).
+const KNOWN_FAILURES: &[&str] = &[
+    "color-font/sbix",
+    "text/filter-bbox",
+    "text/rotate-with-multiple-values-underline-and-pattern",
+    "text/xml-lang=ja",
+    "tspan/pseudo-multi-line",
 ];
 
 fn suite() -> Option<PathBuf> {
@@ -145,17 +171,29 @@ fn text_folders_render_as_the_references_with_the_font_flags() {
         "Sedgwick Ave Display",
     ];
     let (tally, failures) = run(&suite, &flags);
-    eprintln!("text folders through the CLI: {tally:?}");
-    for f in &failures {
-        eprintln!("  FAIL {f}");
-    }
-    for (folder, floor) in FLOORS {
+    for ((folder, floor), (_, resvg)) in FLOORS.iter().zip(RESVG) {
         let (files, passed) = tally.get(*folder).copied().unwrap_or_default();
+        eprintln!("text/{folder}: {files} files, strokex {passed}, resvg 0.50 {resvg}");
         assert!(
             passed >= *floor,
             "{folder}: {passed} of {files} pass, below the floor of {floor}"
         );
     }
+    for f in &failures {
+        eprintln!("  FAIL {f}");
+    }
+    let unknown: Vec<&String> = failures
+        .iter()
+        .filter(|f| {
+            !KNOWN_FAILURES
+                .iter()
+                .any(|k| f.starts_with(&format!("{k}: ")))
+        })
+        .collect();
+    assert!(
+        unknown.is_empty(),
+        "failures with no known cause: {unknown:?}"
+    );
     // System fonts instead (CI machines may have none): fewer passes.
     let (plain, _) = run(&suite, &[]);
     let with: usize = tally.values().map(|v| v.1).sum();
