@@ -17,6 +17,7 @@ mod affine;
 pub mod builder;
 pub mod decode;
 pub mod line_like;
+pub mod offscreen;
 mod paint;
 pub mod soup;
 pub mod stats;
@@ -35,7 +36,7 @@ pub use streams::*;
 pub use style::normalize_dashes;
 pub use tag::{bits, exclusive_scan, PathTag, SegmentIndices, TagMonoid};
 pub use tangent::{first_tangent, last_tangent, DEGENERATE_TANGENT};
-pub use walk::{encode, encode_all};
+pub use walk::{encode, encode_all, encode_group};
 
 /// Why a scene could not be encoded. Messages name the SVG element.
 #[derive(Debug, thiserror::Error, PartialEq)]

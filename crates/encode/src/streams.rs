@@ -296,6 +296,71 @@ pub enum ImageSource {
     /// Pixels that could not be had (an image that does not decode): drawn
     /// as nothing, and named in a warning.
     Missing(String),
+    /// Pixels the renderer draws offscreen first: a filtered group's layer
+    /// or a pattern tile ([`SubScene`]).
+    Scene(Box<SubScene>),
+}
+
+/// Part of the tree drawn offscreen, into an image of its own that the
+/// scene then paints: the layer of a group with filters (drawn, then
+/// filtered with [`SubScene::filters`]) or one tile of a pattern.
+#[derive(Clone, Debug)]
+pub struct SubScene {
+    /// The content, in the image's own pixels (`encoding.width ×
+    /// encoding.height` is the image's size). It may hold images and
+    /// sub-scenes of its own.
+    pub encoding: Encoding,
+    /// The filters to run over the drawn layer, in order (empty for a
+    /// pattern tile); usvg's, shared.
+    pub filters: Vec<std::sync::Arc<usvg::filter::Filter>>,
+    /// The group's user space to layer pixels, for the filters
+    /// (`strokex_filter::FilterLayer::layer_transform`).
+    pub filter_transform: usvg::Transform,
+}
+
+impl SubScene {
+    /// Whether this is a filtered group's layer (rather than a pattern
+    /// tile).
+    pub fn is_filter_layer(&self) -> bool {
+        !self.filters.is_empty()
+    }
+}
+
+impl PartialEq for SubScene {
+    /// Same content, same filters (the same shared usvg filters, by
+    /// identity) and transform.
+    fn eq(&self, other: &SubScene) -> bool {
+        self.encoding == other.encoding
+            && self.filter_transform == other.filter_transform
+            && self.filters.len() == other.filters.len()
+            && self
+                .filters
+                .iter()
+                .zip(&other.filters)
+                .all(|(a, b)| std::sync::Arc::ptr_eq(a, b))
+    }
+}
+
+/// What the encoder could not do as the file asks, with the element's
+/// name: the renderer reports these with its own warnings.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EncodeWarning {
+    /// A filtered group's layer could not be made (it would pass
+    /// `strokex_filter::Limits`): the group is not drawn.
+    Filter(strokex_filter::Warning),
+    /// A pattern tile or filter layer capped or left out to keep offscreen
+    /// work bounded (nesting depth, total pixels, tile size); `element` is
+    /// the pattern's or filter's id.
+    Offscreen { element: String, problem: String },
+}
+
+impl std::fmt::Display for EncodeWarning {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            EncodeWarning::Filter(w) => write!(f, "{w}"),
+            EncodeWarning::Offscreen { element, problem } => write!(f, "{element}: {problem}"),
+        }
+    }
 }
 
 impl PartialEq for ImageSource {
@@ -315,6 +380,7 @@ impl PartialEq for ImageSource {
             ) => wa == wb && ha == hb && encoded_bytes(a) == encoded_bytes(b),
             (ImageSource::Pixels(a), ImageSource::Pixels(b)) => a == b,
             (ImageSource::Missing(a), ImageSource::Missing(b)) => a == b,
+            (ImageSource::Scene(a), ImageSource::Scene(b)) => a == b,
             _ => false,
         }
     }
@@ -503,6 +569,9 @@ pub struct Encoding {
     pub height: u32,
     /// What was left out, and why.
     pub skipped: Skipped,
+    /// What the encoder could not do as asked (the whole walk's, sub-scenes
+    /// included, on the top-level encoding).
+    pub warnings: Vec<EncodeWarning>,
 }
 
 impl Encoding {

@@ -31,20 +31,80 @@
 //!   are an error naming the element: its id, or `path #N` where N counts
 //!   path nodes from 0 in walk order (clip children included).
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
+use std::sync::Arc;
 
 use crate::affine::Affine;
 use crate::builder::{EncodingBuilder, Subpath};
+use crate::offscreen::{self, MAX_DEPTH, MAX_TOTAL_PIXELS};
 use crate::subpath;
 use crate::{
-    BlendMode, Color, Draw, EncodeError, EncodeOptions, Encoding, Extend, Group, ImagePaint,
-    ImageQuality, ImageSource, MaskKind, Paint, Style, Transform,
+    BlendMode, Color, Draw, EncodeError, EncodeOptions, EncodeWarning, Encoding, Extend, Group,
+    ImagePaint, ImageQuality, ImageSource, MaskKind, Paint, Style, SubScene, Transform,
 };
 
-/// Shared across the main encoding and its clip encodings.
+/// Shared across the main encoding and its clip, mask and offscreen
+/// encodings.
 struct Walk {
     paths_seen: usize,
+    /// The size of the final image: bounds filter layers as in resvg.
+    canvas: (u32, u32),
+    /// Offscreen scenes open around the current node.
+    depth: u32,
+    /// Pixels of the offscreen images made so far.
+    offscreen_pixels: u64,
+    warnings: Vec<EncodeWarning>,
 }
+
+impl Walk {
+    fn new(canvas: (u32, u32)) -> Walk {
+        Walk {
+            paths_seen: 0,
+            canvas,
+            depth: 0,
+            offscreen_pixels: 0,
+            warnings: Vec::new(),
+        }
+    }
+
+    /// Takes `pixels` of the offscreen budget for `element`, or says why
+    /// not (a warning) and leaves it out.
+    fn reserve(&mut self, pixels: u64, element: &str) -> bool {
+        if self.depth >= MAX_DEPTH {
+            self.warn(
+                element,
+                format!("nested more than {MAX_DEPTH} offscreen levels deep; not drawn"),
+            );
+            return false;
+        }
+        if self.offscreen_pixels.saturating_add(pixels) > MAX_TOTAL_PIXELS {
+            self.warn(
+                element,
+                format!(
+                    "its {pixels} px image would take the scene's offscreen images past \
+                     {MAX_TOTAL_PIXELS} px; not drawn"
+                ),
+            );
+            return false;
+        }
+        self.offscreen_pixels += pixels;
+        true
+    }
+
+    fn warn(&mut self, element: &str, problem: String) {
+        let w = EncodeWarning::Offscreen {
+            element: element.to_string(),
+            problem,
+        };
+        if !self.warnings.contains(&w) {
+            self.warnings.push(w);
+        }
+    }
+}
+
+/// A pattern tile already made in this encoding: the pattern (by
+/// identity), the tile size and the bits of the content scale.
+type TileKey = (usize, u32, u32, u32, u32);
 
 struct Builder {
     out: EncodingBuilder,
@@ -52,6 +112,9 @@ struct Builder {
     clip_mode: bool,
     /// Leave out paint that cannot change a pixel ([`crate::Skipped`]).
     skip_unseen: bool,
+    /// Tiles made for this encoding (the image, or `None` for a tile that
+    /// draws nothing), so a pattern painted many times is drawn once.
+    tiles: BTreeMap<TileKey, Option<u32>>,
 }
 
 /// A clip path encoded on its own, waiting to be written after the content
@@ -90,11 +153,40 @@ fn encode_inner(
             what: "transform",
         });
     }
-    let mut walk = Walk { paths_seen: 0 };
+    let mut walk = Walk::new((opts.width, opts.height));
     let mut b = Builder::new(opts.width, opts.height, false);
     b.skip_unseen = skip_unseen;
     b.group(tree.root(), root, &mut walk)?;
-    Ok(b.finish())
+    let mut enc = b.finish();
+    enc.warnings = walk.warnings;
+    Ok(enc)
+}
+
+/// Encodes the children of `group` drawn with `transform` (the group's user
+/// space to pixels; its own transform is not applied) into a `width ×
+/// height` scene: what a filter's feImage draws (`strokex_filter::
+/// GroupRenderer`). Paint that cannot change a pixel is left out.
+pub fn encode_group(
+    group: &usvg::Group,
+    transform: Transform,
+    width: u32,
+    height: u32,
+) -> Result<Encoding, EncodeError> {
+    let ts = Affine::from_transform(transform);
+    if ts.to_f32().is_none() {
+        return Err(non_finite("feImage content".into(), "transform"));
+    }
+    let mut walk = Walk::new((width, height));
+    let mut b = Builder::new(width, height, false);
+    b.skip_unseen = true;
+    let root = b.out.begin_group(Group::plain());
+    for child in group.children() {
+        b.child(child, root, ts, &mut walk)?;
+    }
+    b.close_root();
+    let mut enc = b.finish();
+    enc.warnings = walk.warnings;
+    Ok(enc)
 }
 
 fn non_finite(element: String, what: &'static str) -> EncodeError {
@@ -145,7 +237,35 @@ impl Builder {
             unsupported: BTreeSet::new(),
             clip_mode,
             skip_unseen: false,
+            tiles: BTreeMap::new(),
         }
+    }
+
+    /// Closes the root group of an offscreen scene, or leaves the scene
+    /// empty when it draws nothing.
+    fn close_root(&mut self) {
+        if self.out.enc.draws.is_empty() {
+            self.out.enc.scene.clear();
+            self.out.enc.groups.clear();
+        } else {
+            self.out.end_group();
+        }
+    }
+
+    /// A sub-builder for an offscreen scene of `w × h` pixels, with its
+    /// root group open (index 0).
+    fn offscreen(&self, w: u32, h: u32) -> (Builder, u32) {
+        let mut sub = Builder::new(w, h, false);
+        sub.skip_unseen = self.skip_unseen;
+        let root = sub.out.begin_group(Group::plain());
+        (sub, root)
+    }
+
+    /// Appends an image source, returning its index.
+    fn push_image(&mut self, src: ImageSource) -> u32 {
+        let i = self.out.enc.images.len() as u32;
+        self.out.enc.images.push(src);
+        i
     }
 
     fn finish(self) -> Encoding {
@@ -200,9 +320,6 @@ impl Builder {
             isolate,
             ..Group::plain()
         });
-        if !self.clip_mode && !g.filters().is_empty() {
-            self.mark_unsupported(idx, "filter");
-        }
         // A transform that overflows f32 is an error where it is used (a
         // path, a clip), which names that element.
         let mut clip = None;
@@ -221,8 +338,12 @@ impl Builder {
             Some(m) if !self.clip_mode => self.masks(m, ts, walk)?,
             _ => Vec::new(),
         };
-        for child in g.children() {
-            self.child(child, idx, ts, walk)?;
+        if !self.clip_mode && !g.filters().is_empty() {
+            self.filtered(g, ts, walk)?;
+        } else {
+            for child in g.children() {
+                self.child(child, idx, ts, walk)?;
+            }
         }
         if self.out.enc.draws.len() == draws_at {
             // The group draws nothing, so neither it nor its clip can change
@@ -308,6 +429,197 @@ impl Builder {
             next = m.mask();
         }
         Ok(out)
+    }
+
+    /// The content of a group with filters, whose transform to pixels is
+    /// `ts`, as resvg 0.50 draws it (`render_group` / `render_layer`): the
+    /// children are drawn offscreen into the layer `strokex_filter::
+    /// try_filter_layer` places (a scale-only space, so filters stay sharp
+    /// under zoom), the filters run over it, and the group's content here
+    /// is that one image, painted over the layer's rectangle through
+    /// `layer_to_device` with bilinear sampling. The group keeps its clip,
+    /// masks, opacity and blend mode, which then apply to the filtered
+    /// layer (filter first, then clip, mask and opacity, as resvg).
+    ///
+    /// A layer that cannot be placed (an empty or non-finite region, a
+    /// degenerate transform) draws nothing, as in resvg; one that would
+    /// pass `strokex_filter::Limits` draws nothing and is a warning.
+    fn filtered(
+        &mut self,
+        g: &usvg::Group,
+        ts: Affine,
+        walk: &mut Walk,
+    ) -> Result<(), EncodeError> {
+        let name = || {
+            if g.id().is_empty() {
+                "filtered group".to_string()
+            } else {
+                g.id().to_string()
+            }
+        };
+        let dev = ts.to_f32().ok_or_else(|| non_finite(name(), "transform"))?;
+        let limits = strokex_filter::Limits::default();
+        let layer = match strokex_filter::try_filter_layer(
+            g,
+            offscreen::to_usvg(dev),
+            walk.canvas,
+            &limits,
+        ) {
+            Ok(l) => l,
+            Err(problem @ strokex_filter::Problem::ImageTooLarge { .. }) => {
+                let w = EncodeWarning::Filter(strokex_filter::Warning {
+                    filter_id: g
+                        .filters()
+                        .first()
+                        .map(|f| f.id().to_string())
+                        .unwrap_or_default(),
+                    problem,
+                });
+                if !walk.warnings.contains(&w) {
+                    walk.warnings.push(w);
+                }
+                return Ok(());
+            }
+            Err(_) => return Ok(()),
+        };
+        let (w, h) = (layer.rect.width, layer.rect.height);
+        let to_device = Affine::from_usvg(layer.layer_to_device())
+            .to_f32()
+            .ok_or_else(|| non_finite(name(), "transform"))?;
+        let corners = [
+            [0.0, 0.0],
+            [w as f32, 0.0],
+            [w as f32, h as f32],
+            [0.0, h as f32],
+        ];
+        if self.skip_unseen && !self.may_touch_output(device_bounds(to_device, &corners), 0.0) {
+            self.out.enc.skipped.culled += 1;
+            return Ok(());
+        }
+        if !walk.reserve(u64::from(w) * u64::from(h), &name()) {
+            return Ok(());
+        }
+        let (mut sub, root) = self.offscreen(w, h);
+        walk.depth += 1;
+        let lts = Affine::from_usvg(layer.layer_transform);
+        for child in g.children() {
+            sub.child(child, root, lts, walk)?;
+        }
+        walk.depth -= 1;
+        sub.close_root();
+        let enc = sub.finish();
+        self.unsupported.extend(enc.unsupported.iter().copied());
+        let image = self.push_image(ImageSource::Scene(Box::new(SubScene {
+            encoding: enc,
+            filters: g.filters().to_vec(),
+            filter_transform: layer.layer_transform,
+        })));
+        let draw = Draw {
+            paint: Paint::Image(ImagePaint {
+                image,
+                transform: to_device,
+                quality: ImageQuality::Bilinear,
+                extend: Extend::Pad,
+            }),
+            opacity: 1.0,
+            id: g.id().to_string(),
+        };
+        let rect = Subpath::polyline(&corners, true);
+        self.push(
+            &[rect],
+            to_device,
+            crate::style::fill_style(usvg::FillRule::NonZero),
+            draw,
+        )
+        .map_err(|w| non_finite(name(), w))
+    }
+
+    /// A pattern paint for a path drawn with `full`: its tile drawn
+    /// offscreen at device resolution and painted repeated, bicubic, as
+    /// resvg 0.50 paints patterns (geometry in [`crate::offscreen`]).
+    /// `None` when the tile paints nothing (it rounds to zero pixels, its
+    /// content draws nothing, or it is left out for the offscreen bounds).
+    fn pattern_paint(
+        &mut self,
+        pat: &Arc<usvg::Pattern>,
+        full: Affine,
+        walk: &mut Walk,
+    ) -> Result<Option<Paint>, EncodeError> {
+        let name = || format!("pattern {}", pat.id());
+        let m = full.then_apply(Affine::from_usvg(pat.transform()));
+        let [a, b, c, d, _, _] = m.0.map(|v| v as f32);
+        let (sx, sy) = (a.hypot(b), c.hypot(d));
+        let r = pat.rect();
+        let Some(((tw, th), reduced)) = offscreen::tile_size(r.width(), r.height(), sx, sy) else {
+            return Ok(None);
+        };
+        let (csx, csy) = (tw as f32 / r.width(), th as f32 / r.height());
+        let key = (
+            Arc::as_ptr(pat) as usize,
+            tw,
+            th,
+            csx.to_bits(),
+            csy.to_bits(),
+        );
+        let image = match self.tiles.get(&key) {
+            Some(&known) => known,
+            None => {
+                if reduced {
+                    walk.warn(
+                        &name(),
+                        format!(
+                            "its tile is drawn at {tw} x {th} px, below device resolution \
+                             (at most {} px a tile)",
+                            offscreen::MAX_TILE_PIXELS
+                        ),
+                    );
+                }
+                let made = if walk.reserve(u64::from(tw) * u64::from(th), &name()) {
+                    let (mut sub, root) = self.offscreen(tw, th);
+                    walk.depth += 1;
+                    let content = Affine([f64::from(csx), 0.0, 0.0, f64::from(csy), 0.0, 0.0]);
+                    for child in pat.root().children() {
+                        sub.child(child, root, content, walk)?;
+                    }
+                    walk.depth -= 1;
+                    sub.close_root();
+                    let enc = sub.finish();
+                    self.unsupported.extend(enc.unsupported.iter().copied());
+                    (!enc.draws.is_empty()).then(|| {
+                        self.push_image(ImageSource::Scene(Box::new(SubScene {
+                            encoding: enc,
+                            filters: Vec::new(),
+                            filter_transform: usvg::Transform::identity(),
+                        })))
+                    })
+                } else {
+                    None
+                };
+                self.tiles.insert(key, made);
+                made
+            }
+        };
+        let Some(image) = image else {
+            return Ok(None);
+        };
+        let tile_to_pattern = Affine([
+            f64::from(1.0 / csx),
+            0.0,
+            0.0,
+            f64::from(1.0 / csy),
+            f64::from(r.x()),
+            f64::from(r.y()),
+        ]);
+        let transform = m
+            .then_apply(tile_to_pattern)
+            .to_f32()
+            .ok_or_else(|| non_finite(name(), "transform"))?;
+        Ok(Some(Paint::Image(ImagePaint {
+            image,
+            transform,
+            quality: ImageQuality::Bicubic,
+            extend: Extend::Repeat,
+        })))
     }
 
     /// One child of group `idx`, whose transform is `ts`.
@@ -565,7 +877,15 @@ impl Builder {
                     continue;
                 }
             }
-            let paint = crate::paint::convert(paint, full).map_err(|w| non_finite(element(), w))?;
+            let paint = match paint {
+                usvg::Paint::Pattern(pat) => match self.pattern_paint(pat, full, walk)? {
+                    Some(p) => p,
+                    None => continue,
+                },
+                other => {
+                    crate::paint::convert(other, full).map_err(|w| non_finite(element(), w))?
+                }
+            };
             if let Paint::Unsupported(what) = paint {
                 self.unsupported.insert(what);
             }
@@ -603,6 +923,26 @@ impl Builder {
             .try_path(transform, &style, draw, subpaths)
             .map(|_| ())
     }
+}
+
+/// Device-space bounds `[x0, y0, x1, y1]` of `pts` mapped by `t`.
+fn device_bounds(t: Transform, pts: &[[f32; 2]]) -> [f32; 4] {
+    let mut b = [
+        f32::INFINITY,
+        f32::INFINITY,
+        f32::NEG_INFINITY,
+        f32::NEG_INFINITY,
+    ];
+    for &p in pts {
+        let o = t.apply(p);
+        b = [
+            b[0].min(o[0]),
+            b[1].min(o[1]),
+            b[2].max(o[0]),
+            b[3].max(o[1]),
+        ];
+    }
+    b
 }
 
 /// How far a stroke reaches beyond its path, in half-widths: a miter join up

@@ -26,6 +26,11 @@ fn testdata_tree(rel: &str) -> usvg::Tree {
     parse(&text)
 }
 
+/// A whole SVG document, encoded with nothing culled.
+fn full(svg: &str) -> Encoding {
+    encode_tree(&parse(svg))
+}
+
 fn testdata(rel: &str) -> Encoding {
     encode_tree(&testdata_tree(rel))
 }
@@ -310,18 +315,102 @@ fn gradient_bbox_units_and_transform() {
 }
 
 #[test]
-fn pattern_is_unsupported_paint_and_masks_and_blending_are_encoded() {
+fn patterns_and_filters_are_offscreen_scenes_masks_and_blending_are_encoded() {
     let e = testdata("unsupported/pattern-mask-filter.svg");
-    assert_eq!(e.draws[0].paint, Paint::Unsupported("pattern"));
-    assert_eq!(e.unsupported, vec!["filter", "pattern"]);
+    assert!(e.unsupported.is_empty(), "{:?}", e.unsupported);
+    // The pattern fill: its 16 x 16 tile (a scale-1 canvas) repeated,
+    // bicubic, through the pattern's place (userSpaceOnUse, at 0, 0).
+    let Paint::Image(tile) = &e.draws[0].paint else {
+        panic!("{:?}", e.draws[0].paint);
+    };
+    assert_eq!(tile.extend, strokex_encode::Extend::Repeat);
+    assert_eq!(tile.quality, strokex_encode::ImageQuality::Bicubic);
+    assert_eq!(tile.transform, strokex_encode::Transform::IDENTITY);
+    let strokex_encode::ImageSource::Scene(sub) = &e.images[tile.image as usize] else {
+        panic!("not a sub-scene");
+    };
+    assert!(!sub.is_filter_layer());
+    assert_eq!((sub.encoding.width, sub.encoding.height), (16, 16));
+    assert_eq!(sub.encoding.draws.len(), 1, "the circle");
+    // The filtered group: one layer image, padded, bilinear, with the blur.
+    let layers: Vec<_> = e
+        .images
+        .iter()
+        .filter_map(|i| match i {
+            strokex_encode::ImageSource::Scene(s) if s.is_filter_layer() => Some(s),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(layers.len(), 1);
+    assert_eq!(layers[0].filters.len(), 1);
+    assert_eq!(layers[0].encoding.draws.len(), 1, "the green rect");
     let with =
         |f: &dyn Fn(&strokex_encode::Group) -> bool| e.groups.iter().filter(|g| f(g)).count();
-    assert_eq!(with(&|g| g.unsupported.contains(&"filter")), 1);
     assert_eq!(with(&|g| g.masked), 1);
     assert_eq!(with(&|g| g.blend != strokex_encode::BlendMode::Normal), 1);
-    assert!(e.groups.iter().all(|g| !g.unsupported.contains(&"mask")));
+    assert!(e.groups.iter().all(|g| g.unsupported.is_empty()));
     let tree = testdata_tree("unsupported/pattern-mask-filter.svg");
     crate::model::check_roundtrip(&tree, &encode_tree(&tree)).unwrap();
+}
+
+/// A pattern painted by many paths is drawn once; a nested pattern is a
+/// tile inside the tile; a tile rounding to 0 px paints nothing.
+#[test]
+fn pattern_tiles_are_shared_nested_and_bounded() {
+    let e = full(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="100" height="100">
+          <pattern id="inner" width="2" height="2" patternUnits="userSpaceOnUse">
+            <rect width="1" height="1" fill="red"/>
+          </pattern>
+          <pattern id="outer" width="10" height="10" patternUnits="userSpaceOnUse">
+            <rect width="5" height="5" fill="url(#inner)"/>
+          </pattern>
+          <pattern id="tiny" width="0.2" height="0.2" patternUnits="userSpaceOnUse">
+            <rect width="1" height="1" fill="blue"/>
+          </pattern>
+          <rect width="50" height="50" fill="url(#outer)"/>
+          <rect x="50" width="50" height="50" fill="url(#outer)"/>
+          <rect y="50" width="50" height="50" fill="url(#tiny)"/>
+        </svg>"#,
+    );
+    assert_eq!(e.draws.len(), 2, "the tiny pattern paints nothing");
+    assert_eq!(e.images.len(), 1, "one tile for both rects");
+    let strokex_encode::ImageSource::Scene(outer) = &e.images[0] else {
+        panic!()
+    };
+    assert_eq!((outer.encoding.width, outer.encoding.height), (10, 10));
+    assert!(matches!(
+        outer.encoding.images.as_slice(),
+        [strokex_encode::ImageSource::Scene(inner)] if inner.encoding.width == 2
+    ));
+    assert!(e.warnings.is_empty(), "{:?}", e.warnings);
+}
+
+/// A tile that would pass the size limit is drawn smaller, with a warning;
+/// the offscreen images of a scene stay within their total.
+#[test]
+fn huge_pattern_tiles_are_reduced_and_warned() {
+    let e = full(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="100" height="100">
+          <pattern id="big" width="100" height="100" patternUnits="userSpaceOnUse"
+                   patternTransform="scale(1000)">
+            <rect width="50" height="50" fill="red"/>
+          </pattern>
+          <rect width="100" height="100" fill="url(#big)"/>
+        </svg>"#,
+    );
+    let strokex_encode::ImageSource::Scene(tile) = &e.images[0] else {
+        panic!()
+    };
+    let px = u64::from(tile.encoding.width) * u64::from(tile.encoding.height);
+    assert!(px <= strokex_encode::offscreen::MAX_TILE_PIXELS, "{px}");
+    assert!(
+        e.warnings
+            .iter()
+            .any(|w| w.to_string().contains("pattern big")),
+        "{:?}",
+        e.warnings
+    );
 }
 
 #[test]

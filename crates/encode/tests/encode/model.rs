@@ -179,6 +179,21 @@ pub enum Expected {
         path: ExpectedPath,
         clip: bool,
     },
+    /// The content of a group with filters: one path, the layer's
+    /// rectangle `path` painted (bilinear, padded) with an offscreen scene
+    /// of `size` pixels holding `content` (the group's children at the
+    /// layer transform) and the group's `filters` filters.
+    Layer {
+        path: ExpectedPath,
+        size: (u32, u32),
+        filters: usize,
+        content: Vec<Expected>,
+    },
+}
+
+/// Whether an item draws (a path or a filter layer).
+fn draws(e: &Expected) -> bool {
+    matches!(e, Expected::Path { .. } | Expected::Layer { .. })
 }
 
 /// The expected scene stream of a tree, walked as resvg's renderer does:
@@ -187,13 +202,65 @@ pub enum Expected {
 pub fn expected_scene(tree: &usvg::Tree) -> Vec<Expected> {
     let mut out = Vec::new();
     let id = ts_array(usvg::Transform::identity()).map(f64::from);
+    let size = tree.size();
+    let canvas = (
+        (size.width().ceil() as u32).max(1),
+        (size.height().ceil() as u32).max(1),
+    );
     group(
         tree.root(),
         mul(to_ts(id), tree.root().transform()),
         false,
+        canvas,
         &mut out,
     );
     out
+}
+
+/// The layer of a group with filters: strokex-filter places it (its own
+/// tests check that against resvg), the model checks what is drawn in it.
+fn filter_layer(g: &usvg::Group, ts: [f64; 6], canvas: (u32, u32), out: &mut Vec<Expected>) {
+    let Ok(layer) =
+        strokex_filter::try_filter_layer(g, to_ts(ts), canvas, &strokex_filter::Limits::default())
+    else {
+        return;
+    };
+    let (w, h) = (layer.rect.width as f32, layer.rect.height as f32);
+    let rect = Sub {
+        start: [0.0, 0.0],
+        segs: vec![
+            Segment::Line([[0.0, 0.0], [w, 0.0]]),
+            Segment::Line([[w, 0.0], [w, h]]),
+            Segment::Line([[w, h], [0.0, h]]),
+            Segment::Line([[0.0, h], [0.0, 0.0]]),
+        ],
+        closed: true,
+    };
+    let mut content = vec![Expected::Begin {
+        opacity: 1.0,
+        clipped: false,
+        masked: false,
+        blend: strokex_encode::BlendMode::Normal,
+        isolate: false,
+    }];
+    let lts = mul(layer.layer_transform, usvg::Transform::identity());
+    children(g, lts, false, canvas, &mut content);
+    if content.iter().any(draws) {
+        content.push(Expected::End);
+    } else {
+        content.clear();
+    }
+    out.push(Expected::Layer {
+        path: ExpectedPath {
+            id: g.id().to_string(),
+            stroke: false,
+            transform: layer.layer_to_device(),
+            subpaths: vec![rect],
+        },
+        size: (layer.rect.width, layer.rect.height),
+        filters: g.filters().len(),
+        content,
+    });
 }
 
 /// Paths of the main drawing only, in draw order.
@@ -209,7 +276,7 @@ pub fn expected_paths(tree: &usvg::Tree) -> Vec<ExpectedPath> {
 
 /// A group whose transform to pixels is `ts` (its own included); `clip`:
 /// inside a clip path.
-fn group(g: &usvg::Group, ts: [f64; 6], clip: bool, out: &mut Vec<Expected>) {
+fn group(g: &usvg::Group, ts: [f64; 6], clip: bool, canvas: (u32, u32), out: &mut Vec<Expected>) {
     let start = out.len();
     let opacity = if clip { 1.0 } else { g.opacity().get() };
     let (blend, isolate) = if clip {
@@ -225,11 +292,16 @@ fn group(g: &usvg::Group, ts: [f64; 6], clip: bool, out: &mut Vec<Expected>) {
         isolate,
     });
     let clip_items = g.clip_path().map(|c| clip_stream(c, ts));
-    let mask_items = g.mask().filter(|_| !clip).map(|m| mask_streams(m, ts));
-    children(g, ts, clip, out);
-    let drew = out[start..]
-        .iter()
-        .any(|e| matches!(e, Expected::Path { .. }));
+    let mask_items = g
+        .mask()
+        .filter(|_| !clip)
+        .map(|m| mask_streams(m, ts, canvas));
+    if !clip && !g.filters().is_empty() {
+        filter_layer(g, ts, canvas, out);
+    } else {
+        children(g, ts, clip, canvas, out);
+    }
+    let drew = out[start..].iter().any(draws);
     if !drew {
         out.truncate(start);
         return;
@@ -255,14 +327,20 @@ fn group(g: &usvg::Group, ts: [f64; 6], clip: bool, out: &mut Vec<Expected>) {
 }
 
 /// The children of `g` drawn with `ts`.
-fn children(g: &usvg::Group, ts: [f64; 6], clip: bool, out: &mut Vec<Expected>) {
+fn children(
+    g: &usvg::Group,
+    ts: [f64; 6],
+    clip: bool,
+    canvas: (u32, u32),
+    out: &mut Vec<Expected>,
+) {
     for n in g.children() {
         match n {
-            usvg::Node::Group(c) => group(c, mul(to_ts(ts), c.transform()), clip, out),
+            usvg::Node::Group(c) => group(c, mul(to_ts(ts), c.transform()), clip, canvas, out),
             usvg::Node::Text(t) => {
                 let f = t.flattened();
                 if !f.children().is_empty() {
-                    group(f, mul(to_ts(ts), f.transform()), clip, out)
+                    group(f, mul(to_ts(ts), f.transform()), clip, canvas, out)
                 }
             }
             usvg::Node::Image(_) => {}
@@ -274,7 +352,7 @@ fn children(g: &usvg::Group, ts: [f64; 6], clip: bool, out: &mut Vec<Expected>) 
 /// The mask spans of a group's mask chain: each a plain group holding the
 /// mask's content, clipped to the mask's region (an empty span when the
 /// content draws nothing).
-fn mask_streams(first: &usvg::Mask, ts: [f64; 6]) -> Vec<Expected> {
+fn mask_streams(first: &usvg::Mask, ts: [f64; 6], canvas: (u32, u32)) -> Vec<Expected> {
     let mut out = Vec::new();
     let mut next = Some(first);
     while let Some(m) = next {
@@ -284,8 +362,8 @@ fn mask_streams(first: &usvg::Mask, ts: [f64; 6]) -> Vec<Expected> {
         };
         out.push(Expected::BeginMask(kind));
         let mut content = Vec::new();
-        children(m.root(), ts, false, &mut content);
-        if content.iter().any(|e| matches!(e, Expected::Path { .. })) {
+        children(m.root(), ts, false, canvas, &mut content);
+        if content.iter().any(draws) {
             out.push(Expected::Begin {
                 opacity: 1.0,
                 clipped: true,
@@ -354,7 +432,7 @@ fn clip_stream(c: &usvg::ClipPath, group_base: [f64; 6]) -> Vec<Expected> {
     let base = mul(to_ts(group_base), c.transform());
     let mut out = Vec::new();
     // The clip's root is walked for its children only (resvg).
-    group(c.root(), base, true, &mut out);
+    group(c.root(), base, true, (1, 1), &mut out);
     if let Some(inner) = c.clip_path() {
         out.push(Expected::BeginClip);
         out.extend(clip_stream(inner, group_base));
@@ -385,11 +463,15 @@ fn path(p: &usvg::Path, ts: [f64; 6], clip: bool, out: &mut Vec<Expected>) {
         return;
     }
     let mut both = vec![];
-    if p.fill().is_some() {
-        both.push((false, expected_fill(&src)));
+    if let Some(f) = p.fill() {
+        if paints(f.paint(), ts) {
+            both.push((false, expected_fill(&src)));
+        }
     }
-    if p.stroke().is_some() {
-        both.push((true, expected_stroke(&src)));
+    if let Some(s) = p.stroke() {
+        if paints(s.paint(), ts) {
+            both.push((true, expected_stroke(&src)));
+        }
     }
     if p.paint_order() == usvg::PaintOrder::StrokeAndFill {
         both.reverse();
@@ -408,6 +490,33 @@ fn path(p: &usvg::Path, ts: [f64; 6], clip: bool, out: &mut Vec<Expected>) {
             clip: false,
         });
     }
+}
+
+/// Whether a paint can paint anything: a pattern paints nothing when its
+/// tile rounds to no pixel at device scale or its content draws nothing
+/// (resvg cannot make such a tile).
+fn paints(paint: &usvg::Paint, ts: [f64; 6]) -> bool {
+    let usvg::Paint::Pattern(pat) = paint else {
+        return true;
+    };
+    let m = ts_array(to_ts(mul(to_ts(ts), pat.transform())));
+    let (sx, sy) = (m[0].hypot(m[1]), m[2].hypot(m[3]));
+    let r = pat.rect();
+    let (w, h) = ((r.width() * sx).round(), (r.height() * sy).round());
+    if !(w >= 1.0 && h >= 1.0) {
+        return false;
+    }
+    let scale = [
+        f64::from(w / r.width()),
+        0.0,
+        0.0,
+        f64::from(h / r.height()),
+        0.0,
+        0.0,
+    ];
+    let mut content = Vec::new();
+    children(pat.root(), scale, false, (w as u32, h as u32), &mut content);
+    content.iter().any(draws)
 }
 
 pub fn parse(svg: &str) -> usvg::Tree {
@@ -453,8 +562,12 @@ fn to_ts(m: [f64; 6]) -> usvg::Transform {
 /// flag, and every path decoded against its expected subpaths, transform
 /// and style; returns a description of the first difference.
 pub fn check_roundtrip(tree: &usvg::Tree, enc: &Encoding) -> Result<(), String> {
+    check_scene(enc, &expected_scene(tree))
+}
+
+/// [`check_roundtrip`] of one scene (the main one or an offscreen one).
+fn check_scene(enc: &Encoding, expected: &[Expected]) -> Result<(), String> {
     let decoded = strokex_encode::decode(enc).map_err(|e| format!("decode: {e}"))?;
-    let expected = expected_scene(tree);
     if enc.scene.len() != expected.len() {
         return Err(format!(
             "{} scene items, {} expected",
@@ -462,7 +575,7 @@ pub fn check_roundtrip(tree: &usvg::Tree, enc: &Encoding) -> Result<(), String> 
             expected.len()
         ));
     }
-    for (at, (item, want)) in enc.scene.iter().zip(&expected).enumerate() {
+    for (at, (item, want)) in enc.scene.iter().zip(expected).enumerate() {
         match (*item, want) {
             (
                 SceneItem::Begin(g),
@@ -497,6 +610,49 @@ pub fn check_roundtrip(tree: &usvg::Tree, enc: &Encoding) -> Result<(), String> 
                     .get(k as usize)
                     .ok_or(format!("item {at}: path {k} not decoded"))?;
                 check_path(k as usize, d, &enc.draws[k as usize], path, *clip)?;
+            }
+            (
+                SceneItem::Draw(k),
+                Expected::Layer {
+                    path,
+                    size,
+                    filters,
+                    content,
+                },
+            ) => {
+                let d = decoded
+                    .get(k as usize)
+                    .ok_or(format!("item {at}: path {k} not decoded"))?;
+                let draw = &enc.draws[k as usize];
+                check_path(k as usize, d, draw, path, false)?;
+                let strokex_encode::Paint::Image(ip) = &draw.paint else {
+                    return Err(format!(
+                        "item {at}: a filter layer painted {:?}",
+                        draw.paint
+                    ));
+                };
+                if ip.quality != strokex_encode::ImageQuality::Bilinear
+                    || ip.extend != strokex_encode::Extend::Pad
+                    || ip.transform != d.transform
+                {
+                    return Err(format!("item {at}: filter layer paint {ip:?}"));
+                }
+                let Some(strokex_encode::ImageSource::Scene(sub)) =
+                    enc.images.get(ip.image as usize)
+                else {
+                    return Err(format!("item {at}: image {} is not a sub-scene", ip.image));
+                };
+                if (sub.encoding.width, sub.encoding.height) != *size
+                    || sub.filters.len() != *filters
+                {
+                    return Err(format!(
+                        "item {at}: layer {} x {} with {} filters, expected {size:?} with {filters}",
+                        sub.encoding.width,
+                        sub.encoding.height,
+                        sub.filters.len()
+                    ));
+                }
+                check_scene(&sub.encoding, content).map_err(|e| format!("item {at} layer: {e}"))?;
             }
             _ => return Err(format!("item {at}: {item:?}, expected {want:?}")),
         }

@@ -79,5 +79,6 @@ fn max_scale_and_unsupported() {
         "{}",
         st.max_transform_scale
     );
-    assert_eq!(st.unsupported, vec!["filter"]);
+    // Filters are drawn (offscreen), so nothing is unsupported.
+    assert!(st.unsupported.is_empty(), "{:?}", st.unsupported);
 }
