@@ -27,6 +27,13 @@ pub enum Warning {
     /// An image usvg loaded could not be drawn: its data does not decode,
     /// or it is too large (why, in words).
     Undecodable(String),
+    /// A filter that was not applied: `id` is the filter's, `problem` why
+    /// (a region or a primitive past `strokex_filter::Limits`, ...). The
+    /// element it is on is not drawn, as resvg leaves it.
+    Filter { id: String, problem: String },
+    /// Offscreen content (a pattern tile, a filter layer, an feImage)
+    /// drawn at a lower resolution or left out, to keep the work bounded.
+    Offscreen { element: String, problem: String },
 }
 
 impl std::fmt::Display for Warning {
@@ -41,6 +48,8 @@ impl std::fmt::Display for Warning {
             Warning::UnknownElement(name) => write!(f, "unknown element <{name}> ignored"),
             Warning::Parser(msg) => write!(f, "usvg: {msg}"),
             Warning::Undecodable(why) => write!(f, "{why}; the image is not drawn"),
+            Warning::Filter { id, problem } => write!(f, "filter '{id}' not applied: {problem}"),
+            Warning::Offscreen { element, problem } => write!(f, "{element}: {problem}"),
         }
     }
 }
@@ -68,6 +77,9 @@ pub struct RenderStats {
     /// or they were loaded before), and how long that took.
     pub fonts_loaded: usize,
     pub font_load: Duration,
+    /// The offscreen scenes (filtered groups' layers, pattern tiles)
+    /// drawn before the scene, always on the CPU twins.
+    pub offscreen: crate::images::OffscreenStats,
 }
 
 /// An un-premultiplied RGBA8 image, row-major, 4 bytes a pixel: the bytes

@@ -1,43 +1,289 @@
-//! The pixels of an encoding's images, before it is rasterized: raster
-//! images of the document (PNG, JPEG, GIF, WebP) decoded with the `image`
-//! crate and premultiplied as resvg does (`⌊c · a / 255 + ½⌋` in f64, the
-//! first frame of an animation). An image that does not decode, or is
-//! larger than [`MAX_IMAGE_PIXELS`], paints nothing and is named in a
-//! warning.
+//! The pixels of an encoding's images, before it is rasterized:
+//!
+//! * raster images of the document (PNG, JPEG, GIF, WebP) decoded with the
+//!   `image` crate and premultiplied as resvg does (`⌊c · a / 255 + ½⌋` in
+//!   f64, the first frame of an animation); an image that does not decode,
+//!   or is larger than [`MAX_IMAGE_PIXELS`], paints nothing and is named in
+//!   a warning;
+//! * offscreen scenes (`ImageSource::Scene`: the layers of filtered groups
+//!   and pattern tiles, which the encoder made) drawn into premultiplied
+//!   RGBA8, as resvg holds its layers, recursively (a sub-scene may hold
+//!   images and sub-scenes of its own), always by the CPU twins (expansion
+//!   and rasterizer): so the pixels a scene paints are the same bytes
+//!   whichever backend draws the scene itself, and the GPU and CPU
+//!   renders of the scene stay byte-identical. A filtered layer then goes
+//!   through `strokex_filter::apply`, with [`SubRenderer`] drawing what
+//!   feImage references.
+//!
+//! Nesting is bounded twice: the encoder stops at
+//! `strokex_encode::offscreen::MAX_DEPTH` levels, and feImage content,
+//! which is encoded here while a filter runs, at [`MAX_FEIMAGE_DEPTH`].
 
 use std::borrow::Cow;
+use std::cell::RefCell;
 use std::sync::Arc;
+use std::time::{Duration, Instant};
 
-use strokex_encode::{Encoding, ImagePixels, ImageSource};
+use strokex_encode::{EncodeWarning, Encoding, ImagePixels, ImageSource, SubScene};
+
+use crate::Warning;
 
 /// Largest image decoded, in pixels (a 16384 × 16384 RGBA8 image is 1 GiB):
 /// a larger one is refused before its pixels are allocated.
 pub const MAX_IMAGE_PIXELS: u64 = 1 << 28;
 
-/// `enc` with every encoded image decoded (borrowed when there is none),
-/// and why each image that could not be decoded was left out.
-pub(crate) fn resolve(enc: &Encoding) -> (Cow<'_, Encoding>, Vec<String>) {
+/// Deepest nesting of feImage content drawn while a filter runs (an feImage
+/// that shows a filtered element whose filter has an feImage, ...).
+pub const MAX_FEIMAGE_DEPTH: u32 = 4;
+
+/// What drawing an encoding's offscreen scenes did (for
+/// [`crate::RenderStats`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct OffscreenStats {
+    /// Filtered groups' layers drawn and filtered (on the CPU twins).
+    pub filter_layers: usize,
+    /// Pattern tiles drawn (on the CPU twins).
+    pub pattern_tiles: usize,
+    /// Pixels of all of them.
+    pub pixels: u64,
+    /// How long drawing and filtering them took.
+    pub took: Duration,
+}
+
+/// An encoding with every image turned into pixels.
+pub(crate) struct Resolved<'a> {
+    pub enc: Cow<'a, Encoding>,
+    /// The encoder's warnings, then the images' (each once).
+    pub warnings: Vec<Warning>,
+    pub offscreen: OffscreenStats,
+}
+
+/// What one resolve collects on its way down.
+struct Collect {
+    tol: f32,
+    warnings: Vec<Warning>,
+    stats: OffscreenStats,
+}
+
+impl Collect {
+    fn warn(&mut self, w: Warning) {
+        if !self.warnings.contains(&w) {
+            self.warnings.push(w);
+        }
+    }
+}
+
+/// The library's words for an encoder warning.
+pub(crate) fn encode_warning(w: &EncodeWarning) -> Warning {
+    match w {
+        EncodeWarning::Filter(f) => Warning::Filter {
+            id: f.filter_id.clone(),
+            problem: f.problem.to_string(),
+        },
+        EncodeWarning::Offscreen { element, problem } => Warning::Offscreen {
+            element: element.clone(),
+            problem: problem.clone(),
+        },
+    }
+}
+
+/// `enc` with every encoded image decoded and every offscreen scene drawn
+/// (borrowed when there is none); `tol` is the expansion tolerance for the
+/// offscreen scenes.
+pub(crate) fn resolve(enc: &Encoding, tol: f32) -> Resolved<'_> {
+    let t = Instant::now();
+    let mut c = Collect {
+        tol,
+        warnings: Vec::new(),
+        stats: OffscreenStats::default(),
+    };
+    for w in &enc.warnings {
+        c.warn(encode_warning(w));
+    }
+    let out = resolve_in(enc, 0, &mut c);
+    c.stats.took = t.elapsed();
+    Resolved {
+        enc: out,
+        warnings: c.warnings,
+        offscreen: c.stats,
+    }
+}
+
+fn resolve_in<'a>(enc: &'a Encoding, feimage_depth: u32, c: &mut Collect) -> Cow<'a, Encoding> {
     if !enc
         .images
         .iter()
-        .any(|i| matches!(i, ImageSource::Encoded { .. }))
+        .any(|i| matches!(i, ImageSource::Encoded { .. } | ImageSource::Scene(_)))
     {
-        return (Cow::Borrowed(enc), Vec::new());
+        return Cow::Borrowed(enc);
     }
     let mut out = enc.clone();
-    let mut problems = Vec::new();
     for src in &mut out.images {
-        if let ImageSource::Encoded { kind, .. } = src {
-            *src = match decode(kind) {
-                Ok(p) => ImageSource::Pixels(p),
-                Err(why) => {
-                    problems.push(why.clone());
-                    ImageSource::Missing(why)
-                }
-            };
+        let made = match src {
+            ImageSource::Encoded { kind, .. } => decode(kind).map_err(Warning::Undecodable),
+            ImageSource::Scene(sub) => draw_sub_scene(sub, feimage_depth, c),
+            _ => continue,
+        };
+        *src = match made {
+            Ok(p) => ImageSource::Pixels(p),
+            Err(w) => {
+                let why = w.to_string();
+                c.warn(w);
+                ImageSource::Missing(why)
+            }
+        };
+    }
+    Cow::Owned(out)
+}
+
+/// Draws `enc` on the CPU twins into premultiplied RGBA8 (transparent
+/// where it draws nothing).
+fn draw_premultiplied(enc: &Encoding, tol: f32) -> Result<Vec<u8>, String> {
+    strokex_raster::check_size(enc.width, enc.height).map_err(|e| e.to_string())?;
+    if enc.draws.is_empty() {
+        return Ok(vec![0; enc.width as usize * enc.height as usize * 4]);
+    }
+    let soup = strokex_stroke::expand_cpu(enc, tol).map_err(|e| e.to_string())?;
+    let r = strokex_raster::render_premultiplied(enc, &soup).map_err(|e| e.to_string())?;
+    Ok(r.image.rgba)
+}
+
+/// One offscreen scene's pixels: its images first, then its content, then
+/// its filters.
+fn draw_sub_scene(
+    sub: &SubScene,
+    feimage_depth: u32,
+    c: &mut Collect,
+) -> Result<ImagePixels, Warning> {
+    let offscreen = |problem: String| Warning::Offscreen {
+        element: if sub.is_filter_layer() {
+            format!("filter {}", filter_names(sub))
+        } else {
+            "pattern".into()
+        },
+        problem,
+    };
+    let inner = resolve_in(&sub.encoding, feimage_depth, c);
+    let (w, h) = (inner.width, inner.height);
+    let rgba = draw_premultiplied(&inner, c.tol).map_err(offscreen)?;
+    c.stats.pixels += u64::from(w) * u64::from(h);
+    let rgba = if sub.is_filter_layer() {
+        c.stats.filter_layers += 1;
+        let mut px = strokex_filter::Pixmap::from_vec(w, h, rgba)
+            .ok_or_else(|| offscreen("the layer has no pixels".into()))?;
+        let renderer = SubRenderer {
+            tol: c.tol,
+            depth: feimage_depth + 1,
+            warnings: RefCell::new(Vec::new()),
+        };
+        let problems = strokex_filter::apply(
+            &sub.filters,
+            sub.filter_transform,
+            &mut px,
+            &renderer,
+            &strokex_filter::Limits::default(),
+        );
+        for p in problems {
+            c.warn(Warning::Filter {
+                id: p.filter_id.clone(),
+                problem: p.problem.to_string(),
+            });
+        }
+        for w in renderer.warnings.into_inner() {
+            c.warn(w);
+        }
+        px.into_vec()
+    } else {
+        c.stats.pattern_tiles += 1;
+        rgba
+    };
+    Ok(ImagePixels {
+        width: w,
+        height: h,
+        data: Arc::new(rgba),
+    })
+}
+
+fn filter_names(sub: &SubScene) -> String {
+    sub.filters
+        .iter()
+        .map(|f| f.id())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Draws what a filter's feImage references ([`strokex_filter::
+/// GroupRenderer`]): the group's children encoded at the target's size
+/// (`strokex_encode::encode_group`), their images and offscreen scenes
+/// drawn, then the whole on the CPU twins, composited source-over onto the
+/// target. Beyond [`MAX_FEIMAGE_DEPTH`] it draws nothing and warns.
+#[derive(Debug)]
+pub struct SubRenderer {
+    tol: f32,
+    depth: u32,
+    warnings: RefCell<Vec<Warning>>,
+}
+
+impl SubRenderer {
+    fn warn(&self, w: Warning) {
+        let mut ws = self.warnings.borrow_mut();
+        if !ws.contains(&w) {
+            ws.push(w);
         }
     }
-    (Cow::Owned(out), problems)
+}
+
+impl strokex_filter::GroupRenderer for SubRenderer {
+    fn render(
+        &self,
+        group: &usvg::Group,
+        transform: usvg::Transform,
+        target: &mut strokex_filter::Pixmap,
+    ) {
+        let feimage = |problem: String| Warning::Offscreen {
+            element: "feImage".into(),
+            problem,
+        };
+        if self.depth > MAX_FEIMAGE_DEPTH {
+            self.warn(feimage(format!(
+                "nested more than {MAX_FEIMAGE_DEPTH} feImage levels deep; not drawn"
+            )));
+            return;
+        }
+        let t = transform;
+        let ts = strokex_encode::Transform([t.sx, t.ky, t.kx, t.sy, t.tx, t.ty]);
+        let enc = match strokex_encode::encode_group(group, ts, target.width(), target.height()) {
+            Ok(e) => e,
+            Err(e) => {
+                self.warn(feimage(e.to_string()));
+                return;
+            }
+        };
+        let mut c = Collect {
+            tol: self.tol,
+            warnings: enc.warnings.iter().map(encode_warning).collect(),
+            stats: OffscreenStats::default(),
+        };
+        let inner = resolve_in(&enc, self.depth, &mut c);
+        for w in c.warnings {
+            self.warn(w);
+        }
+        match draw_premultiplied(&inner, self.tol) {
+            Ok(src) => source_over(&src, target.data_mut()),
+            Err(e) => self.warn(feimage(e)),
+        }
+    }
+}
+
+/// `dst = src + dst · (1 − src_α)` on premultiplied RGBA8, rounded.
+fn source_over(src: &[u8], dst: &mut [u8]) {
+    for (s, d) in src.chunks_exact(4).zip(dst.chunks_exact_mut(4)) {
+        let inv = 255 - u32::from(s[3]);
+        for k in 0..4 {
+            let v = u32::from(s[k]) + (u32::from(d[k]) * inv + 127) / 255;
+            d[k] = v.min(255) as u8;
+        }
+    }
 }
 
 /// Decodes one raster image to premultiplied RGBA8.
@@ -76,7 +322,6 @@ pub fn decode(kind: &usvg::ImageKind) -> Result<ImagePixels, String> {
         data: Arc::new(rgba),
     })
 }
-
 #[cfg(test)]
 mod tests {
     use super::*;

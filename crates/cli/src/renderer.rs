@@ -130,8 +130,8 @@ impl Renderer {
     /// used.
     pub fn render_encoding(&self, enc: &Encoding, options: &Options) -> Result<Image, Error> {
         check_tolerance(options.tolerance)?;
-        let (enc, image_problems) = crate::images::resolve(enc);
-        let enc = enc.as_ref();
+        let resolved = crate::images::resolve(enc, options.tolerance);
+        let enc = resolved.enc.as_ref();
         let target = self.devices.target(options.backend, enc)?;
         let t = Instant::now();
         let soup = target.expand(enc, options.tolerance)?;
@@ -149,7 +149,7 @@ impl Renderer {
         if !not_drawn.is_empty() {
             warnings.push(Warning::NotDrawn(not_drawn.into_iter().collect()));
         }
-        warnings.extend(image_problems.into_iter().map(Warning::Undecodable));
+        warnings.extend(resolved.warnings);
         let img = rendered.image;
         Ok(Image {
             width: img.width,
@@ -165,6 +165,7 @@ impl Renderer {
                 expand_backend: target.name(),
                 raster_backend,
                 adapter: target.adapter(),
+                offscreen: resolved.offscreen,
                 ..RenderStats::default()
             },
         })

@@ -34,6 +34,10 @@ pub struct SceneStats {
     pub unsupported: Vec<&'static str>,
     /// Paint left out by the encoder (outside the output, or invisible).
     pub skipped: crate::Skipped,
+    /// Offscreen scenes ([`crate::SubScene`]), nested ones included:
+    /// layers of filtered groups, and pattern tiles.
+    pub filter_layers: usize,
+    pub pattern_tiles: usize,
 }
 
 /// Which stages a scene needs.
@@ -83,6 +87,19 @@ impl SceneStats {
             skipped: enc.skipped,
             ..SceneStats::default()
         };
+        let mut stack: Vec<&Encoding> = vec![enc];
+        while let Some(e) = stack.pop() {
+            for img in &e.images {
+                if let crate::ImageSource::Scene(sub) = img {
+                    if sub.is_filter_layer() {
+                        st.filter_layers += 1;
+                    } else {
+                        st.pattern_tiles += 1;
+                    }
+                    stack.push(&sub.encoding);
+                }
+            }
+        }
         for style in &enc.styles_per_path() {
             match style {
                 Style::Fill(_) => st.fill_paths += 1,

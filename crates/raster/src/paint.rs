@@ -21,7 +21,7 @@
 //! Stops live in a shared buffer, two `vec4<f32>` per stop: `[offset, 0, 0,
 //! 0]`, then the straight (not premultiplied) colour.
 
-use strokex_encode::{ImagePaint, ImagePixels, Paint, Spread, Stop};
+use strokex_encode::{ImagePaint, ImageQuality, ImagePixels, Paint, Spread, Stop};
 
 use crate::gradient::{premultiply, solid, spread, GradientPaint, Shape};
 
@@ -118,13 +118,24 @@ impl PaintRecord {
         {
             return;
         }
+        let m0 = [inv[0] as f32, inv[1] as f32, inv[2] as f32, inv[3] as f32];
+        // As tiny-skia 0.12 (`Pattern::push_stages`): where the map from
+        // pixels to the image is a translation alone, whole or fractional,
+        // the image is sampled nearest, whatever the quality asked (so a
+        // pattern tile or filter layer drawn at device resolution stays
+        // crisp).
+        let quality = if m0 == [1.0, 0.0, 0.0, 1.0] {
+            ImageQuality::Nearest
+        } else {
+            ip.quality
+        };
         self.head = [
             PAINT_IMAGE,
-            ip.quality as u32 | (ip.extend as u32) << 4,
+            quality as u32 | (ip.extend as u32) << 4,
             ip.image,
             0,
         ];
-        self.m0 = [inv[0] as f32, inv[1] as f32, inv[2] as f32, inv[3] as f32];
+        self.m0 = m0;
         self.m1 = [inv[4] as f32, inv[5] as f32, opacity, 0.0];
     }
 
@@ -457,5 +468,24 @@ mod tests {
         assert_eq!(none.kind(), PAINT_NOTHING);
         assert_eq!(none.color_at(&buf, &[], 3.0, 4.0), [0.0; 4]);
         assert!(buf.is_empty());
+    }
+
+    #[test]
+    fn translated_images_sample_nearest_as_tiny_skia() {
+        let paint = |transform: Transform| {
+            let ip = ImagePaint {
+                image: 0,
+                transform,
+                quality: ImageQuality::Bicubic,
+                extend: strokex_encode::Extend::Repeat,
+            };
+            let mut buf = Vec::new();
+            PaintRecord::new(&Paint::Image(ip), 1.0, &mut buf).head[1] & 0xf
+        };
+        let q = |v: ImageQuality| v as u32;
+        assert_eq!(paint(Transform([1.0, 0.0, 0.0, 1.0, 3.25, -7.5])), q(ImageQuality::Nearest));
+        assert_eq!(paint(Transform::IDENTITY), q(ImageQuality::Nearest));
+        assert_eq!(paint(Transform([1.5, 0.0, 0.0, 1.5, 0.0, 0.0])), q(ImageQuality::Bicubic));
+        assert_eq!(paint(Transform([0.0, 1.0, -1.0, 0.0, 0.0, 0.0])), q(ImageQuality::Bicubic));
     }
 }

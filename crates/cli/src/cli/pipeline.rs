@@ -119,6 +119,14 @@ fn note_render(image: &Image, tol: f32, ctx: &Context) {
         "expanded {} paths into {} lines in {:.1?} ({})",
         s.paths, s.lines, s.expand, s.expand_backend
     ));
+    let o = &s.offscreen;
+    if o.filter_layers + o.pattern_tiles > 0 {
+        ctx.note(format_args!(
+            "offscreen: {} filtered group layer(s) and {} pattern tile(s), {} px, drawn and \
+             filtered on the CPU twins in {:.1?}",
+            o.filter_layers, o.pattern_tiles, o.pixels, o.took
+        ));
+    }
     ctx.note(format_args!(
         "rasterized {}x{} px in {:.1?} ({})",
         image.width(),

@@ -148,6 +148,14 @@ pub fn to_text(path: &Path, scene: &Scene, st: &SceneStats) -> String {
         st.unsupported.join(", ")
     };
     let _ = writeln!(s, "unsupported: {unsupported}");
+    if st.filter_layers + st.pattern_tiles > 0 {
+        let _ = writeln!(
+            s,
+            "offscreen: {} filtered group layer(s), {} pattern tile(s) (drawn, and filtered, \
+             on the CPU twins for either backend)",
+            st.filter_layers, st.pattern_tiles
+        );
+    }
     let _ = writeln!(
         s,
         "skipped paint: {} culled (outside the output), {} invisible (opacity 0 or zero width)",
@@ -210,6 +218,11 @@ pub fn to_json(path: &Path, scene: &Scene, st: &SceneStats) -> serde_json::Value
             json!(st.max_transform_scale)
         },
         "unsupported": st.unsupported,
+        "offscreen": {
+            "filter_layers": st.filter_layers,
+            "pattern_tiles": st.pattern_tiles,
+            "backend": "cpu",
+        },
         "skipped": { "culled": st.skipped.culled, "invisible": st.skipped.invisible },
         "stages": stages,
         "gpu_pipelines": gpu_pipelines(scene),
