@@ -602,16 +602,20 @@ impl Builder {
         let Some(image) = image else {
             return Ok(None);
         };
-        let tile_to_pattern = Affine([
-            f64::from(1.0 / csx),
-            0.0,
-            0.0,
-            f64::from(1.0 / csy),
-            f64::from(r.x()),
-            f64::from(r.y()),
-        ]);
-        let transform = m
-            .then_apply(tile_to_pattern)
+        // Composed in f32 in tiny-skia's order (the shader's transform,
+        // then the path's), not in f64 as the geometry is: whether the
+        // result is a pure translation decides nearest or bicubic sampling
+        // (`strokex_raster::paint`), and resvg decides it on these f32
+        // products.
+        let path_ts = full
+            .to_f32()
+            .ok_or_else(|| non_finite(name(), "transform"))?;
+        let shader = pat
+            .transform()
+            .pre_translate(r.x(), r.y())
+            .pre_scale(1.0 / csx, 1.0 / csy)
+            .post_concat(offscreen::to_usvg(path_ts));
+        let transform = Affine::from_usvg(shader)
             .to_f32()
             .ok_or_else(|| non_finite(name(), "transform"))?;
         Ok(Some(Paint::Image(ImagePaint {
