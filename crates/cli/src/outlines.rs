@@ -37,8 +37,9 @@
 //! `-3`, … ; gradients are `gradient-N`, also kept apart from element ids.
 //!
 //! What neither format keeps is listed in [`Outlines::dropped`] (group
-//! opacity, clips, and the features not drawn yet: masks, filters,
-//! patterns, images, …), so that a caller can warn: the SVG renders like
+//! opacity, clips, masks, the pixels of images and patterns, a filtered
+//! group's content (its outline is its layer's rectangle), and the
+//! features not drawn yet), so that a caller can warn: the SVG renders like
 //! the input exactly when that list is empty.
 
 use std::collections::{BTreeSet, HashMap};
@@ -149,9 +150,16 @@ impl Outlines {
                     dropped.insert(what);
                 }
                 // An outline holds no pixels: the image's rectangle stays,
-                // its content is dropped.
-                Paint::Image(_) => {
-                    dropped.insert("image");
+                // its content is dropped; for a filtered group that
+                // rectangle is its layer's, for a pattern the path's own.
+                Paint::Image(ref ip) => {
+                    dropped.insert(match enc.images.get(ip.image as usize) {
+                        Some(strokex_encode::ImageSource::Scene(s)) if s.is_filter_layer() => {
+                            "filter"
+                        }
+                        Some(strokex_encode::ImageSource::Scene(_)) => "pattern",
+                        _ => "image",
+                    });
                 }
                 _ => {}
             }

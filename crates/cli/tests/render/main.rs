@@ -8,5 +8,7 @@ mod gpu_raster;
 mod gpu_soup;
 mod ground_truth;
 mod resvg_compare;
+mod suite;
+mod suite_floors;
 mod truth;
 mod util;
