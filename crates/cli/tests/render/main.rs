@@ -6,6 +6,7 @@
 mod culling;
 mod gpu_raster;
 mod gpu_soup;
+mod hostile_offscreen;
 mod ground_truth;
 mod resvg_compare;
 mod suite;
