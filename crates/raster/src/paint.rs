@@ -21,7 +21,7 @@
 //! Stops live in a shared buffer, two `vec4<f32>` per stop: `[offset, 0, 0,
 //! 0]`, then the straight (not premultiplied) colour.
 
-use strokex_encode::{ImagePaint, ImageQuality, ImagePixels, Paint, Spread, Stop};
+use strokex_encode::{ImagePaint, ImagePixels, ImageQuality, Paint, Spread, Stop};
 
 use crate::gradient::{premultiply, solid, spread, GradientPaint, Shape};
 
@@ -483,9 +483,18 @@ mod tests {
             PaintRecord::new(&Paint::Image(ip), 1.0, &mut buf).head[1] & 0xf
         };
         let q = |v: ImageQuality| v as u32;
-        assert_eq!(paint(Transform([1.0, 0.0, 0.0, 1.0, 3.25, -7.5])), q(ImageQuality::Nearest));
+        assert_eq!(
+            paint(Transform([1.0, 0.0, 0.0, 1.0, 3.25, -7.5])),
+            q(ImageQuality::Nearest)
+        );
         assert_eq!(paint(Transform::IDENTITY), q(ImageQuality::Nearest));
-        assert_eq!(paint(Transform([1.5, 0.0, 0.0, 1.5, 0.0, 0.0])), q(ImageQuality::Bicubic));
-        assert_eq!(paint(Transform([0.0, 1.0, -1.0, 0.0, 0.0, 0.0])), q(ImageQuality::Bicubic));
+        assert_eq!(
+            paint(Transform([1.5, 0.0, 0.0, 1.5, 0.0, 0.0])),
+            q(ImageQuality::Bicubic)
+        );
+        assert_eq!(
+            paint(Transform([0.0, 1.0, -1.0, 0.0, 0.0, 0.0])),
+            q(ImageQuality::Bicubic)
+        );
     }
 }

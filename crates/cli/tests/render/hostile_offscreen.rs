@@ -66,7 +66,10 @@ fn a_billion_pixel_filter_region_is_refused_with_a_warning() {
         .collect();
     assert_eq!(w.len(), 1, "{:?}", img.warnings());
     let text = w[0].to_string();
-    assert!(text.contains("6000 x 6000") && text.contains("not drawn"), "{text}");
+    assert!(
+        text.contains("6000 x 6000") && text.contains("not drawn"),
+        "{text}"
+    );
 
     // The same region on a small canvas is cut to 1000 x 1000 and drawn.
     let img = render(

@@ -6,8 +6,8 @@
 mod culling;
 mod gpu_raster;
 mod gpu_soup;
-mod hostile_offscreen;
 mod ground_truth;
+mod hostile_offscreen;
 mod resvg_compare;
 mod suite;
 mod suite_floors;
