@@ -331,6 +331,16 @@ mod tests {
     }
 
     #[test]
+    fn feimage_content_composites_source_over() {
+        // dst = src + dst (255 - src_a) / 255, rounded: 200 * 127 / 255 =
+        // 99.6 -> 100; alpha 128 + 127 = 255; a transparent source keeps
+        // the target.
+        let mut dst = [0, 0, 200, 255, 10, 20, 30, 40];
+        source_over(&[100, 0, 0, 128, 0, 0, 0, 0], &mut dst);
+        assert_eq!(dst, [100, 0, 100, 255, 10, 20, 30, 40]);
+    }
+
+    #[test]
     fn png_decodes_premultiplied() {
         let data = png(2, 1, &[255, 0, 0, 255, 200, 100, 50, 128]);
         let p = decode(&usvg::ImageKind::PNG(Arc::new(data))).unwrap();
