@@ -33,6 +33,13 @@ pub enum Warning {
     /// Any other warning of the parser or of a library it uses, in its
     /// words.
     Parser(String),
+    /// A filter that was not applied: `id` is the filter's, `problem` why
+    /// (a region or a primitive past `strokex_filter::Limits`, ...). The
+    /// element it is on is not drawn, as resvg leaves it.
+    Filter { id: String, problem: String },
+    /// Offscreen content (a pattern tile, a filter layer, an feImage)
+    /// drawn at a lower resolution or left out, to keep the work bounded.
+    Offscreen { element: String, problem: String },
 }
 
 impl std::fmt::Display for Warning {
@@ -47,6 +54,8 @@ impl std::fmt::Display for Warning {
             Warning::Undecodable(why) => write!(f, "image not drawn: {why}"),
             Warning::UnknownElement(name) => write!(f, "unknown element <{name}> ignored"),
             Warning::Parser(msg) => write!(f, "usvg: {msg}"),
+            Warning::Filter { id, problem } => write!(f, "filter '{id}' not applied: {problem}"),
+            Warning::Offscreen { element, problem } => write!(f, "{element}: {problem}"),
         }
     }
 }
@@ -74,6 +83,9 @@ pub struct RenderStats {
     /// or they were loaded before), and how long that took.
     pub fonts_loaded: usize,
     pub font_load: Duration,
+    /// The offscreen scenes (filtered groups' layers, pattern tiles)
+    /// drawn before the scene, always on the CPU twins.
+    pub offscreen: crate::images::OffscreenStats,
 }
 
 /// An un-premultiplied RGBA8 image, row-major, 4 bytes a pixel: the bytes
