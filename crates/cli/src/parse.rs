@@ -226,9 +226,18 @@ fn parse_here(data: &[u8], options: &Options) -> Result<Parsed, Error> {
     let unknown = crate::svg_elements::unknown_elements(&doc);
     // Outside the capture: see the module docs on font loading.
     let (opt, fonts_loaded, font_load) = usvg_options(options, has_text);
-    let (tree, more) = crate::log_capture::capture(|| usvg::Tree::from_xmltree(&doc, &opt));
+    // usvg 0.50 can panic on hostile input (an unwrap in its filter
+    // region code, found by the fuzz test): that is a parse error of the
+    // file here, never a panic of the caller.
+    let (tree, more) = crate::log_capture::capture(|| {
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            usvg::Tree::from_xmltree(&doc, &opt)
+        }))
+    });
     records.extend(more);
-    let tree = tree.map_err(|e| Error::Parse(e.to_string()))?;
+    let tree = tree
+        .map_err(|_| Error::Parse("the SVG parser (usvg) failed on this file".into()))?
+        .map_err(|e| Error::Parse(e.to_string()))?;
     Ok(Parsed {
         tree,
         warnings: crate::warnings::collect(unknown, &records),

@@ -130,14 +130,28 @@ impl Renderer {
     /// used.
     pub fn render_encoding(&self, enc: &Encoding, options: &Options) -> Result<Image, Error> {
         check_tolerance(options.tolerance)?;
+        let offscreen = has_offscreen(enc);
         let resolved = crate::images::resolve(enc, options.tolerance);
         let enc = resolved.enc.as_ref();
-        let target = self.devices.target(options.backend, enc)?;
+        let mut target = self.devices.target(options.backend, enc)?;
+        if offscreen {
+            // Filter layers and pattern tiles are drawn (and filtered) on
+            // the CPU twins; the scene around them is drawn there too, so
+            // that its bytes are the same on either backend (the GPU's soup
+            // and image sampling may differ from the CPU's in a last bit).
+            target = crate::backend::Target::Cpu;
+        }
         let t = Instant::now();
         let soup = target.expand(enc, options.tolerance)?;
         let expand = t.elapsed();
         let t = Instant::now();
-        let (rendered, raster_backend) = target.rasterize(enc, &soup, options.background)?;
+        let (rendered, mut raster_backend) = target.rasterize(enc, &soup, options.background)?;
+        if offscreen && options.backend != crate::Backend::Cpu {
+            raster_backend = "cpu: the scene has filters or patterns (their offscreen images and \
+                              the scene around them are drawn on the CPU twins, the same bytes on \
+                              either backend)"
+                .into();
+        }
         let raster = t.elapsed();
         let not_drawn: BTreeSet<&'static str> = rendered
             .warnings
@@ -254,4 +268,12 @@ pub fn render_tree(tree: &usvg::Tree, options: &Options) -> Result<Image, Error>
 /// The outlines of SVG bytes: see [`Renderer::expand_svg`].
 pub fn expand_svg(data: &[u8], options: &Options) -> Result<Outlines, Error> {
     shared().expand_svg(data, options)
+}
+
+/// Whether `enc` paints offscreen content (a filtered group's layer, a
+/// pattern tile).
+fn has_offscreen(enc: &Encoding) -> bool {
+    enc.images
+        .iter()
+        .any(|i| matches!(i, strokex_encode::ImageSource::Scene(_)))
 }

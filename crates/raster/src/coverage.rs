@@ -4,7 +4,7 @@
 //! through it (within 1/255 per pixel).
 
 use crate::bin::{bin_path, BinStats, Grid, PathTiles};
-use crate::fine::tile_coverage_spans;
+use crate::fine::tile_coverage_with;
 use crate::line::AsLine;
 use crate::tile::{RowSpans, TILE, TILE_PIXELS};
 use crate::RasterError;
@@ -61,13 +61,34 @@ pub fn tile_of_spans(
     out: &mut [f32; TILE_PIXELS],
     spans: &mut RowSpans,
 ) -> bool {
+    tile_of_with(tiles, tx, ty, rule, out, spans, true)
+}
+
+/// [`tile_of_spans`] with or without the overlap fix
+/// ([`crate::fine::tile_coverage_with`]).
+fn tile_of_with(
+    tiles: &PathTiles,
+    tx: u32,
+    ty: u32,
+    rule: FillRule,
+    out: &mut [f32; TILE_PIXELS],
+    spans: &mut RowSpans,
+    exact_overlaps: bool,
+) -> bool {
     let Some(t) = tiles.tile(tx, ty) else {
         return false;
     };
     if t.count == 0 && crate::fine::fold(t.backdrop as f32, rule) == 0.0 {
         return false;
     }
-    tile_coverage_spans(tiles.tile_pieces(t), t.backdrop, rule, out, spans);
+    tile_coverage_with(
+        tiles.tile_pieces(t),
+        t.backdrop,
+        rule,
+        out,
+        spans,
+        exact_overlaps,
+    );
     true
 }
 
@@ -77,6 +98,29 @@ pub fn coverage<L: AsLine>(
     rule: FillRule,
     width: u32,
     height: u32,
+) -> Result<PathCoverage, RasterError> {
+    coverage_with(lines, rule, width, height, true)
+}
+
+/// [`coverage`] without the overlap fix: the folded accumulated area
+/// alone, which moves continuously with the geometry (the fix switches on
+/// and off with how many pieces reach a pixel). Tests that compare two
+/// soups of one outline through their coverage use it.
+pub fn coverage_accumulated<L: AsLine>(
+    lines: &[L],
+    rule: FillRule,
+    width: u32,
+    height: u32,
+) -> Result<PathCoverage, RasterError> {
+    coverage_with(lines, rule, width, height, false)
+}
+
+fn coverage_with<L: AsLine>(
+    lines: &[L],
+    rule: FillRule,
+    width: u32,
+    height: u32,
+    exact_overlaps: bool,
 ) -> Result<PathCoverage, RasterError> {
     let grid = Grid::new(width, height);
     let tiles = bin_path(lines, grid)?;
@@ -97,7 +141,8 @@ pub fn coverage<L: AsLine>(
     let mut buf = [0.0f32; TILE_PIXELS];
     for ty in by0..by1 {
         for tx in bx0..bx1 {
-            if !tile_of(&tiles, tx, ty, rule, &mut buf) {
+            let mut spans = [(0, 0); TILE as usize];
+            if !tile_of_with(&tiles, tx, ty, rule, &mut buf, &mut spans, exact_overlaps) {
                 continue;
             }
             for r in 0..TILE {

@@ -44,6 +44,7 @@ use crate::fixed::{floor_i32, quantize};
 use crate::overlap::{
     flat_touches, is_complex, overlap_coverage, touch_range, RowCache, MAX_TOUCH,
 };
+use crate::piece::{piece_frame, ramp_mean, x_at};
 use crate::tile::{Piece, RowSpans, TILE, TILE_PIXELS};
 use strokex_encode::FillRule;
 
@@ -71,19 +72,6 @@ pub fn fold(a: f32, rule: FillRule) -> f32 {
     }
 }
 
-/// `H(t)` of the module docs; `inv2w = 1 / (2 (hi − lo))`, computed once per
-/// piece row (it is only used when `lo < t < hi`, so never infinite there).
-pub(crate) fn ramp_mean(t: f32, lo: f32, hi: f32, inv2w: f32) -> f32 {
-    if t <= lo {
-        0.0
-    } else if t >= hi {
-        t - 0.5 * (lo + hi)
-    } else {
-        let d = t - lo;
-        d * d * inv2w
-    }
-}
-
 /// Left-edge term of a piece end at height `y` on the tile's left edge,
 /// for pixel row `r`: `s ×` the fraction of the row below `y`.
 #[inline]
@@ -103,32 +91,6 @@ struct PieceRow {
     /// First and last cell whose area the row changes.
     c0: usize,
     c1: usize,
-}
-
-/// A piece's direction, top and bottom end points, and `dx/dy`: computed
-/// once per piece (one division), shared by all its rows.
-#[inline]
-pub(crate) fn piece_frame(p: &Piece) -> (f32, [f32; 2], [f32; 2], f32) {
-    let (sign, top, bot) = if p.p1[1] > p.p0[1] {
-        (1.0, p.p0, p.p1)
-    } else {
-        (-1.0, p.p1, p.p0)
-    };
-    (sign, top, bot, (bot[0] - top[0]) / (bot[1] - top[1]))
-}
-
-/// The abscissa of a piece (top end `top`, bottom end `bot`, `slope` =
-/// dx/dy) at height `y`, held to the piece's ends (`x_at` in `fine.wgsl`).
-#[inline]
-pub(crate) fn x_at(top: [f32; 2], bot: [f32; 2], slope: f32, y: f32) -> f32 {
-    if y <= top[1] {
-        top[0]
-    } else if y >= bot[1] {
-        bot[0]
-    } else {
-        let x = top[0] + (y - top[1]) * slope;
-        x.clamp(top[0].min(bot[0]), top[0].max(bot[0]))
-    }
 }
 
 /// The part of a piece in pixel row `r`, if any. Shared by the CPU
@@ -376,6 +338,21 @@ pub fn tile_coverage_spans(
     out: &mut [f32; TILE_PIXELS],
     spans: &mut RowSpans,
 ) {
+    tile_coverage_with(pieces, backdrop, rule, out, spans, true);
+}
+
+/// [`tile_coverage_spans`], with the overlap fix ([`crate::overlap`]) or
+/// without it (`exact_overlaps` false: the folded accumulated area alone,
+/// a continuous function of the geometry, which tests comparing two soups
+/// of one outline use).
+pub fn tile_coverage_with(
+    pieces: &[Piece],
+    backdrop: i32,
+    rule: FillRule,
+    out: &mut [f32; TILE_PIXELS],
+    spans: &mut RowSpans,
+    exact_overlaps: bool,
+) {
     if pieces.is_empty() {
         let k = fold(backdrop as f32, rule);
         out.fill(k);
@@ -408,7 +385,7 @@ pub fn tile_coverage_spans(
             a = a.wrapping_add(*d);
             let mut k = fold(area_of(backdrop, a), rule);
             let i = r * T + c;
-            if s.touch_n[i] >= 2 {
+            if exact_overlaps && s.touch_n[i] >= 2 {
                 k = overlap_fix(pieces, backdrop, rule, &s, &mut row_cache, c, r).unwrap_or(k);
             }
             *cell = k;

@@ -29,6 +29,7 @@ pub mod gradient;
 pub mod image;
 pub mod line;
 pub mod overlap;
+mod piece;
 
 pub mod paint;
 mod render;
@@ -37,7 +38,7 @@ pub mod tile;
 mod validate;
 
 pub use bin::{BinStats, Grid, PathTiles, TileEntry};
-pub use coverage::{coverage, PathCoverage};
+pub use coverage::{coverage, coverage_accumulated, PathCoverage};
 pub use line::{group_by_path, polygon, AsLine, LineSeg, LineSource};
 pub use render::{
     background_premul, check_size, render, render_cpu, render_premultiplied,

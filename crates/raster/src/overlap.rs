@@ -79,8 +79,8 @@
 //! With more than [`MAX_RELEVANT`] the accumulated value stands (a pixel
 //! crossed by so many edges of one path is a texture, not an edge).
 
-use crate::fine::{piece_frame, ramp_mean, x_at};
 use crate::fixed::{floor_i32, quantize};
+use crate::piece::{piece_frame, ramp_mean, x_at};
 use crate::tile::{Piece, TILE};
 use strokex_encode::FillRule;
 

@@ -189,7 +189,12 @@ pub(crate) fn pipeline(bytes: &[u8], what: &str) -> Outcome {
 }
 
 fn pipeline_inner(bytes: &[u8], what: &str) -> Outcome {
-    let Ok(tree) = usvg::Tree::from_data(bytes, &usvg::Options::default()) else {
+    // usvg itself may panic on hostile input (the library turns that into
+    // a parse error: `strokex::parse_svg`); what is asserted here is
+    // strokex's own code.
+    let parsed =
+        std::panic::catch_unwind(|| usvg::Tree::from_data(bytes, &usvg::Options::default()));
+    let Ok(Ok(tree)) = parsed else {
         return Outcome::Unparsed;
     };
     let opts = fit(&tree);

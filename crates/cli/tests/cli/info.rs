@@ -150,8 +150,7 @@ fn unsupported_features_are_listed() {
     t.write(
         "p.svg",
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10">
-  <pattern id="p" width="4" height="4" patternUnits="userSpaceOnUse"><rect width="2" height="2"/></pattern>
-  <rect width="10" height="10" fill="url(#p)"/>
+  <rect width="10" height="10" shape-rendering="crispEdges"/>
 </svg>"#,
     );
     let j = info_json(&t, "p.svg", &[]);
@@ -161,7 +160,7 @@ fn unsupported_features_are_listed() {
         .iter()
         .filter_map(Value::as_str)
         .collect();
-    assert!(list.contains(&"pattern"), "{j:#}");
+    assert!(list.contains(&"crisp edges"), "{j:#}");
 }
 
 /// Text goes through the lazily loaded system fonts; the file must load

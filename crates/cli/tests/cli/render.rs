@@ -326,30 +326,29 @@ fn backend_gpu_falls_back_to_the_cpu_rasterizer_for_deep_scenes() {
 fn unsupported_features_warn_once_unless_quiet() {
     let t = TempDir::new();
     t.write(
-        "pattern.svg",
+        "crisp.svg",
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10">
-  <pattern id="p" width="4" height="4" patternUnits="userSpaceOnUse"><rect width="2" height="2"/></pattern>
-  <rect width="10" height="10" fill="url(#p)"/>
+  <rect width="10" height="10" shape-rendering="crispEdges"/>
 </svg>"#,
     );
     let r = strokex_in(
         t.path(),
-        &["render", "pattern.svg", "out.png", "--backend", "cpu"],
+        &["render", "crisp.svg", "out.png", "--backend", "cpu"],
     );
     r.expect_code(0);
     assert_eq!(
         r.stderr
-            .matches("strokex: warning: pattern.svg: not drawn yet: pattern")
+            .matches("strokex: warning: crisp.svg: not drawn yet: crisp edges")
             .count(),
         1,
         "{}",
         r.stderr
     );
-    assert_eq!(r.stderr.matches("pattern").count(), 2, "{}", r.stderr);
+    assert_eq!(r.stderr.matches("crisp edges").count(), 1, "{}", r.stderr);
     assert!(t.path().join("out.png").exists());
     let r = strokex_in(
         t.path(),
-        &["-q", "render", "pattern.svg", "out.png", "--backend", "cpu"],
+        &["-q", "render", "crisp.svg", "out.png", "--backend", "cpu"],
     );
     r.expect_code(0);
     assert!(r.stderr.is_empty(), "{}", r.stderr);

@@ -4,8 +4,10 @@
 //! of the one encoding):
 //!
 //! * every path has the same number of lines within 1 %;
-//! * both soups rasterize (this crate's coverage, the path's own fill rule)
-//!   to the same coverage within 1/255 per pixel.
+//! * both soups rasterize (this crate's coverage, the path's own fill rule,
+//!   without the overlap fix, whose switching on a piece count is not
+//!   continuous in the geometry: `coverage_accumulated`) to the same
+//!   coverage within 1/255 per pixel.
 //!
 //! Those two hold for every path of `testdata/` and are asserted there. On
 //! the corpus they fail for a handful of paths (4 of 2,560 at the default
@@ -31,7 +33,7 @@ use std::path::{Path, PathBuf};
 use crate::util::{svgs, TOL};
 use strokex_encode::{encode, EncodeOptions, Encoding};
 use strokex_gpu::test_support::gpu_or_skip;
-use strokex_raster::{coverage, path_rules};
+use strokex_raster::{coverage_accumulated, path_rules};
 use strokex_stroke::gpu::expand::GpuStroker;
 use strokex_stroke::{expand_cpu, ExpandOptions, Line, LineSoup, MAX_LINES};
 
@@ -99,8 +101,8 @@ fn compare_encoding(
         if diff > 0.01 * c.len() as f64 {
             missed.push(format!("{} CPU lines, {} GPU lines", c.len(), g.len()));
         }
-        let cc = coverage(c, *rule, enc.width, enc.height).unwrap();
-        let gc = coverage(g, *rule, enc.width, enc.height).unwrap();
+        let cc = coverage_accumulated(c, *rule, enc.width, enc.height).unwrap();
+        let gc = coverage_accumulated(g, *rule, enc.width, enc.height).unwrap();
         let x0 = cc.x0.min(gc.x0);
         let y0 = cc.y0.min(gc.y0);
         let x1 = (cc.x0 + cc.width).max(gc.x0 + gc.width);

@@ -109,3 +109,18 @@ fn a_pattern_zoomed_a_million_times_is_bounded_and_warned() {
     );
     assert!(img.stats().offscreen.pixels <= strokex_encode::offscreen::MAX_TILE_PIXELS);
 }
+
+/// usvg 0.50 panics (an unwrap in its filter region code) on a filter
+/// region in bounding-box units whose size overflows f32 once scaled by
+/// the element's box; the library turns that into a parse error that
+/// names the parser, never a panic of the caller.
+#[test]
+fn a_parser_panic_is_an_error() {
+    let svg = br#"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="20">
+  <filter id="f" width="1e38" height="1e38"><feFlood flood-color="red"/></filter>
+  <rect width="100" height="100" filter="url(#f)"/>
+</svg>"#;
+    let e = strokex::render_svg(svg, &strokex::Options::default())
+        .expect_err("usvg 0.50 cannot parse this file");
+    assert!(e.to_string().contains("parser (usvg) failed"), "{e}");
+}

@@ -7,12 +7,12 @@
 //!   the pass counts measured when the floors were set, 2026-12, with
 //!   `cargo run --release -p strokex --example suite -- --resvg filters
 //!   paint-servers/pattern`; resvg 0.50's own counts beside them);
-//! * a sample of them ([`GPU_SAMPLE`]: every n-th file, lavapipe is slow)
-//!   on the GPU backend, which must give the very bytes of the CPU twins
-//!   (the offscreen images are drawn on the CPU twins for either backend,
-//!   and the two rasterizers are meant to be byte-identical twins), except
-//!   the files of [`KNOWN_TWIN_DRIFT`], which drift by one level at a
-//!   pixel or two for reasons outside the offscreen content.
+//! * on the GPU backend, every filters file and a sample of the pattern
+//!   files ([`GPU_SAMPLE`]: every n-th, lavapipe is slow), which must give
+//!   the very bytes of the CPU twins: a scene that paints offscreen
+//!   content (filter layers, pattern tiles) is drawn on the CPU twins
+//!   whatever the backend (the renderer's rule, `-v` says so), so such a
+//!   file is the same bytes everywhere.
 //!
 //! Skipped, loudly, when `../shared/resvg-suite` is absent.
 
@@ -116,25 +116,6 @@ fn filters_and_patterns_keep_their_floors_on_the_cpu() {
     assert!(filters * 100 >= 93 * 355, "filters: {filters} of 355");
 }
 
-/// Sampled files where the GPU backend's bytes differ from the CPU twins'
-/// by one level at one or two pixels, for causes outside the offscreen
-/// content (measured 2026-12 on lavapipe): the stroke of the suite's
-/// rounded frame rectangle (`pattern/with-viewBox`,
-/// `pattern/invalid-patternTransform`: the same pixel with the pattern
-/// replaced by a solid fill) and bilinear sampling of a rotated image in
-/// `fine.wgsl` (`feImage/with-subregion-5`, a layer drawn back at 45°);
-/// the same drift shows on nested-SVG files of `structure/image`. Each
-/// must stay within [`DRIFT_PIXELS`] pixels of one level; every other
-/// sampled file must match byte for byte.
-const KNOWN_TWIN_DRIFT: &[&str] = &[
-    "filters/feImage/with-subregion-5.svg",
-    "paint-servers/pattern/invalid-patternTransform.svg",
-    "paint-servers/pattern/with-viewBox.svg",
-];
-
-/// Most pixels a [`KNOWN_TWIN_DRIFT`] file may differ at (by one level).
-const DRIFT_PIXELS: usize = 4;
-
 #[test]
 fn gpu_gives_the_cpu_bytes_on_filters_and_patterns() {
     let Some((root, files)) = files() else {
@@ -143,8 +124,13 @@ fn gpu_gives_the_cpu_bytes_on_filters_and_patterns() {
     if !crate::util::gpu_or_skip() {
         return;
     }
-    let sample: Vec<_> = files.iter().step_by(GPU_SAMPLE).collect();
-    assert!(sample.len() >= 30, "only {} files sampled", sample.len());
+    let in_filters = |f: &std::path::Path| f.strip_prefix(root.join("tests/filters")).is_ok();
+    let sample: Vec<_> = files
+        .iter()
+        .filter(|f| in_filters(f))
+        .chain(files.iter().filter(|f| !in_filters(f)).step_by(GPU_SAMPLE))
+        .collect();
+    assert!(sample.len() >= 355, "only {} files sampled", sample.len());
     let mut differ = Vec::new();
     let mut offscreen = 0;
     let mut identical = 0;
@@ -173,17 +159,11 @@ fn gpu_gives_the_cpu_bytes_on_filters_and_patterns() {
             .collect();
         if off.is_empty() {
             identical += 1;
-            if KNOWN_TWIN_DRIFT.contains(&rel.as_str()) {
-                println!("{rel}: now byte-identical; take it off KNOWN_TWIN_DRIFT");
-            }
             continue;
         }
         let worst = off.iter().copied().max().unwrap_or(0);
         println!("{rel}: {} channel(s) differ, by at most {worst}", off.len());
-        let known = KNOWN_TWIN_DRIFT.contains(&rel.as_str());
-        if !known || worst > 1 || off.len() > 4 * DRIFT_PIXELS {
-            differ.push(rel);
-        }
+        differ.push(rel);
     }
     println!(
         "{identical} of {} sampled files byte-identical",
