@@ -275,8 +275,8 @@ fn worst_pixel(truth: &crate::truth::Truth, img: &crate::util::Rgba) -> (f64, u3
         for x in 0..truth.width {
             let i = (y * truth.width + x) as usize;
             let got = crate::truth::premultiply(&img.data[i * 4..i * 4 + 4]);
-            for ch in 0..4 {
-                let e = (got[ch] - truth.data[i][ch]).abs();
+            for (g, t) in got.iter().zip(&truth.data[i]) {
+                let e = (g - t).abs();
                 if e > worst.0 {
                     worst = (e, x, y);
                 }
