@@ -15,18 +15,14 @@
 //! differ). resvg 0.50 passes 97 of these 98 files: color-font 9 of 10,
 //! font-family 13 of 13, text 44 of 44, tspan 31 of 31 (`cargo run -p
 //! strokex --example suite -- --resvg --depth 2 --fails tests/text`,
-//! 2026-12-18). strokex passes 93 ([`FLOORS`], measured the same way on
-//! the CPU twins, and by this test); the issue asks for resvg's counts
-//! minus one, which every folder but `text` (41, not 43) meets. The files
-//! that fail ([`KNOWN_FAILURES`], with their causes; a failure not listed
-//! there fails the test):
+//! 2026-12-18). strokex passes 95 ([`FLOORS`], measured the same way on
+//! the CPU twins, and by this test, after filters and patterns were drawn);
+//! the issue asks for resvg's counts minus one, which every folder meets.
+//! The files that fail ([`KNOWN_FAILURES`], with their causes; a failure
+//! not listed there fails the test):
 //!
 //! * color-font/sbix: resvg 0.50 fails it too (5,448 pixels off; strokex
 //!   5,450): both draw the bitmap glyph lower than the reference does.
-//! * text/filter-bbox: a filter (the filter crate is not wired into the
-//!   renderer yet; "not drawn yet: filter").
-//! * text/rotate-with-multiple-values-underline-and-pattern: a pattern
-//!   paint ("not drawn yet: pattern").
 //! * text/xml-lang=ja (1,795 pixels, 1.99 %, off by at most 45) and
 //!   tspan/pseudo-multi-line (916, 1.02 %, at most 44): glyph edges. The
 //!   references carry tiny-skia's anti-aliasing, which samples 4
@@ -54,7 +50,7 @@ use crate::util::{strokex_in, Png, TempDir};
 const FLOORS: &[(&str, usize)] = &[
     ("color-font", 9),
     ("font-family", 13),
-    ("text", 41),
+    ("text", 43),
     ("tspan", 30),
 ];
 
@@ -69,8 +65,6 @@ const RESVG: &[(&str, usize)] = &[
 /// The files that fail, `folder/name` (module docs give the causes).
 const KNOWN_FAILURES: &[&str] = &[
     "color-font/sbix",
-    "text/filter-bbox",
-    "text/rotate-with-multiple-values-underline-and-pattern",
     "text/xml-lang=ja",
     "tspan/pseudo-multi-line",
 ];
