@@ -366,34 +366,50 @@ fn segments_meet(a: vec4<f32>, b: vec4<f32>) -> bool {
     return d1 * d2 <= 0.0 && d3 * d4 <= 0.0;
 }
 
-// overlap.rs: mid_in_pixel; w = -1 where the piece misses the pixel.
-fn mid_in_pixel(p: vec4<f32>, c: u32, r: u32) -> vec3<f32> {
+// overlap.rs: clip_params: (t0, e0, t1, e1), e = 4 where the piece's own
+// end lies inside; t0 = -1 where the piece misses the pixel.
+fn clip_params(p: vec4<f32>, c: u32, r: u32) -> vec4<f32> {
     let d = p.zw - p.xy;
     var t0 = 0.0;
     var t1 = 1.0;
+    var e0 = 4u;
+    var e1 = 4u;
     let dens = array<f32, 4>(-d.x, d.x, -d.y, d.y);
     let nums = array<f32, 4>(p.x - f32(c), f32(c) + 1.0 - p.x, p.y - f32(r), f32(r) + 1.0 - p.y);
-    for (var i = 0u; i < 4u; i += 1u) {
-        let den = dens[i];
-        let num = nums[i];
+    for (var e = 0u; e < 4u; e += 1u) {
+        let den = dens[e];
+        let num = nums[e];
         if den == 0.0 {
             if num < 0.0 {
-                return vec3<f32>(0.0, 0.0, -1.0);
+                return vec4<f32>(-1.0, 4.0, -1.0, 4.0);
             }
         } else {
             let t = num / den;
             if den < 0.0 {
-                t0 = max(t0, t);
-            } else {
-                t1 = min(t1, t);
+                if t > t0 {
+                    t0 = t;
+                    e0 = e;
+                }
+            } else if t < t1 {
+                t1 = t;
+                e1 = e;
             }
         }
     }
     if t0 > t1 {
+        return vec4<f32>(-1.0, 4.0, -1.0, 4.0);
+    }
+    return vec4<f32>(t0, f32(e0), t1, f32(e1));
+}
+
+// overlap.rs: mid_in_pixel; z = -1 where the piece misses the pixel.
+fn mid_in_pixel(p: vec4<f32>, c: u32, r: u32) -> vec3<f32> {
+    let k = clip_params(p, c, r);
+    if k.x < 0.0 {
         return vec3<f32>(0.0, 0.0, -1.0);
     }
-    let t = 0.5 * (t0 + t1);
-    return vec3<f32>(p.x + t * d.x, p.y + t * d.y, 1.0);
+    let t = 0.5 * (k.x + k.z);
+    return vec3<f32>(p.x + t * (p.z - p.x), p.y + t * (p.w - p.y), 1.0);
 }
 
 fn is_chain(ix: array<u32, 16>, n: u32, c: u32, r: u32) -> bool {
@@ -557,38 +573,17 @@ struct Chord {
 fn clip_to_pixel(p: vec4<f32>, c: u32, r: u32) -> Chord {
     var out: Chord;
     out.ok = false;
-    let d = p.zw - p.xy;
-    var t0 = 0.0;
-    var t1 = 1.0;
-    var e0 = 4u;
-    var e1 = 4u;
-    let dens = array<f32, 4>(-d.x, d.x, -d.y, d.y);
-    let nums = array<f32, 4>(p.x - f32(c), f32(c) + 1.0 - p.x, p.y - f32(r), f32(r) + 1.0 - p.y);
-    for (var e = 0u; e < 4u; e += 1u) {
-        let den = dens[e];
-        let num = nums[e];
-        if den == 0.0 {
-            if num < 0.0 {
-                return out;
-            }
-        } else {
-            let t = num / den;
-            if den < 0.0 {
-                if t > t0 {
-                    t0 = t;
-                    e0 = e;
-                }
-            } else if t < t1 {
-                t1 = t;
-                e1 = e;
-            }
-        }
-    }
-    if t0 >= t1 {
+    let k = clip_params(p, c, r);
+    let t0 = k.x;
+    let t1 = k.z;
+    if t0 < 0.0 || t0 >= t1 {
         return out;
     }
+    let d = p.zw - p.xy;
     out.q0 = vec2<f32>(p.x + t0 * d.x, p.y + t0 * d.y);
     out.q1 = vec2<f32>(p.x + t1 * d.x, p.y + t1 * d.y);
+    var e0 = u32(k.y);
+    var e1 = u32(k.w);
     if e0 == 4u {
         e0 = edge_of(p.xy, c, r);
     }

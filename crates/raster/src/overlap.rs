@@ -206,18 +206,21 @@ fn segments_meet(a: &Piece, b: &Piece) -> bool {
     d1 * d2 <= 0.0 && d3 * d4 <= 0.0
 }
 
-/// The midpoint of the part of `p` inside pixel `(c, r)` (Liang–Barsky
-/// clipping), if it has one.
-fn mid_in_pixel(p: &Piece, c: usize, r: usize) -> Option<[f32; 2]> {
+/// The parameters `t0 ≤ t1` of the part of `p` inside pixel `(c, r)`
+/// (Liang–Barsky clipping), each with the pixel edge that cut it (0 left,
+/// 1 right, 2 top, 3 bottom; `usize::MAX` where the piece's own end point
+/// lies inside), if it has such a part.
+fn clip_params(p: &Piece, c: usize, r: usize) -> Option<(f32, usize, f32, usize)> {
     let d = [p.p1[0] - p.p0[0], p.p1[1] - p.p0[1]];
     let (mut t0, mut t1) = (0.0f32, 1.0f32);
+    let (mut e0, mut e1) = (usize::MAX, usize::MAX);
     let bounds = [
         (-d[0], p.p0[0] - c as f32),
         (d[0], c as f32 + 1.0 - p.p0[0]),
         (-d[1], p.p0[1] - r as f32),
         (d[1], r as f32 + 1.0 - p.p0[1]),
     ];
-    for (den, num) in bounds {
+    for (e, (den, num)) in bounds.into_iter().enumerate() {
         if den == 0.0 {
             if num < 0.0 {
                 return None;
@@ -225,17 +228,25 @@ fn mid_in_pixel(p: &Piece, c: usize, r: usize) -> Option<[f32; 2]> {
         } else {
             let t = num / den;
             if den < 0.0 {
-                t0 = t0.max(t);
-            } else {
-                t1 = t1.min(t);
+                if t > t0 {
+                    (t0, e0) = (t, e);
+                }
+            } else if t < t1 {
+                (t1, e1) = (t, e);
             }
         }
     }
-    if t0 > t1 {
-        return None;
-    }
+    (t0 <= t1).then_some((t0, e0, t1, e1))
+}
+
+/// The midpoint of the part of `p` inside pixel `(c, r)`, if it has one.
+fn mid_in_pixel(p: &Piece, c: usize, r: usize) -> Option<[f32; 2]> {
+    let (t0, _, t1, _) = clip_params(p, c, r)?;
     let t = 0.5 * (t0 + t1);
-    Some([p.p0[0] + t * d[0], p.p0[1] + t * d[1]])
+    Some([
+        p.p0[0] + t * (p.p1[0] - p.p0[0]),
+        p.p0[1] + t * (p.p1[1] - p.p0[1]),
+    ])
 }
 
 /// Whether pixel `(c, r)` needs [`overlap_coverage`]: `n` pieces touch it,
@@ -364,34 +375,11 @@ type ChordEnd = ([f32; 2], usize);
 /// or the piece misses the pixel (Liang–Barsky, remembering which edge cut
 /// each end).
 fn clip_to_pixel(p: &Piece, c: usize, r: usize) -> Option<(ChordEnd, ChordEnd)> {
-    let d = [p.p1[0] - p.p0[0], p.p1[1] - p.p0[1]];
-    let (mut t0, mut t1) = (0.0f32, 1.0f32);
-    let (mut e0, mut e1) = (usize::MAX, usize::MAX);
-    let bounds = [
-        (-d[0], p.p0[0] - c as f32),
-        (d[0], c as f32 + 1.0 - p.p0[0]),
-        (-d[1], p.p0[1] - r as f32),
-        (d[1], r as f32 + 1.0 - p.p0[1]),
-    ];
-    for (e, (den, num)) in bounds.into_iter().enumerate() {
-        if den == 0.0 {
-            if num < 0.0 {
-                return None;
-            }
-        } else {
-            let t = num / den;
-            if den < 0.0 {
-                if t > t0 {
-                    (t0, e0) = (t, e);
-                }
-            } else if t < t1 {
-                (t1, e1) = (t, e);
-            }
-        }
-    }
+    let (t0, e0, t1, e1) = clip_params(p, c, r)?;
     if t0 >= t1 {
         return None;
     }
+    let d = [p.p1[0] - p.p0[0], p.p1[1] - p.p0[1]];
     let q0 = [p.p0[0] + t0 * d[0], p.p0[1] + t0 * d[1]];
     let q1 = [p.p0[0] + t1 * d[0], p.p0[1] + t1 * d[1]];
     let e0 = if e0 == usize::MAX {
