@@ -173,7 +173,12 @@ pub fn piece_touches(p: &Piece, r: usize) -> Option<(usize, usize)> {
     if p.p0[1] == p.p1[1] {
         return flat_touches(p, r);
     }
-    let s = row_seg(p, r)?;
+    seg_touches(&row_seg(p, r)?, r)
+}
+
+/// [`piece_touches`] of a non-horizontal piece's part in row `r`.
+#[inline]
+fn seg_touches(s: &RowSeg, r: usize) -> Option<(usize, usize)> {
     touch_range(s.lo, s.hi, s.ya == r as f32 && s.yb == (r + 1) as f32)
 }
 
@@ -606,10 +611,9 @@ impl RowCache {
                 k += 1;
             }
         };
-        for &(i, s) in &self.segs {
-            let full = s.ya == r as f32 && s.yb == (r + 1) as f32;
-            if touch_range(s.lo, s.hi, full).is_some_and(|(a, b)| a <= c && c <= b) {
-                put(i);
+        for (i, s) in &self.segs {
+            if seg_touches(s, r).is_some_and(|(a, b)| a <= c && c <= b) {
+                put(*i);
             }
         }
         for &(_, lo, hi, i) in &self.flats {
