@@ -500,12 +500,50 @@ fn windings_adjacent(ix: array<u32, 16>, n: u32, c: u32, r: u32) -> bool {
     return hi - lo <= 1;
 }
 
+// overlap.rs: spanning_strips: 1 complex, 0 simple, -1 not decided (a
+// horizontal piece, an end inside the row, two pieces meeting in it).
+fn spanning_strips(ix: array<u32, 16>, n: u32, r: u32) -> i32 {
+    let top = f32(r);
+    let bot = f32(r + 1u);
+    var xs: array<vec3<f32>, 16>;
+    for (var j = 0u; j < n; j += 1u) {
+        let s = row_seg(pieces[ix[j]], r);
+        if !s.ok || s.top.y > top || s.bot.y < bot {
+            return -1;
+        }
+        xs[j] = vec3<f32>(x_at(s.top, s.bot, s.slope, top), x_at(s.top, s.bot, s.slope, bot), s.sign);
+    }
+    for (var i = 1u; i < n; i += 1u) {
+        var j = i;
+        while j > 0u && xs[j - 1u].x > xs[j].x {
+            let t = xs[j - 1u];
+            xs[j - 1u] = xs[j];
+            xs[j] = t;
+            j -= 1u;
+        }
+    }
+    var complex = 0;
+    for (var j = 1u; j < n; j += 1u) {
+        if !(xs[j - 1u].x < xs[j].x && xs[j - 1u].y < xs[j].y) {
+            return -1;
+        }
+        if xs[j - 1u].z == xs[j].z {
+            complex = 1;
+        }
+    }
+    return complex;
+}
+
 fn is_complex(ix: array<u32, 16>, n: u32, c: u32, r: u32) -> bool {
     if n <= 1u {
         return false;
     }
     if n > MAX_TOUCH {
         return true;
+    }
+    let strips = spanning_strips(ix, n, r);
+    if strips >= 0 {
+        return strips == 1;
     }
     if n <= MAX_SMALL && is_chain(ix, n, c, r) {
         return false;

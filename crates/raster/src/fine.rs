@@ -41,9 +41,8 @@
 
 pub use crate::fixed::AREA_ONE;
 use crate::fixed::{floor_i32, quantize};
-use crate::overlap::{
-    flat_touches, is_complex, overlap_coverage, touch_range, RowCache, MAX_TOUCH,
-};
+use crate::overlap::{edge_ends, flat_touches, overlap_coverage, Frame, RowCache, MAX_TOUCH};
+use std::cell::RefCell;
 use crate::piece::{piece_frame, ramp_mean, x_at};
 use crate::tile::{Piece, RowSpans, TILE, TILE_PIXELS};
 use strokex_encode::FillRule;
@@ -143,11 +142,10 @@ fn piece_rows(p: &Piece) -> (usize, usize) {
 /// gets its area, each later cell up to `c1` the change from its left
 /// neighbour, so the row prefix sum gives every cell its area (telescoping,
 /// exact in integers). `touched[r]` widens to the cells written in row `r`.
-fn accumulate(p: &Piece, ix: u16, s: &mut TileSums) {
+fn accumulate(p: &Piece, frame: &Frame, s: &mut TileSums) {
     let (r0, r1) = piece_rows(p);
-    let frame = piece_frame(p);
     for r in r0..=r1 {
-        let Some(w) = piece_row(&frame, r) else {
+        let Some(w) = piece_row(frame, r) else {
             continue;
         };
         let (c0, c1) = (w.c0, w.c1);
@@ -156,9 +154,6 @@ fn accumulate(p: &Piece, ix: u16, s: &mut TileSums) {
         }
         let t = &mut s.touched[r];
         *t = (t.0.min(c0 as u8), t.1.max(c1 as u8 + 1));
-        if let Some((first, last)) = touch_range(w.lo, w.hi, w.dy.abs() == 1.0) {
-            s.touch(r * T + first..=r * T + last, ix);
-        }
         let row = &mut s.acc[r * T..(r + 1) * T];
         let mut prev = 0i32;
         // `ramp_mean(c + 1)` of one cell is `ramp_mean(c)` of the next: the
@@ -216,37 +211,52 @@ struct TileSums {
     acc: [i32; TILE_PIXELS],
     row_start: [i32; T],
     touched: [(u8, u8); T],
-    /// Per pixel, the pieces that touch it ([`crate::overlap`]): how many,
-    /// and the first and last (by index; with two, they are the two).
-    touch_n: [u8; TILE_PIXELS],
-    touch_first: [u16; TILE_PIXELS],
-    touch_last: [u16; TILE_PIXELS],
 }
 
-impl TileSums {
-    /// Piece `ix` touches the cells `cells` ([`crate::overlap`]).
-    #[inline]
-    fn touch(&mut self, cells: std::ops::RangeInclusive<usize>, ix: u16) {
-        for cell in cells {
-            let n = &mut self.touch_n[cell];
-            if *n == 0 {
-                self.touch_first[cell] = ix;
-            }
-            self.touch_last[cell] = ix;
-            *n = n.saturating_add(1);
+/// What the overlap fix ([`crate::overlap`]) reads of a tile, kept per
+/// thread so that its vectors keep their capacity from tile to tile.
+#[derive(Default)]
+struct OverlapScratch {
+    /// Each piece's frame.
+    frames: Vec<Frame>,
+    /// Per pixel row, the pieces that may have a part in it (horizontal
+    /// ones only in the row strictly holding them).
+    rows: [Vec<u32>; T],
+    row: RowCache,
+}
+
+thread_local! {
+    static SCRATCH: RefCell<OverlapScratch> = RefCell::default();
+}
+
+/// The rows piece `p` may have a part in, for [`OverlapScratch::rows`].
+fn list_rows(p: &Piece, ix: u32, rows: &mut [Vec<u32>; T]) {
+    if p.p0[1] == p.p1[1] {
+        let y = p.p0[1];
+        let r = floor_i32(y);
+        if (0..T as i32).contains(&r) && y > r as f32 {
+            rows[r as usize].push(ix);
         }
+        return;
+    }
+    let (r0, r1) = piece_rows(p);
+    for row in &mut rows[r0..=r1] {
+        row.push(ix);
     }
 }
 
-fn tile_sums(pieces: &[Piece]) -> TileSums {
+fn tile_sums(pieces: &[Piece], mut scratch: Option<&mut OverlapScratch>) -> TileSums {
     let mut s = TileSums {
         acc: [0i32; TILE_PIXELS],
         row_start: [0i32; T],
         touched: [(T as u8, 0u8); T],
-        touch_n: [0u8; TILE_PIXELS],
-        touch_first: [0u16; TILE_PIXELS],
-        touch_last: [0u16; TILE_PIXELS],
     };
+    if let Some(x) = scratch.as_deref_mut() {
+        x.frames.clear();
+        for row in &mut x.rows {
+            row.clear();
+        }
+    }
     // Left-edge terms: `edge_term(s, y, r)` is 0 for rows with `r + 1 ≤ y`,
     // the quantized fraction in row `⌊y⌋` (y is tile-local, in [0, 16]),
     // and exactly the quantized `±1` in every row after it (f32
@@ -270,20 +280,21 @@ fn tile_sums(pieces: &[Piece]) -> TileSums {
                 }
             }
         }
+        let frame = piece_frame(p);
+        if let Some(x) = scratch.as_deref_mut() {
+            x.frames.push(frame);
+            list_rows(p, ix as u32, &mut x.rows);
+        }
         if p.p0[1] == p.p1[1] {
             let r = (floor_i32(p.p0[1]).max(0) as usize).min(T - 1);
             if let Some((first, last)) = flat_touches(p, r) {
-                s.touch(r * T + first..=r * T + last, ix as u16);
                 // The cells are visited one by one, so that an overlap
                 // there is found.
                 let t = &mut s.touched[r];
                 *t = (t.0.min(first as u8), t.1.max(last as u8 + 1));
             }
         } else {
-            // Tiles hold far fewer than 2¹⁶ pieces of one path in practice;
-            // past that the index wraps, which only makes the overlap test
-            // look at other pieces (still a correct, if slower, answer).
-            accumulate(p, ix as u16, &mut s);
+            accumulate(p, &frame, &mut s);
         }
     }
     let mut run = 0i32;
@@ -294,37 +305,26 @@ fn tile_sums(pieces: &[Piece]) -> TileSums {
     s
 }
 
-/// The coverage of pixel `(c, r)` where two or more pieces touch it and
-/// the accumulated value may be wrong ([`crate::overlap`]); `None` where
-/// it stands.
+/// The coverage of pixel `c` of the scratch's row where two or more
+/// pieces touch it and the accumulated value may be wrong
+/// ([`crate::overlap`]); `None` where it stands.
 fn overlap_fix(
     pieces: &[Piece],
     backdrop: i32,
     rule: FillRule,
-    s: &TileSums,
-    row: &mut Option<RowCache>,
+    row: &RowCache,
     c: usize,
     r: usize,
 ) -> Option<f32> {
-    let i = r * T + c;
-    let n = s.touch_n[i] as usize;
-    if n > MAX_TOUCH {
-        // More pieces than `overlap_coverage` takes: the accumulated value
-        // stands, without building the row.
+    let n = row.count(c);
+    if !(2..=MAX_TOUCH).contains(&n) {
+        // One piece: exact. More than `overlap_coverage` takes: the
+        // accumulated value stands.
         return None;
     }
-    let mut touching = [0u32; MAX_TOUCH];
-    if n == 2 {
-        touching[0] = u32::from(s.touch_first[i]);
-        touching[1] = u32::from(s.touch_last[i]);
-    } else if n <= MAX_TOUCH {
-        let row = row.get_or_insert_with(|| RowCache::new(pieces, r));
-        row.touching(c, &mut touching);
-    }
-    if !is_complex(pieces, &touching, n, c, r) {
+    if !row.is_complex(pieces, c) {
         return None;
     }
-    let row = row.get_or_insert_with(|| RowCache::new(pieces, r));
     overlap_coverage(row, backdrop, c, r, rule)
 }
 
@@ -359,20 +359,50 @@ pub fn tile_coverage_with(
         *spans = [if k > 0.0 { (0, T as u8) } else { (0, 0) }; T];
         return;
     }
-    let s = tile_sums(pieces);
+    if !exact_overlaps {
+        let s = tile_sums(pieces, None);
+        coverage_rows(pieces, backdrop, rule, &s, None, out, spans);
+        return;
+    }
+    SCRATCH.with(|cell| {
+        let mut scratch = cell.borrow_mut();
+        let x = &mut *scratch;
+        let s = tile_sums(pieces, Some(x));
+        x.row.set_edge_ends(edge_ends(pieces));
+        coverage_rows(pieces, backdrop, rule, &s, Some(x), out, spans);
+    });
+}
+
+/// The rows of [`tile_coverage_with`] from the tile's sums, with the
+/// overlap fix where `scratch` is given.
+fn coverage_rows(
+    pieces: &[Piece],
+    backdrop: i32,
+    rule: FillRule,
+    s: &TileSums,
+    mut scratch: Option<&mut OverlapScratch>,
+    out: &mut [f32; TILE_PIXELS],
+    spans: &mut RowSpans,
+) {
     for r in 0..T {
         let mut a = s.row_start[r];
         let (lo, hi) = (s.touched[r].0 as usize, s.touched[r].1 as usize);
         let row = &mut out[r * T..(r + 1) * T];
-        // The row's pieces for the overlap fix, made at its first complex
-        // pixel.
-        let mut row_cache = None;
         let k_left = fold(area_of(backdrop, a), rule);
         if lo >= hi {
             row.fill(k_left);
             spans[r] = if k_left > 0.0 { (0, T as u8) } else { (0, 0) };
             continue;
         }
+        // The row's pieces for the overlap fix, where two of them may
+        // share a pixel.
+        let cache = scratch.as_deref_mut().and_then(|x| {
+            if x.rows[r].len() < 2 {
+                return None;
+            }
+            x.row.fill(pieces, &x.frames, &x.rows[r], r);
+            x.row.any_shared().then_some(&x.row)
+        });
         row[..lo].fill(k_left);
         let (mut first, mut last) = (if k_left > 0.0 { 0 } else { T }, 0);
         for (c, (cell, d)) in row
@@ -384,9 +414,8 @@ pub fn tile_coverage_with(
         {
             a = a.wrapping_add(*d);
             let mut k = fold(area_of(backdrop, a), rule);
-            let i = r * T + c;
-            if exact_overlaps && s.touch_n[i] >= 2 {
-                k = overlap_fix(pieces, backdrop, rule, &s, &mut row_cache, c, r).unwrap_or(k);
+            if let Some(rc) = cache {
+                k = overlap_fix(pieces, backdrop, rule, rc, c, r).unwrap_or(k);
             }
             *cell = k;
             if k > 0.0 {
@@ -431,7 +460,7 @@ mod tests {
     /// row-major 16 × 16, before folding: the row prefix of
     /// [`tile_coverage_spans`] without the fold, which the tests compare.
     fn tile_area(pieces: &[Piece], backdrop: i32, out: &mut [f32; TILE_PIXELS]) {
-        let s = tile_sums(pieces);
+        let s = tile_sums(pieces, None);
         for r in 0..T {
             let mut a = s.row_start[r];
             let (lo, hi) = (s.touched[r].0 as usize, s.touched[r].1 as usize);
@@ -603,7 +632,7 @@ mod tests {
                         p1: [5.0, 3.0],
                     }
                 };
-                let got = tile_sums(&[p]).row_start;
+                let got = tile_sums(&[p], None).row_start;
                 for (r, &g) in got.iter().enumerate() {
                     assert_eq!(g, edge_term(sign, y, r), "y {y} sign {sign} row {r}");
                 }

@@ -23,6 +23,12 @@
 //! proves it does:
 //!
 //! * at most one piece touches it;
+//! * its touching pieces all span the whole row without meeting in it
+//!   (strictly ordered at the row's top and bottom) and alternate in
+//!   direction from left to right ([`spanning_strips`]): they cut the pixel
+//!   into strips whose windings step by `±1` and back, the common case of
+//!   thin strokes and parallel edges, decided by one sort (where such
+//!   pieces do not alternate, the pixel is complex);
 //! * its touching pieces (at most [`MAX_SMALL`]) form one chain or loop
 //!   (each shared end point inside the closed pixel, no two pieces sharing
 //!   a start or an end, no two that are not neighbours meeting): the chain
@@ -117,16 +123,29 @@ pub struct RowSeg {
     /// Heights of the part in the row.
     ya: f32,
     yb: f32,
+    /// Abscissas at `ya` and `yb`.
+    xa: f32,
+    xb: f32,
     lo: f32,
     hi: f32,
 }
+
+/// A piece's frame: direction, top and bottom ends, `dx/dy`
+/// ([`piece_frame`]).
+pub type Frame = (f32, [f32; 2], [f32; 2], f32);
 
 #[inline]
 fn row_seg(p: &Piece, r: usize) -> Option<RowSeg> {
     if p.p0[1] == p.p1[1] {
         return None;
     }
-    let (sign, top, bot, slope) = piece_frame(p);
+    row_seg_of(&piece_frame(p), r)
+}
+
+/// [`row_seg`] of a non-horizontal piece from its frame.
+#[inline]
+fn row_seg_of(frame: &Frame, r: usize) -> Option<RowSeg> {
+    let &(sign, top, bot, slope) = frame;
     let ya = top[1].max(r as f32);
     let yb = bot[1].min((r + 1) as f32);
     if yb <= ya {
@@ -141,6 +160,8 @@ fn row_seg(p: &Piece, r: usize) -> Option<RowSeg> {
         slope,
         ya,
         yb,
+        xa,
+        xb,
         lo: xa.min(xb),
         hi: xa.max(xb),
     })
@@ -270,6 +291,16 @@ pub fn is_complex(pieces: &[Piece], touching: &[u32], n: usize, c: usize, r: usi
         *p = &pieces[i as usize];
     }
     let ps = &ps[..n];
+    if let Some(complex) = spanning_strips(ps, r) {
+        return complex;
+    }
+    complex_past_strips(ps, c, r)
+}
+
+/// The rest of [`is_complex`] where [`spanning_strips`] did not decide:
+/// a chain, nested chords, sampled windings.
+fn complex_past_strips(ps: &[&Piece], c: usize, r: usize) -> bool {
+    let n = ps.len();
     if n <= MAX_SMALL && is_chain(ps, c, r) {
         return false;
     }
@@ -277,6 +308,69 @@ pub fn is_complex(pieces: &[Piece], touching: &[u32], n: usize, c: usize, r: usi
         Some(simple) => !simple,
         None => !(n <= MAX_SMALL && windings_adjacent(ps, c, r)),
     }
+}
+
+/// The pixel's decision where every touching piece spans its whole row
+/// and no two of them meet inside the row (strictly ordered at the row's
+/// top and at its bottom): the pieces cut the pixel into strips, the
+/// windings step by each piece's sign from left to right, and they span
+/// at most two adjacent values exactly when consecutive pieces have
+/// opposite signs. `Some(complex)` there, `None` where the pieces are not
+/// so (a horizontal piece, an end inside the row, a meeting). The answer
+/// is the one [`nested_chords`] gives for the same pieces (such pieces are
+/// chords with distinct boundary points; every strip reaches the
+/// boundary), found without clipping: the common case of thin strokes and
+/// parallel edges, decided by one sort.
+fn spanning_strips(ps: &[&Piece], r: usize) -> Option<bool> {
+    let (top, bot) = (r as f32, (r + 1) as f32);
+    let mut xs = [(0f32, 0f32, 0f32); MAX_TOUCH];
+    for (x, p) in xs.iter_mut().zip(ps) {
+        if p.p0[1] == p.p1[1] {
+            return None;
+        }
+        let (sign, t, b, slope) = piece_frame(p);
+        if t[1] > top || b[1] < bot {
+            return None;
+        }
+        *x = (x_at(t, b, slope, top), x_at(t, b, slope, bot), sign);
+    }
+    strips_order(&mut xs[..ps.len()])
+}
+
+/// [`spanning_strips`] of row parts already found (a part spans the row
+/// when its heights are the row's; its abscissas there are `xa`, `xb`).
+fn spanning_segs(segs: &[&RowSeg], r: usize) -> Option<bool> {
+    let (top, bot) = (r as f32, (r + 1) as f32);
+    let mut xs = [(0f32, 0f32, 0f32); MAX_TOUCH];
+    for (x, s) in xs.iter_mut().zip(segs) {
+        if s.ya != top || s.yb != bot {
+            return None;
+        }
+        *x = (s.xa, s.xb, s.sign);
+    }
+    strips_order(&mut xs[..segs.len()])
+}
+
+/// The strips test on `(x at the row's top, x at its bottom, sign)` of each
+/// piece: sorted by the top abscissa, strictly ordered at both edges, and
+/// complex where two neighbours share a sign.
+fn strips_order(xs: &mut [(f32, f32, f32)]) -> Option<bool> {
+    let n = xs.len();
+    for i in 1..n {
+        let mut j = i;
+        while j > 0 && xs[j - 1].0 > xs[j].0 {
+            xs.swap(j - 1, j);
+            j -= 1;
+        }
+    }
+    let mut complex = false;
+    for w in xs.windows(2) {
+        if !(w[0].0 < w[1].0 && w[0].1 < w[1].1) {
+            return None;
+        }
+        complex |= w[0].2 == w[1].2;
+    }
+    Some(complex)
 }
 
 /// Where a chord meets the boundary of pixel `(c, r)`: the position along
@@ -560,18 +654,25 @@ fn crossing(a: &RowSeg, b: &RowSeg) -> Option<f32> {
     (y > lo && y < hi).then_some(y)
 }
 
-/// One tile row's pieces, as [`overlap_coverage`] reads them: computed once
-/// for all the complex pixels of the row.
+/// One tile row's pieces, as [`overlap_coverage`] reads them: found once
+/// for all the pixels of the row, and kept (with its capacity) from row to
+/// row.
 #[derive(Debug, Default)]
 pub struct RowCache {
     /// The row's non-horizontal parts, with their piece index.
     segs: Vec<(u32, RowSeg)>,
+    /// The cells each part of `segs` touches ([`seg_touches`]), if any.
+    seg_cells: Vec<Option<(u8, u8)>>,
     /// Horizontal pieces strictly inside the row: height, abscissas and
     /// piece index.
     flats: Vec<(f32, f32, f32, u32)>,
+    /// The cells each of `flats` touches ([`touch_range`]), if any.
+    flat_cells: Vec<Option<(u8, u8)>>,
     /// The tile's piece ends on its left edge: height and `∂` (−1 at a
     /// start, +1 at an end).
     edge_ends: Vec<(f32, i32)>,
+    /// How many pieces touch each cell of the row (saturating).
+    counts: [u8; T],
     r: usize,
 }
 
@@ -579,50 +680,151 @@ impl RowCache {
     /// The row `r` of a tile whose pieces are `pieces`.
     pub fn new(pieces: &[Piece], r: usize) -> RowCache {
         let mut rc = RowCache::default();
-        for (i, p) in pieces.iter().enumerate() {
-            if p.p0[0] == 0.0 {
-                rc.edge_ends.push((p.p0[1], -1));
+        let frames: Vec<Frame> = pieces.iter().map(piece_frame).collect();
+        let list: Vec<u32> = (0..pieces.len() as u32).collect();
+        rc.edge_ends = edge_ends(pieces).collect();
+        rc.fill(pieces, &frames, &list, r);
+        rc
+    }
+
+    /// Makes this the row `r` of a tile whose pieces are `pieces` (with
+    /// their frames `frames`), from the pieces `list` that may have a part
+    /// in the row (every piece that does must be listed; others are
+    /// skipped), keeping the left-edge ends it holds (set them with
+    /// [`RowCache::set_edge_ends`] once per tile).
+    pub fn fill(&mut self, pieces: &[Piece], frames: &[Frame], list: &[u32], r: usize) {
+        self.segs.clear();
+        self.seg_cells.clear();
+        self.flats.clear();
+        self.flat_cells.clear();
+        self.counts = [0; T];
+        self.r = r;
+        let mut steps = [0i32; T + 1];
+        let mut add = |cells: Option<(usize, usize)>| {
+            if let Some((a, b)) = cells {
+                steps[a] += 1;
+                steps[b + 1] -= 1;
             }
-            if p.p1[0] == 0.0 {
-                rc.edge_ends.push((p.p1[1], 1));
-            }
+            cells.map(|(a, b)| (a as u8, b as u8))
+        };
+        for &i in list {
+            let p = &pieces[i as usize];
             if p.p0[1] == p.p1[1] {
                 let y = p.p0[1];
                 if y > r as f32 && y < (r + 1) as f32 {
-                    rc.flats
-                        .push((y, p.p0[0].min(p.p1[0]), p.p0[0].max(p.p1[0]), i as u32));
+                    let (lo, hi) = (p.p0[0].min(p.p1[0]), p.p0[0].max(p.p1[0]));
+                    self.flats.push((y, lo, hi, i));
+                    self.flat_cells.push(add(touch_range(lo, hi, false)));
                 }
-            } else if let Some(s) = row_seg(p, r) {
-                rc.segs.push((i as u32, s));
+            } else if let Some(s) = row_seg_of(&frames[i as usize], r) {
+                self.segs.push((i, s));
+                self.seg_cells.push(add(seg_touches(&s, r)));
             }
         }
-        rc.r = r;
-        rc
+        let mut n = 0i32;
+        for (count, step) in self.counts.iter_mut().zip(steps) {
+            n += step;
+            *count = n.min(255) as u8;
+        }
+    }
+
+    /// Sets the tile's left-edge ends (`edge_ends` of its pieces).
+    pub fn set_edge_ends(&mut self, ends: impl Iterator<Item = (f32, i32)>) {
+        self.edge_ends.clear();
+        self.edge_ends.extend(ends);
+    }
+
+    /// How many pieces touch cell `c` of the row (at most 255).
+    pub fn count(&self, c: usize) -> usize {
+        self.counts[c] as usize
+    }
+
+    /// Whether some cell of the row is touched by two pieces or more.
+    pub fn any_shared(&self) -> bool {
+        self.counts.iter().any(|&n| n >= 2)
     }
 
     /// The pieces that touch cell `c` of the row ([`piece_touches`]), at
     /// most `out.len()`; how many were written.
     pub fn touching(&self, c: usize, out: &mut [u32]) -> usize {
-        let r = self.r;
         let mut k = 0;
-        let mut put = |i: u32| {
-            if k < out.len() {
+        let hit = |cells: &Option<(u8, u8)>| {
+            cells.is_some_and(|(a, b)| a as usize <= c && c <= b as usize)
+        };
+        let segs = self.segs.iter().zip(&self.seg_cells);
+        let flats = self.flats.iter().map(|f| f.3).zip(&self.flat_cells);
+        for (i, cells) in segs.map(|((i, _), cells)| (*i, cells)).chain(flats) {
+            if hit(cells) {
+                if k == out.len() {
+                    break;
+                }
                 out[k] = i;
                 k += 1;
-            }
-        };
-        for (i, s) in &self.segs {
-            if seg_touches(s, r).is_some_and(|(a, b)| a <= c && c <= b) {
-                put(*i);
-            }
-        }
-        for &(_, lo, hi, i) in &self.flats {
-            if touch_range(lo, hi, false).is_some_and(|(a, b)| a <= c && c <= b) {
-                put(i);
             }
         }
         k
     }
+
+    /// Whether pixel `c` of the row, touched by two pieces or more and at
+    /// most [`MAX_TOUCH`], needs [`overlap_coverage`]: the decision of
+    /// [`is_complex`], with the strips test read off the row's parts.
+    pub fn is_complex(&self, pieces: &[Piece], c: usize) -> bool {
+        let r = self.r;
+        let n = self.count(c);
+        if n <= 1 {
+            return false;
+        }
+        if n > MAX_TOUCH {
+            return true;
+        }
+        const NONE: RowSeg = RowSeg {
+            sign: 0.0,
+            top: [0.0; 2],
+            bot: [0.0; 2],
+            slope: 0.0,
+            ya: 0.0,
+            yb: 0.0,
+            xa: 0.0,
+            xb: 0.0,
+            lo: 0.0,
+            hi: 0.0,
+        };
+        let mut segs = [&NONE; MAX_TOUCH];
+        let mut ps = [&pieces[0]; MAX_TOUCH];
+        let mut k = 0;
+        let mut flat = false;
+        for ((i, s), cells) in self.segs.iter().zip(&self.seg_cells) {
+            if cells.is_some_and(|(a, b)| a as usize <= c && c <= b as usize) {
+                segs[k] = s;
+                ps[k] = &pieces[*i as usize];
+                k += 1;
+            }
+        }
+        for (f, cells) in self.flats.iter().zip(&self.flat_cells) {
+            if cells.is_some_and(|(a, b)| a as usize <= c && c <= b as usize) {
+                ps[k] = &pieces[f.3 as usize];
+                k += 1;
+                flat = true;
+            }
+        }
+        debug_assert_eq!(k, n);
+        if !flat {
+            if let Some(complex) = spanning_segs(&segs[..n], r) {
+                return complex;
+            }
+        }
+        complex_past_strips(&ps[..n], c, r)
+    }
+}
+
+/// The ends of a tile's pieces on its left edge: height and `∂` (−1 at a
+/// start, +1 at an end).
+pub fn edge_ends(pieces: &[Piece]) -> impl Iterator<Item = (f32, i32)> + '_ {
+    pieces.iter().flat_map(|p| {
+        let a = (p.p0[0] == 0.0).then_some((p.p0[1], -1));
+        let b = (p.p1[0] == 0.0).then_some((p.p1[1], 1));
+        a.into_iter().chain(b)
+    })
 }
 
 /// Coverage in `0..=1` of pixel `(c, r)` of a tile whose backdrop is
@@ -721,21 +923,37 @@ pub fn overlap_coverage(
             }
         }
         acc = acc.wrapping_add(quantize((y1 - y0) * fills(w_end, rule)));
+        // The active pieces in their left-to-right order (`before` is a
+        // strict total order: abscissa, then geometry, then index), so that
+        // the winding before each is a running sum: the same integers as
+        // counting, for each piece, the pieces before it (`fine.wgsl`).
+        let mut order = [0u8; MAX_RELEVANT];
+        let mut na = 0;
         for (j, sj) in segs.iter().enumerate() {
             if !active(sj) {
                 continue;
             }
-            let mut w_before = w_left;
-            for (k2, sk) in segs.iter().enumerate() {
-                if k2 != j && active(sk) && before(sk, xm[k2], rel[k2], sj, xm[j], rel[j]) {
-                    w_before += sk.sign as i32;
+            let mut at = na;
+            while at > 0 {
+                let k2 = order[at - 1] as usize;
+                if before(&segs[k2], xm[k2], rel[k2], sj, xm[j], rel[j]) {
+                    break;
                 }
+                order[at] = order[at - 1];
+                at -= 1;
             }
+            order[at] = j as u8;
+            na += 1;
+        }
+        let mut w_before = w_left;
+        for &j in &order[..na] {
+            let sj = &segs[j as usize];
             let df = fills(w_before + sj.sign as i32, rule) - fills(w_before, rule);
             if df != 0.0 {
                 let jj = column_integral(sj, y0, y1, cf);
                 acc = acc.wrapping_sub(quantize(jj * df));
             }
+            w_before += sj.sign as i32;
         }
     }
     Some((acc as f32 * (1.0 / crate::fixed::AREA_ONE)).clamp(0.0, 1.0))
@@ -798,5 +1016,72 @@ impl LeftWinding {
             }
         }
         w
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A tiny seeded generator, so the test draws the same cases every run.
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f32 {
+            self.0 = self
+                .0
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (self.0 >> 40) as f32 / (1u64 << 24) as f32
+        }
+    }
+
+    /// On pieces that span the row, the one-sort decision of
+    /// `spanning_strips` is the boundary walk's of `nested_chords` wherever
+    /// it decides, and it decides every case whose pieces do not meet.
+    #[test]
+    fn spanning_strips_agrees_with_nested_chords() {
+        let mut g = Lcg(0x5eed_0013);
+        let (c, r) = (5usize, 7usize);
+        let (mut decided, mut complex, mut simple) = (0, 0, 0);
+        for _ in 0..20_000 {
+            let n = 2 + (g.next() * 5.0) as usize;
+            let mut ps = Vec::new();
+            for _ in 0..n {
+                // Ends above and below the row (or on its edges), abscissas
+                // around the pixel.
+                let y0 = r as f32 - (g.next() * 2.0).floor() * g.next();
+                let y1 = (r + 1) as f32 + (g.next() * 2.0).floor() * g.next();
+                let x0 = c as f32 - 1.0 + 3.0 * g.next();
+                let x1 = c as f32 - 1.0 + 3.0 * g.next();
+                let (p0, p1) = ([x0, y0], [x1, y1]);
+                ps.push(if g.next() < 0.5 {
+                    Piece { p0, p1 }
+                } else {
+                    Piece { p0: p1, p1: p0 }
+                });
+            }
+            let ps: Vec<&Piece> = ps
+                .iter()
+                .filter(|p| piece_touches(p, r).is_some_and(|(a, b)| a <= c && c <= b))
+                .collect();
+            if ps.len() < 2 {
+                continue;
+            }
+            let Some(is_cx) = spanning_strips(&ps, r) else {
+                continue;
+            };
+            decided += 1;
+            if is_cx {
+                complex += 1;
+            } else {
+                simple += 1;
+            }
+            assert_eq!(
+                nested_chords(&ps, c, r),
+                Some(!is_cx),
+                "pieces {ps:?} at ({c}, {r})"
+            );
+        }
+        assert!(decided > 2_000 && complex > 500 && simple > 500, "{decided} {complex} {simple}");
     }
 }
