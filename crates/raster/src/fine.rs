@@ -41,7 +41,9 @@
 
 pub use crate::fixed::AREA_ONE;
 use crate::fixed::{floor_i32, quantize};
-use crate::overlap::{edge_ends, flat_touches, overlap_coverage, Frame, RowCache, MAX_TOUCH};
+use crate::overlap::{
+    edge_ends, flat_touches, overlap_coverage, touch_range, Frame, RowCache, MAX_TOUCH,
+};
 use std::cell::RefCell;
 use crate::piece::{piece_frame, ramp_mean, x_at};
 use crate::tile::{Piece, RowSpans, TILE, TILE_PIXELS};
@@ -154,6 +156,9 @@ fn accumulate(p: &Piece, frame: &Frame, s: &mut TileSums) {
         }
         let t = &mut s.touched[r];
         *t = (t.0.min(c0 as u8), t.1.max(c1 as u8 + 1));
+        if let Some((first, last)) = touch_range(w.lo, w.hi, w.dy.abs() == 1.0) {
+            s.touch(r, first, last);
+        }
         let row = &mut s.acc[r * T..(r + 1) * T];
         let mut prev = 0i32;
         // `ramp_mean(c + 1)` of one cell is `ramp_mean(c)` of the next: the
@@ -211,6 +216,21 @@ struct TileSums {
     acc: [i32; TILE_PIXELS],
     row_start: [i32; T],
     touched: [(u8, u8); T],
+    /// Per row, the cells some piece touches ([`crate::overlap`]), one bit
+    /// each, and whether a cell is touched twice or more (the rows the
+    /// overlap fix looks at, where [`RowCache`] counts the pieces per cell).
+    touch_bits: [u16; T],
+    shared: [bool; T],
+}
+
+impl TileSums {
+    /// A piece touches cells `first..=last` of row `r`.
+    #[inline]
+    fn touch(&mut self, r: usize, first: usize, last: usize) {
+        let bits = (u16::MAX >> (T - 1 - last)) & (u16::MAX << first);
+        self.shared[r] |= self.touch_bits[r] & bits != 0;
+        self.touch_bits[r] |= bits;
+    }
 }
 
 /// What the overlap fix ([`crate::overlap`]) reads of a tile, kept per
@@ -222,7 +242,36 @@ struct OverlapScratch {
     /// Per pixel row, the pieces that may have a part in it (horizontal
     /// ones only in the row strictly holding them).
     rows: [Vec<u32>; T],
+    /// Whether `frames` and `rows` hold the current tile's.
+    listed: bool,
     row: RowCache,
+}
+
+impl OverlapScratch {
+    /// Starts a tile: its frames and row lists are made when a row first
+    /// needs them.
+    fn start(&mut self, pieces: &[Piece]) {
+        self.listed = false;
+        self.row.set_edge_ends(edge_ends(pieces));
+    }
+
+    /// The row cache of row `r`, made from the tile's row lists (listed at
+    /// the first call of the tile).
+    fn row_cache(&mut self, pieces: &[Piece], r: usize) -> &RowCache {
+        if !self.listed {
+            self.frames.clear();
+            for row in &mut self.rows {
+                row.clear();
+            }
+            for (ix, p) in pieces.iter().enumerate() {
+                self.frames.push(piece_frame(p));
+                list_rows(p, ix as u32, &mut self.rows);
+            }
+            self.listed = true;
+        }
+        self.row.fill(pieces, &self.frames, &self.rows[r], r);
+        &self.row
+    }
 }
 
 thread_local! {
@@ -245,18 +294,14 @@ fn list_rows(p: &Piece, ix: u32, rows: &mut [Vec<u32>; T]) {
     }
 }
 
-fn tile_sums(pieces: &[Piece], mut scratch: Option<&mut OverlapScratch>) -> TileSums {
+fn tile_sums(pieces: &[Piece]) -> TileSums {
     let mut s = TileSums {
         acc: [0i32; TILE_PIXELS],
         row_start: [0i32; T],
         touched: [(T as u8, 0u8); T],
+        touch_bits: [0u16; T],
+        shared: [false; T],
     };
-    if let Some(x) = scratch.as_deref_mut() {
-        x.frames.clear();
-        for row in &mut x.rows {
-            row.clear();
-        }
-    }
     // Left-edge terms: `edge_term(s, y, r)` is 0 for rows with `r + 1 ≤ y`,
     // the quantized fraction in row `⌊y⌋` (y is tile-local, in [0, 16]),
     // and exactly the quantized `±1` in every row after it (f32
@@ -265,7 +310,7 @@ fn tile_sums(pieces: &[Piece], mut scratch: Option<&mut OverlapScratch>) -> Tile
     // integers as adding `edge_term` row by row (test
     // `edge_steps_match_edge_terms`).
     let mut tail = [0i32; T + 1];
-    for (ix, p) in pieces.iter().enumerate() {
+    for p in pieces {
         for (q, sign) in [(p.p0, -1.0f32), (p.p1, 1.0f32)] {
             if q[0] == 0.0 {
                 let y = q[1];
@@ -280,21 +325,17 @@ fn tile_sums(pieces: &[Piece], mut scratch: Option<&mut OverlapScratch>) -> Tile
                 }
             }
         }
-        let frame = piece_frame(p);
-        if let Some(x) = scratch.as_deref_mut() {
-            x.frames.push(frame);
-            list_rows(p, ix as u32, &mut x.rows);
-        }
         if p.p0[1] == p.p1[1] {
             let r = (floor_i32(p.p0[1]).max(0) as usize).min(T - 1);
             if let Some((first, last)) = flat_touches(p, r) {
+                s.touch(r, first, last);
                 // The cells are visited one by one, so that an overlap
                 // there is found.
                 let t = &mut s.touched[r];
                 *t = (t.0.min(first as u8), t.1.max(last as u8 + 1));
             }
         } else {
-            accumulate(p, &frame, &mut s);
+            accumulate(p, &piece_frame(p), &mut s);
         }
     }
     let mut run = 0i32;
@@ -360,15 +401,15 @@ pub fn tile_coverage_with(
         return;
     }
     if !exact_overlaps {
-        let s = tile_sums(pieces, None);
+        let s = tile_sums(pieces);
         coverage_rows(pieces, backdrop, rule, &s, None, out, spans);
         return;
     }
     SCRATCH.with(|cell| {
         let mut scratch = cell.borrow_mut();
         let x = &mut *scratch;
-        let s = tile_sums(pieces, Some(x));
-        x.row.set_edge_ends(edge_ends(pieces));
+        let s = tile_sums(pieces);
+        x.start(pieces);
         coverage_rows(pieces, backdrop, rule, &s, Some(x), out, spans);
     });
 }
@@ -396,13 +437,10 @@ fn coverage_rows(
         }
         // The row's pieces for the overlap fix, where two of them may
         // share a pixel.
-        let cache = scratch.as_deref_mut().and_then(|x| {
-            if x.rows[r].len() < 2 {
-                return None;
-            }
-            x.row.fill(pieces, &x.frames, &x.rows[r], r);
-            x.row.any_shared().then_some(&x.row)
-        });
+        let cache = match scratch.as_deref_mut() {
+            Some(x) if s.shared[r] => Some(x.row_cache(pieces, r)),
+            _ => None,
+        };
         row[..lo].fill(k_left);
         let (mut first, mut last) = (if k_left > 0.0 { 0 } else { T }, 0);
         for (c, (cell, d)) in row
@@ -460,7 +498,7 @@ mod tests {
     /// row-major 16 × 16, before folding: the row prefix of
     /// [`tile_coverage_spans`] without the fold, which the tests compare.
     fn tile_area(pieces: &[Piece], backdrop: i32, out: &mut [f32; TILE_PIXELS]) {
-        let s = tile_sums(pieces, None);
+        let s = tile_sums(pieces);
         for r in 0..T {
             let mut a = s.row_start[r];
             let (lo, hi) = (s.touched[r].0 as usize, s.touched[r].1 as usize);
@@ -632,7 +670,7 @@ mod tests {
                         p1: [5.0, 3.0],
                     }
                 };
-                let got = tile_sums(&[p], None).row_start;
+                let got = tile_sums(&[p]).row_start;
                 for (r, &g) in got.iter().enumerate() {
                     assert_eq!(g, edge_term(sign, y, r), "y {y} sign {sign} row {r}");
                 }

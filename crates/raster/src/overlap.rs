@@ -417,49 +417,56 @@ fn edge_of(q: [f32; 2], c: usize, r: usize) -> Option<usize> {
 /// boundary windings span more (either makes the pixel complex), `None`
 /// where some piece is not a chord or the boundary walk is degenerate.
 fn nested_chords(ps: &[&Piece], c: usize, r: usize) -> Option<bool> {
-    let mut u = [0f32; 2 * MAX_TOUCH];
-    let mut step = [0i32; 2 * MAX_TOUCH];
-    let mut id = [0usize; 2 * MAX_TOUCH];
+    // Each chord end as one sort key: its position along the boundary in
+    // the high 32 bits (non-negative, so its bits order as the numbers do;
+    // `+ 0.0` makes a negative zero positive) and its place in the list in
+    // the low ones, so that the sort is the stable sort by position; its
+    // winding step stays in place. One array sorted by shifting (three
+    // swapped in step stalled on store forwarding).
+    let mut keys = [0u64; 2 * MAX_TOUCH];
+    let mut steps = [0i8; 2 * MAX_TOUCH];
     let n = ps.len();
     for (j, p) in ps.iter().enumerate() {
         let ((q0, e0), (q1, e1)) = clip_to_pixel(p, c, r)?;
         let d = [p.p1[0] - p.p0[0], p.p1[1] - p.p0[1]];
-        let a = boundary_point(q0, e0, d, c, r)?;
-        let b = boundary_point(q1, e1, d, c, r)?;
-        (u[2 * j], step[2 * j], id[2 * j]) = (a.0, a.1, j);
-        (u[2 * j + 1], step[2 * j + 1], id[2 * j + 1]) = (b.0, b.1, j);
+        for (k, (q, e)) in [(2 * j, (q0, e0)), (2 * j + 1, (q1, e1))] {
+            let (u, step) = boundary_point(q, e, d, c, r)?;
+            keys[k] = (u64::from((u + 0.0).to_bits()) << 32) | k as u64;
+            steps[k] = step as i8;
+        }
     }
     let m = 2 * n;
     for i in 1..m {
+        let k = keys[i];
         let mut j = i;
-        while j > 0 && u[j - 1] > u[j] {
-            u.swap(j - 1, j);
-            step.swap(j - 1, j);
-            id.swap(j - 1, j);
+        while j > 0 && keys[j - 1] > k {
+            keys[j] = keys[j - 1];
             j -= 1;
         }
+        keys[j] = k;
     }
-    let mut stack = [0usize; MAX_TOUCH];
+    let mut stack = [0u8; MAX_TOUCH];
     let mut depth = 0;
-    let mut open = [false; MAX_TOUCH];
+    let mut open = 0u32;
     let (mut w, mut lo, mut hi) = (0i32, 0i32, 0i32);
     for i in 0..m {
-        if i > 0 && u[i] == u[i - 1] {
+        if i > 0 && keys[i] >> 32 == keys[i - 1] >> 32 {
             return None;
         }
-        let j = id[i];
-        if open[j] {
+        let k = (keys[i] & 0xff) as usize;
+        let (j, step) = ((k / 2) as u8, i32::from(steps[k]));
+        if open & (1 << j) != 0 {
             if depth == 0 || stack[depth - 1] != j {
                 // Interleaved ends: two chords cross.
                 return Some(false);
             }
             depth -= 1;
         } else {
-            open[j] = true;
+            open |= 1 << j;
             stack[depth] = j;
             depth += 1;
         }
-        w += step[i];
+        w += step;
         lo = lo.min(w);
         hi = hi.max(w);
     }
@@ -737,11 +744,6 @@ impl RowCache {
     /// How many pieces touch cell `c` of the row (at most 255).
     pub fn count(&self, c: usize) -> usize {
         self.counts[c] as usize
-    }
-
-    /// Whether some cell of the row is touched by two pieces or more.
-    pub fn any_shared(&self) -> bool {
-        self.counts.iter().any(|&n| n >= 2)
     }
 
     /// The pieces that touch cell `c` of the row ([`piece_touches`]), at
