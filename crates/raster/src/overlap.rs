@@ -680,6 +680,9 @@ pub struct RowCache {
     edge_ends: Vec<(f32, i32)>,
     /// How many pieces touch each cell of the row (saturating).
     counts: [u8; T],
+    /// Per cell, which of the first 64 parts of `segs` touch it (one bit
+    /// each), so that a pixel's pieces are found without a scan of the row.
+    cell_segs: [u64; T],
     r: usize,
 }
 
@@ -705,6 +708,7 @@ impl RowCache {
         self.flats.clear();
         self.flat_cells.clear();
         self.counts = [0; T];
+        self.cell_segs = [0; T];
         self.r = r;
         let mut steps = [0i32; T + 1];
         let mut add = |cells: Option<(usize, usize)>| {
@@ -724,8 +728,15 @@ impl RowCache {
                     self.flat_cells.push(add(touch_range(lo, hi, false)));
                 }
             } else if let Some(s) = row_seg_of(&frames[i as usize], r) {
+                let cells = add(seg_touches(&s, r));
+                if let (Some((a, b)), true) = (cells, self.segs.len() < 64) {
+                    let bit = 1u64 << self.segs.len();
+                    for m in &mut self.cell_segs[a as usize..=b as usize] {
+                        *m |= bit;
+                    }
+                }
                 self.segs.push((i, s));
-                self.seg_cells.push(add(seg_touches(&s, r)));
+                self.seg_cells.push(cells);
             }
         }
         let mut n = 0i32;
@@ -795,12 +806,20 @@ impl RowCache {
         let mut ps = [&pieces[0]; MAX_TOUCH];
         let mut k = 0;
         let mut flat = false;
-        for ((i, s), cells) in self.segs.iter().zip(&self.seg_cells) {
-            if cells.is_some_and(|(a, b)| a as usize <= c && c <= b as usize) {
-                segs[k] = s;
-                ps[k] = &pieces[*i as usize];
-                k += 1;
-            }
+        let mut bits = self.cell_segs[c];
+        let far = self.segs.iter().zip(&self.seg_cells).skip(64);
+        let far = far.filter(|(_, cells)| cells.is_some_and(|(a, b)| a as usize <= c && c <= b as usize));
+        let near = std::iter::from_fn(|| {
+            (bits != 0).then(|| {
+                let j = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                &self.segs[j]
+            })
+        });
+        for (i, s) in near.chain(far.map(|(seg, _)| seg)) {
+            segs[k] = s;
+            ps[k] = &pieces[*i as usize];
+            k += 1;
         }
         for (f, cells) in self.flats.iter().zip(&self.flat_cells) {
             if cells.is_some_and(|(a, b)| a as usize <= c && c <= b as usize) {
