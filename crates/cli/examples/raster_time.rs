@@ -52,7 +52,8 @@ fn main() -> Result<(), String> {
         let data = std::fs::read(path).map_err(|e| format!("{path}: {e}"))?;
         let tree = usvg::Tree::from_data(&data, &usvg::Options::default())
             .map_err(|e| format!("{path}: {e}"))?;
-        let enc = encode(&tree, &EncodeOptions::for_tree(&tree)).map_err(|e| format!("{path}: {e}"))?;
+        let enc =
+            encode(&tree, &EncodeOptions::for_tree(&tree)).map_err(|e| format!("{path}: {e}"))?;
         let soup = strokex_stroke::expand_cpu(&enc, strokex::DEFAULT_TOLERANCE)
             .map_err(|e| format!("{path}: {e}"))?;
         let mut times = Vec::with_capacity(runs);
@@ -60,7 +61,8 @@ fn main() -> Result<(), String> {
         let mut hash = 0;
         for _ in 0..runs.max(1) {
             let (t, c) = (Instant::now(), cpu_ns());
-            let out = strokex_raster::render(&enc, &soup, None).map_err(|e| format!("{path}: {e}"))?;
+            let out =
+                strokex_raster::render(&enc, &soup, None).map_err(|e| format!("{path}: {e}"))?;
             cpu.push((cpu_ns() - c) as f64 * 1e-6);
             times.push(t.elapsed().as_secs_f64() * 1e3);
             hash = fnv1a(&out.image.rgba);
@@ -72,8 +74,7 @@ fn main() -> Result<(), String> {
             .map_or(path.as_str(), |s| s.to_str().unwrap_or(path));
         println!(
             "{name:<20} wall best {:>9.2} ms  cpu best {:>9.2} ms  hash {hash:016x}",
-            times[0],
-            cpu[0]
+            times[0], cpu[0]
         );
     }
     Ok(())

@@ -44,9 +44,9 @@ use crate::fixed::{floor_i32, quantize};
 use crate::overlap::{
     edge_ends, flat_touches, overlap_coverage, touch_range, Frame, RowCache, MAX_TOUCH,
 };
-use std::cell::RefCell;
 use crate::piece::{piece_frame, ramp_mean, x_at};
 use crate::tile::{Piece, RowSpans, TILE, TILE_PIXELS};
+use std::cell::RefCell;
 use strokex_encode::FillRule;
 
 const T: usize = TILE as usize;

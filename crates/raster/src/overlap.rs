@@ -49,6 +49,19 @@
 //!   sides of a thin stroke (`w`, `w ± 1`, `w`), parallel edges of
 //!   neighbouring strokes.
 //!
+//! # Finding them cheaply (CPU twin)
+//!
+//! The GPU decides per pixel, one thread each, from the tile's pieces.
+//! The CPU twin reaches the same decision per pixel with less work: while
+//! a tile's areas accumulate, each row keeps one bit per cell that some
+//! piece touches and notes when a cell is touched twice (`fine.rs`); only
+//! such rows are listed and cut into parts ([`RowCache`], once per row:
+//! each piece's frame once per tile, its part and touched cells once per
+//! row, per cell a bit set of the parts that touch it), and each candidate
+//! pixel reads its pieces off that set. The order in which the tests run
+//! and every expression they evaluate are the GPU's, so both give the same
+//! bytes.
+//!
 //! # Exact coverage of a complex pixel
 //!
 //! Cut the pixel's row at every end point of the relevant pieces (those of
@@ -808,7 +821,8 @@ impl RowCache {
         let mut flat = false;
         let mut bits = self.cell_segs[c];
         let far = self.segs.iter().zip(&self.seg_cells).skip(64);
-        let far = far.filter(|(_, cells)| cells.is_some_and(|(a, b)| a as usize <= c && c <= b as usize));
+        let far =
+            far.filter(|(_, cells)| cells.is_some_and(|(a, b)| a as usize <= c && c <= b as usize));
         let near = std::iter::from_fn(|| {
             (bits != 0).then(|| {
                 let j = bits.trailing_zeros() as usize;
@@ -1103,6 +1117,9 @@ mod tests {
                 "pieces {ps:?} at ({c}, {r})"
             );
         }
-        assert!(decided > 2_000 && complex > 500 && simple > 500, "{decided} {complex} {simple}");
+        assert!(
+            decided > 2_000 && complex > 500 && simple > 500,
+            "{decided} {complex} {simple}"
+        );
     }
 }
