@@ -26,7 +26,7 @@
 // Shared structs (Rust: crates/raster/src/gpu/mod.rs):
 //   Config   8 x u32, 32 bytes                              = gpu::BinConfig
 //   Line     { p0: vec2<f32>, p1: vec2<f32>, path: u32, _pad: u32 }, 24 bytes = gpu::GpuLine
-//   PathBin  { bbox: 4 x atomic<u32> [x0 y0 x1 y1), tile_offset, rule, paint, _pad: u32 },
+//   PathBin  { bbox: 4 x atomic<u32> [x0 y0 x1 y1), tile_offset, rule, paint, flags: u32 },
 //            32 bytes, read by fine.wgsl as `Path`       = gpu::GpuPath
 //   TileBin  { start: u32, count, backdrop: i32, fill }, 16 bytes = crate::TileEntry + fill
 //   pieces   vec4<f32> (p0.xy, p1.xy), tile-local         = crate::Piece
@@ -62,7 +62,8 @@ struct PathBin {
     tile_offset: u32,
     rule: u32,
     paint: u32,
-    _pad: u32,
+    // PATH_ALIASED (fine.wgsl's; not read here).
+    flags: u32,
 }
 
 // rust-size: crate::gpu::TILE_BYTES

@@ -20,7 +20,8 @@
 //           the group's, a BEGIN_CLIP's or BEGIN_MASK's and its closer's
 //           the clipped or masked group's; each cut to the clipped and
 //           masked groups around it)
-//   Path    { bbox: vec4<u32>, tile_offset, rule (0 nonzero, 1 even-odd), paint, _pad: u32 },
+//   Path    { bbox: vec4<u32>, tile_offset, rule (0 nonzero, 1 even-odd), paint,
+//           flags (PATH_ALIASED: coverage by the winding at pixel centres) },
 //           32 bytes, written by bin.wgsl as `PathBin`       = gpu::GpuPath
 //   Tile    { start, count: u32, backdrop: i32, fill: u32 }, 16 bytes
 //   pieces  vec4<f32> (p0.xy, p1.xy), tile-local              = crate::Piece
@@ -29,6 +30,8 @@
 //   out     one u32 per pixel, RGBA8 little-endian, un-premultiplied
 //
 // twin: crates/raster/src/fine.rs
+
+#import aliased
 
 // rust: crate::gpu::FineConfig
 struct Config {
@@ -59,7 +62,7 @@ struct Path {
     tile_offset: u32,
     rule: u32,
     paint: u32,
-    _pad: u32,
+    flags: u32,
 }
 
 // rust-size: crate::gpu::TILE_BYTES
@@ -103,6 +106,7 @@ const CMD_END_MASK: u32 = 6u; // rust: crate::scene::CMD_END_MASK
 const FLAG_LAYER: u32 = 1u; // rust: crate::scene::FLAG_LAYER
 const FLAG_NEVER: u32 = 2u; // rust: crate::scene::FLAG_NEVER
 const MASK_ALPHA: u32 = 1u; // rust: crate::scene::MASK_ALPHA
+const PATH_ALIASED: u32 = 1u; // rust: crate::gpu::PATH_ALIASED
 
 // blend.rs: the blend modes an END carries.
 const BLEND_NORMAL: u32 = 0u; // rust: crate::blend::BLEND_NORMAL
@@ -1246,6 +1250,22 @@ fn masked(c: vec4<f32>, v: f32) -> vec4<f32> {
     return floor(clamp(c * v, vec4<f32>(0.0), vec4<f32>(1.0)) * 255.0 + 0.5) / 255.0;
 }
 
+// aliased.rs: tile_of_spans per pixel. Coverage 0 or 1 of path `p` at
+// pixel (c, r) of tile (tx, ty) by the winding at the pixel's centre
+// (shared/aliased.wgsl); -1 where the path covers nothing in this tile.
+fn aliased_coverage(p: Path, tx: u32, ty: u32, c: u32, r: u32) -> f32 {
+    if tx < p.bbox.x || tx >= p.bbox.z || ty < p.bbox.y || ty >= p.bbox.w {
+        return -1.0;
+    }
+    let bw = p.bbox.z - p.bbox.x;
+    let t = tiles[p.tile_offset + (ty - p.bbox.y) * bw + (tx - p.bbox.x)];
+    var w = t.backdrop;
+    for (var j = t.start; j < t.start + t.count; j += 1u) {
+        w += piece_centre_winding(pieces[j], c, r);
+    }
+    return select(0.0, 1.0, winding_inside(w, p.rule));
+}
+
 // The commands of one chunk that this tile needs (every command but the
 // DRAWs whose box misses the tile), in stream order.
 var<workgroup> wg_list: array<u32, 256>;
@@ -1318,7 +1338,12 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) l
                     let path = paths[cmd.arg];
                     let paint = paints[path.paint];
                     if skipping == 0u && paint.head.x != PAINT_NOTHING {
-                        let k = coverage(path, tx, ty, c, r);
+                        var k: f32;
+                        if (path.flags & PATH_ALIASED) != 0u {
+                            k = aliased_coverage(path, tx, ty, c, r);
+                        } else {
+                            k = coverage(path, tx, ty, c, r);
+                        }
                         if k > 0.0 {
                             let s = paint_at(paint, pos.x, pos.y);
                             var d = base;

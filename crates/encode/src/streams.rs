@@ -406,6 +406,14 @@ pub struct Draw {
     pub opacity: f32,
     /// The SVG element id, or empty.
     pub id: String,
+    /// Drawn without anti-aliasing, as resvg draws a path whose
+    /// `shape-rendering` is `crispEdges` or `optimizeSpeed` (usvg gives the
+    /// glyphs of `text-rendering="optimizeSpeed"` `crispEdges`), in a clip
+    /// too: a pixel is covered wholly where the path's winding at its
+    /// centre is inside by the fill rule, else not at all (tiny-skia's
+    /// non-AA scan converter; `strokex_raster::aliased`). A stroke is its
+    /// outline filled so.
+    pub aliased: bool,
 }
 
 /// How a group's layer is composited onto what lies below it

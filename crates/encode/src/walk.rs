@@ -193,8 +193,10 @@ fn non_finite(element: String, what: &'static str) -> EncodeError {
     EncodeError::NonFinite { element, what }
 }
 
-/// The draw of a path inside a clip: opaque black (only coverage counts).
-fn clip_draw(id: &str) -> Draw {
+/// The draw of a path inside a clip: opaque black (only coverage counts),
+/// aliased as the path's `shape-rendering` says (resvg fills clip children
+/// with their own anti-aliasing setting).
+fn clip_draw(id: &str, aliased: bool) -> Draw {
     Draw {
         paint: Paint::Solid(Color {
             r: 0.0,
@@ -204,6 +206,7 @@ fn clip_draw(id: &str) -> Draw {
         }),
         opacity: 1.0,
         id: id.to_string(),
+        aliased,
     }
 }
 
@@ -412,7 +415,7 @@ impl Builder {
                     .try_path(
                         region,
                         &crate::style::fill_style(usvg::FillRule::NonZero),
-                        clip_draw(m.id()),
+                        clip_draw(m.id(), false),
                         &[rect],
                     )
                     .map_err(|w| non_finite(name(), w))?;
@@ -523,6 +526,7 @@ impl Builder {
             }),
             opacity: 1.0,
             id: g.id().to_string(),
+            aliased: false,
         };
         let rect = Subpath::polyline(&corners, true);
         self.push(
@@ -738,6 +742,7 @@ impl Builder {
             }),
             opacity: 1.0,
             id: img.id().to_string(),
+            aliased: false,
         };
         let rect = crate::builder::Subpath::polyline(&corners, true);
         self.push(
@@ -830,9 +835,13 @@ impl Builder {
             }
         }
 
+        // resvg turns anti-aliasing off for optimizeSpeed and crispEdges
+        // (usvg gives glyphs of text-rendering="optimizeSpeed" crispEdges),
+        // for fills, strokes and clip children alike.
+        let aliased = !p.rendering_mode().use_shape_antialiasing();
         if self.clip_mode {
             if let Some(f) = p.fill() {
-                let draw = clip_draw(p.id());
+                let draw = clip_draw(p.id(), aliased);
                 let prepared: Vec<_> = subs.iter().filter_map(subpath::prepare_fill).collect();
                 self.push(
                     &prepared,
@@ -893,17 +902,11 @@ impl Builder {
             if let Paint::Unsupported(what) = paint {
                 self.unsupported.insert(what);
             }
-            // resvg fills a path whose shape-rendering is optimizeSpeed or
-            // crispEdges without anti-aliasing (usvg gives glyphs of
-            // text-rendering="optimizeSpeed" crispEdges); the rasterizers
-            // here always anti-alias, so the difference is named.
-            if !p.rendering_mode().use_shape_antialiasing() {
-                self.unsupported.insert("crisp edges");
-            }
             let draw = Draw {
                 paint,
                 opacity,
                 id: p.id().to_string(),
+                aliased,
             };
             self.push(&prepared, transform, style, draw)
                 .map_err(|w| non_finite(element(), w))?;
@@ -997,6 +1000,7 @@ mod tests {
             paint: Paint::Unsupported("test"),
             opacity: 1.0,
             id: String::new(),
+            aliased: false,
         };
         let r = b.push(&[sp], Transform::IDENTITY, style, draw);
         assert_eq!(r, Err("start tangent"));

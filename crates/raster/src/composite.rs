@@ -166,8 +166,15 @@ pub fn run_tile(
             CMD_DRAW if contains(&cmd.bbox, tx, ty) => {
                 let path = &scene.paths[cmd.arg as usize];
                 let paint = &scene.paints[path.paint as usize];
+                // An aliased path's coverage is 0 or 1 by the winding at
+                // pixel centres; any other's is its exact area.
+                let coverage = if path.aliased {
+                    crate::aliased::tile_of_spans
+                } else {
+                    tile_of_spans
+                };
                 if paint.kind() != PAINT_NOTHING
-                    && tile_of_spans(
+                    && coverage(
                         &tiles[cmd.arg as usize],
                         tx,
                         ty,

@@ -3,7 +3,9 @@
 //!
 //! Line soup (paper §8.1: unordered directed lines in device pixels, closed
 //! loops per path) is binned into 16 × 16 tiles ([`bin`]), rasterized per
-//! tile by exact signed-area accumulation in fixed point ([`fine`]) and
+//! tile by exact signed-area accumulation in fixed point ([`fine`]), or by
+//! the winding at pixel centres for paths drawn without anti-aliasing
+//! ([`aliased`]), and
 //! composited in draw order, source-over on premultiplied RGBA, with group
 //! layers and clip masks ([`composite`]), all driven by one flat scene
 //! ([`scene`]: every path numbered once, paints as flat records
@@ -18,6 +20,7 @@
 //! CPU, [`gpu::GpuRasterizer::render`] on the GPU, [`coverage`] for one
 //! path's coverage mask.
 
+pub mod aliased;
 pub mod bin;
 pub mod blend;
 pub mod composite;

@@ -78,6 +78,9 @@ pub struct ScenePath {
     pub rule: FillRule,
     /// Index into [`FlatScene::paints`].
     pub paint: u32,
+    /// Covered by the winding at pixel centres, without anti-aliasing
+    /// ([`crate::aliased`]; the encoding's `Draw::aliased`).
+    pub aliased: bool,
 }
 
 /// An encoding flattened for the rasterizers (module docs).
@@ -133,7 +136,11 @@ pub fn flatten_scene(enc: &Encoding) -> Result<FlatScene, RasterError> {
         let paint = scene.paints.len() as u32;
         let rec = PaintRecord::new(&d.paint, d.opacity, &mut scene.stops);
         scene.paints.push(rec);
-        scene.paths.push(ScenePath { rule, paint });
+        scene.paths.push(ScenePath {
+            rule,
+            paint,
+            aliased: d.aliased,
+        });
     }
     let mut cmds: Vec<Cmd> = Vec::with_capacity(enc.scene.len());
     // The BEGIN of each open group, and the group; the kind of each open

@@ -101,7 +101,8 @@ pub struct GpuLine {
 
 /// `PathBin` of `bin.wgsl` / `Path` of `fine.wgsl`, 32 bytes. `bbox` is
 /// `[x0, y0, x1, y1)` in tiles, uploaded as `[MAX, MAX, 0, 0]` (empty) for
-/// the atomic min/max; `rule` 0 is nonzero, 1 even-odd.
+/// the atomic min/max; `rule` 0 is nonzero, 1 even-odd; `flags` holds
+/// [`PATH_ALIASED`] (read by `fine.wgsl` only).
 #[derive(Clone, Copy, Debug, PartialEq, Default, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 pub struct GpuPath {
@@ -109,8 +110,13 @@ pub struct GpuPath {
     pub tile_offset: u32,
     pub rule: u32,
     pub paint: u32,
-    pub _pad: u32,
+    pub flags: u32,
 }
+
+/// [`GpuPath::flags`] bit: the path is covered by the winding at pixel
+/// centres, without anti-aliasing ([`crate::aliased`];
+/// `PATH_ALIASED` in `fine.wgsl`).
+pub const PATH_ALIASED: u32 = 1;
 
 /// Bytes of one tile record (`TileBin` / `Tile`).
 const TILE_BYTES: u64 = 16;
@@ -376,7 +382,7 @@ impl GpuRasterizer {
                 tile_offset: 0,
                 rule: u32::from(p.rule == FillRule::EvenOdd),
                 paint: p.paint,
-                _pad: 0,
+                flags: if p.aliased { PATH_ALIASED } else { 0 },
             })
             .collect();
         let mut config = BinConfig {

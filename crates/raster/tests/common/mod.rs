@@ -119,6 +119,7 @@ impl SceneBuilder {
             paint,
             opacity,
             id: String::new(),
+            aliased: false,
         });
         self.lines.push(polygon(pts));
     }
