@@ -51,6 +51,7 @@ pub mod log_capture;
 mod options;
 pub mod outlines;
 pub mod parse;
+pub mod placement;
 pub mod query;
 pub mod renderer;
 pub mod size;

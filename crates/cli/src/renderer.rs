@@ -130,11 +130,11 @@ impl Renderer {
     /// used.
     pub fn render_encoding(&self, enc: &Encoding, options: &Options) -> Result<Image, Error> {
         check_tolerance(options.tolerance)?;
-        let offscreen = has_offscreen(enc);
+        let offscreen = crate::placement::scene_on_cpu(enc);
         let resolved = crate::images::resolve(enc, options.tolerance);
         let enc = resolved.enc.as_ref();
         let mut target = self.devices.target(options.backend, enc)?;
-        if offscreen {
+        if offscreen.is_some() {
             // Filter layers and pattern tiles are drawn (and filtered) on
             // the CPU twins; the scene around them is drawn there too, so
             // that its bytes are the same on either backend (the GPU's soup
@@ -146,11 +146,8 @@ impl Renderer {
         let expand = t.elapsed();
         let t = Instant::now();
         let (rendered, mut raster_backend) = target.rasterize(enc, &soup, options.background)?;
-        if offscreen && options.backend != crate::Backend::Cpu {
-            raster_backend = "cpu: the scene has filters or patterns (their offscreen images and \
-                              the scene around them are drawn on the CPU twins, the same bytes on \
-                              either backend)"
-                .into();
+        if let (Some(why), false) = (offscreen, options.backend == crate::Backend::Cpu) {
+            raster_backend = format!("cpu: {why}");
         }
         let raster = t.elapsed();
         let not_drawn: BTreeSet<&'static str> = rendered
@@ -183,6 +180,35 @@ impl Renderer {
                 ..RenderStats::default()
             },
         })
+    }
+
+    /// Where each stage of `enc` would run under `backend`, and why
+    /// ([`crate::placement`]): the device is made (or looked for) as a
+    /// render would, so `Backend::Gpu` without an adapter is the same
+    /// error.
+    pub fn placement(
+        &self,
+        enc: &Encoding,
+        backend: Backend,
+    ) -> Result<crate::placement::Placement, Error> {
+        let target = self.devices.target(backend, enc)?;
+        let why = match (target.adapter(), backend) {
+            (Some(_), _) => String::new(),
+            (None, Backend::Cpu) => "--backend cpu".to_string(),
+            (None, Backend::Auto) if enc.path_tags.len() < crate::AUTO_GPU_MIN_SEGMENTS => {
+                format!(
+                    "auto: fewer than {} segments, which the CPU twins draw in less time than \
+                     making a device takes",
+                    crate::AUTO_GPU_MIN_SEGMENTS
+                )
+            }
+            (None, _) => self
+                .devices
+                .cpu_reason(backend)
+                .unwrap_or_else(|| "no GPU".to_string()),
+        };
+        let device = target.adapter().map(|a| format!("adapter: {a}"));
+        Ok(crate::placement::placement(enc, backend, device, why))
     }
 
     /// Parses `data` and encodes it for outlines ([`crate::outlines`]): at
@@ -270,10 +296,3 @@ pub fn expand_svg(data: &[u8], options: &Options) -> Result<Outlines, Error> {
     shared().expand_svg(data, options)
 }
 
-/// Whether `enc` paints offscreen content (a filtered group's layer, a
-/// pattern tile).
-fn has_offscreen(enc: &Encoding) -> bool {
-    enc.images
-        .iter()
-        .any(|i| matches!(i, strokex_encode::ImageSource::Scene(_)))
-}

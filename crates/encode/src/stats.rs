@@ -2,7 +2,7 @@
 //!
 //! Later stages read [`Stages`] to skip work the scene does not need.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 use crate::{Cap, Encoding, Join, Style};
 
@@ -38,6 +38,84 @@ pub struct SceneStats {
     /// layers of filtered groups, and pattern tiles.
     pub filter_layers: usize,
     pub pattern_tiles: usize,
+    /// Paths inside those offscreen scenes, nested ones included: drawn
+    /// into their images, not counted in `paths` or the counts above.
+    pub offscreen_paths: usize,
+    /// Of `paths`, those drawn without anti-aliasing (`Draw::aliased`).
+    pub aliased_paths: usize,
+    /// What the scene uses, offscreen scenes included ([`features`]).
+    pub features: BTreeSet<&'static str>,
+}
+
+/// The features of `enc` and of its offscreen scenes, by name: `fill`,
+/// `stroke`, `dash`, `curves`, `clip`, `mask`, `group opacity`,
+/// `blend mode`, `isolation`, `gradient`, `raster image`, `filter`,
+/// `pattern`, `aliased` (`shape-rendering` crispEdges / optimizeSpeed).
+pub fn features(enc: &Encoding) -> BTreeSet<&'static str> {
+    let mut f = BTreeSet::new();
+    let mut stack: Vec<&Encoding> = vec![enc];
+    while let Some(e) = stack.pop() {
+        for style in e.styles_per_path() {
+            match style {
+                Style::Fill(_) => f.insert("fill"),
+                Style::Stroke(s) if !s.dash_array.is_empty() => {
+                    f.insert("stroke");
+                    f.insert("dash")
+                }
+                Style::Stroke(_) => f.insert("stroke"),
+            };
+        }
+        // A stroke's cap marker has count 2 but is no curve.
+        let scan = crate::exclusive_scan(&e.path_tags);
+        for (&tag, &m) in e.path_tags.iter().zip(&scan) {
+            let ix = crate::SegmentIndices::resolve(tag, m);
+            let stroked = e
+                .styles
+                .get(ix.style as usize)
+                .is_some_and(Style::is_stroke);
+            if !(stroked && tag.is_subpath_end()) && matches!(tag.count(), 2 | 3) {
+                f.insert("curves");
+                break;
+            }
+        }
+        for g in &e.groups {
+            for (on, name) in [
+                (g.clipped, "clip"),
+                (g.masked, "mask"),
+                (g.opacity < 1.0, "group opacity"),
+                (g.blend != crate::BlendMode::Normal, "blend mode"),
+                (g.isolate, "isolation"),
+            ] {
+                if on {
+                    f.insert(name);
+                }
+            }
+        }
+        for d in &e.draws {
+            if d.aliased {
+                f.insert("aliased");
+            }
+            if let crate::Paint::Gradient(_) = d.paint {
+                f.insert("gradient");
+            }
+        }
+        for img in &e.images {
+            match img {
+                crate::ImageSource::Scene(sub) => {
+                    f.insert(if sub.is_filter_layer() {
+                        "filter"
+                    } else {
+                        "pattern"
+                    });
+                    stack.push(&sub.encoding);
+                }
+                _ => {
+                    f.insert("raster image");
+                }
+            }
+        }
+    }
+    f
 }
 
 /// Which stages a scene needs.
@@ -85,6 +163,8 @@ impl SceneStats {
                 .fold(0.0, f32::max),
             unsupported: enc.unsupported.clone(),
             skipped: enc.skipped,
+            aliased_paths: enc.draws.iter().filter(|d| d.aliased).count(),
+            features: features(enc),
             ..SceneStats::default()
         };
         let mut stack: Vec<&Encoding> = vec![enc];
@@ -96,6 +176,7 @@ impl SceneStats {
                     } else {
                         st.pattern_tiles += 1;
                     }
+                    st.offscreen_paths += sub.encoding.n_paths();
                     stack.push(&sub.encoding);
                 }
             }

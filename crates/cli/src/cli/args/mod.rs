@@ -361,6 +361,10 @@ pub struct InfoArgs {
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
+    /// The backend whose choices to list (where expansion and rasterizing
+    /// would run, and why): `gpu`, `cpu` or `auto`, as for `render`.
+    #[arg(long, value_enum, default_value_t = Backend::Auto)]
+    pub backend: Backend,
 }
 
 #[cfg(test)]

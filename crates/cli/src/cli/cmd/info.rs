@@ -4,7 +4,11 @@
 //! Counts are of the encoding (what the pipeline will process), not of the
 //! SVG source: e.g. a closed fill subpath whose last point differs from its
 //! first gains a closing line, and each stroked subpath has a cap marker
-//! (counted apart from segments). `--json` prints the same as JSON.
+//! (counted apart from segments). Paths inside offscreen scenes (filtered
+//! groups' layers, pattern tiles) are counted apart, as `offscreen paths`.
+//! `runs:` lists where each stage would run under `--backend` and why
+//! (`strokex::placement`; the device is looked for as a render would).
+//! `--json` prints the same as JSON.
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -16,6 +20,7 @@ use strokex_encode::{SceneStats, Stages};
 use std::path::Path;
 
 use anyhow::Context as _;
+use strokex::placement::Placement;
 use strokex::Scene;
 
 use crate::cli::args::InfoArgs;
@@ -29,7 +34,8 @@ pub fn run(args: &InfoArgs, ctx: &Context) -> Result<()> {
         .options_for(&args.input)
         .with_context(|| shown.clone())?;
     let data = read_input(&args.input).with_context(|| shown.clone())?;
-    let scene = strokex::Renderer::new()
+    let renderer = strokex::Renderer::new();
+    let scene = renderer
         .encode_svg(&data, &options)
         .with_context(|| shown.clone())?;
     if scene.fonts_loaded > 0 {
@@ -39,12 +45,16 @@ pub fn run(args: &InfoArgs, ctx: &Context) -> Result<()> {
         ));
     }
     let stats = SceneStats::from_encoding(&scene.encoding);
+    let placement = renderer
+        .placement(&scene.encoding, args.backend.into())
+        .with_context(|| shown.clone())?;
     let text = if args.json {
-        let mut s = serde_json::to_string_pretty(&to_json(&args.input, &scene, &stats))?;
+        let mut s =
+            serde_json::to_string_pretty(&to_json(&args.input, &scene, &stats, &placement))?;
         s.push('\n');
         s
     } else {
-        to_text(&args.input, &scene, &stats)
+        to_text(&args.input, &scene, &stats, &placement)
     };
     crate::cli::output::print(&text)
 }
@@ -107,7 +117,23 @@ fn counts(m: &BTreeMap<&'static str, usize>) -> String {
         .join(", ")
 }
 
-pub fn to_text(path: &Path, scene: &Scene, st: &SceneStats) -> String {
+fn backend_name(b: strokex::Backend) -> &'static str {
+    match b {
+        strokex::Backend::Auto => "auto",
+        strokex::Backend::Gpu => "gpu",
+        strokex::Backend::Cpu => "cpu",
+    }
+}
+
+fn features(st: &SceneStats) -> String {
+    if st.features.is_empty() {
+        "none".into()
+    } else {
+        st.features.iter().copied().collect::<Vec<_>>().join(", ")
+    }
+}
+
+pub fn to_text(path: &Path, scene: &Scene, st: &SceneStats, placement: &Placement) -> String {
     let mut s = String::new();
     let (sw, sh) = scene.svg_size;
     let z = &scene.size;
@@ -124,6 +150,13 @@ pub fn to_text(path: &Path, scene: &Scene, st: &SceneStats) -> String {
         "paths: {} (fill {}, stroke {}; clip paths {})",
         st.paths, st.fill_paths, st.stroke_paths, st.clip_paths
     );
+    if st.aliased_paths > 0 {
+        let _ = writeln!(
+            s,
+            "aliased paths: {} (shape-rendering crispEdges or optimizeSpeed)",
+            st.aliased_paths
+        );
+    }
     let _ = writeln!(s, "subpaths: {}", st.subpaths);
     let _ = writeln!(
         s,
@@ -155,7 +188,13 @@ pub fn to_text(path: &Path, scene: &Scene, st: &SceneStats) -> String {
              on the CPU twins for either backend)",
             st.filter_layers, st.pattern_tiles
         );
+        let _ = writeln!(
+            s,
+            "offscreen paths: {} (inside those layers and tiles; not in the counts above)",
+            st.offscreen_paths
+        );
     }
+    let _ = writeln!(s, "features: {}", features(st));
     let _ = writeln!(
         s,
         "skipped paint: {} culled (outside the output), {} invisible (opacity 0 or zero width)",
@@ -167,6 +206,16 @@ pub fn to_text(path: &Path, scene: &Scene, st: &SceneStats) -> String {
         let _ = writeln!(s, "  {}: {verdict} ({})", l.name, l.why);
     }
     let _ = writeln!(s, "gpu pipelines: {}", gpu_pipelines(scene));
+    let _ = writeln!(s, "runs (--backend {}):", backend_name(placement.backend));
+    for p in &placement.stages {
+        if p.on == "-" {
+            let _ = writeln!(s, "  {}: skipped ({})", p.stage, p.why);
+        } else if p.why.is_empty() {
+            let _ = writeln!(s, "  {}: {}", p.stage, p.on);
+        } else {
+            let _ = writeln!(s, "  {}: {} ({})", p.stage, p.on, p.why);
+        }
+    }
     s
 }
 
@@ -187,7 +236,17 @@ fn gpu_pipelines(scene: &Scene) -> String {
     )
 }
 
-pub fn to_json(path: &Path, scene: &Scene, st: &SceneStats) -> serde_json::Value {
+pub fn to_json(
+    path: &Path,
+    scene: &Scene,
+    st: &SceneStats,
+    placement: &Placement,
+) -> serde_json::Value {
+    let runs: serde_json::Map<String, serde_json::Value> = placement
+        .stages
+        .iter()
+        .map(|p| (p.stage.to_string(), json!({ "on": p.on, "why": p.why })))
+        .collect();
     let stages: serde_json::Map<String, serde_json::Value> = stage_lines(st, st.stages())
         .into_iter()
         .map(|l| {
@@ -221,8 +280,12 @@ pub fn to_json(path: &Path, scene: &Scene, st: &SceneStats) -> serde_json::Value
         "offscreen": {
             "filter_layers": st.filter_layers,
             "pattern_tiles": st.pattern_tiles,
+            "paths": st.offscreen_paths,
             "backend": "cpu",
         },
+        "aliased_paths": st.aliased_paths,
+        "features": st.features,
+        "runs": { "backend": backend_name(placement.backend), "stages": runs },
         "skipped": { "culled": st.skipped.culled, "invisible": st.skipped.invisible },
         "stages": stages,
         "gpu_pipelines": gpu_pipelines(scene),
