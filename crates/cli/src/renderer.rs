@@ -295,4 +295,3 @@ pub fn render_tree(tree: &usvg::Tree, options: &Options) -> Result<Image, Error>
 pub fn expand_svg(data: &[u8], options: &Options) -> Result<Outlines, Error> {
     shared().expand_svg(data, options)
 }
-

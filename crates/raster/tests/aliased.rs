@@ -73,7 +73,10 @@ impl Rng {
 fn polygon(rng: &mut Rng, n: usize, w: f32, h: f32) -> Vec<[f32; 2]> {
     (0..n)
         .map(|_| {
-            let mut p = [rng.next() * (w + 20.0) - 10.0, rng.next() * (h + 20.0) - 10.0];
+            let mut p = [
+                rng.next() * (w + 20.0) - 10.0,
+                rng.next() * (h + 20.0) - 10.0,
+            ];
             match (rng.next() * 8.0) as u32 {
                 0 => p = p.map(|v| v.floor() + 0.5),
                 1 => p = p.map(f32::floor),
@@ -122,7 +125,10 @@ fn check(pts: &[[f32; 2]], rule: FillRule, clip: Option<&[[f32; 2]]>, w: u32, h:
             assert_eq!(a == 255, want, "{what}: pixel ({x},{y}) winding {wd}");
         }
     }
-    assert!(checked > (w * h / 2) as usize, "{what}: only {checked} pixels checked");
+    assert!(
+        checked > (w * h / 2) as usize,
+        "{what}: only {checked} pixels checked"
+    );
 }
 
 #[test]
@@ -144,7 +150,14 @@ fn aliased_clip_of_an_aliased_fill() {
     for i in 0..20 {
         let pts = polygon(&mut rng, 7, 48.0, 40.0);
         let clip = polygon(&mut rng, 5, 48.0, 40.0);
-        check(&pts, FillRule::EvenOdd, Some(&clip), 48, 40, &format!("clipped {i}"));
+        check(
+            &pts,
+            FillRule::EvenOdd,
+            Some(&clip),
+            48,
+            40,
+            &format!("clipped {i}"),
+        );
     }
 }
 

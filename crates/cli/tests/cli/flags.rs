@@ -184,10 +184,10 @@ fn languages_choose_the_switch_branch() {
 /// The hints are defaults for elements that set none, as in resvg.
 /// `--image-rendering optimizeSpeed` samples images nearest-neighbour (an
 /// image upscaled 4x keeps its 4 colours), an element's own attribute
-/// wins. strokex always anti-aliases, so `--shape-rendering crispEdges` and
-/// `--text-rendering optimizeSpeed` (which usvg turns into crispEdges for
-/// glyphs) are named in a warning ("not drawn yet: crisp edges") where
-/// resvg would turn anti-aliasing off. Bad names are usage errors.
+/// wins. `--shape-rendering crispEdges` and `--text-rendering optimizeSpeed`
+/// (which usvg turns into crispEdges for glyphs) turn anti-aliasing off, as
+/// in resvg: every pixel wholly painted or untouched, and no warning. Bad
+/// names are usage errors.
 #[test]
 fn rendering_hints_are_defaults_as_in_resvg() {
     let t = TempDir::new();
@@ -239,10 +239,12 @@ fn rendering_hints_are_defaults_as_in_resvg() {
         "c.svg",
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10"><rect x="0.5" y="0.5" width="5" height="5"/><rect x="6" width="2" height="2" shape-rendering="geometricPrecision"/></svg>"#,
     );
-    let crisp = "strokex: warning: c.svg: not drawn yet: crisp edges";
+    // Alpha 0 or 255 everywhere: drawn without anti-aliasing.
+    let aliased = |png: &Png| png.rgba.chunks(4).all(|p| p[3] == 0 || p[3] == 255);
     let r = strokex_in(t.path(), &["render", "c.svg", "o.png"]);
     r.expect_code(0);
     assert!(r.stderr.is_empty(), "{}", r.stderr);
+    assert!(!aliased(&Png::read(&t.path().join("o.png"))));
     let r = strokex_in(
         t.path(),
         &[
@@ -254,7 +256,8 @@ fn rendering_hints_are_defaults_as_in_resvg() {
         ],
     );
     r.expect_code(0);
-    assert_eq!(r.strokex_lines(), [crisp], "{}", r.stderr);
+    assert!(r.stderr.is_empty(), "{}", r.stderr);
+    assert!(aliased(&Png::read(&t.path().join("o.png"))));
     if let Some(fonts) = crate::util::suite_fonts() {
         t.write(
             "t.svg",
@@ -271,16 +274,17 @@ fn rendering_hints_are_defaults_as_in_resvg() {
         let r = strokex_in(t.path(), &base);
         r.expect_code(0);
         assert!(r.stderr.is_empty(), "{}", r.stderr);
+        let smooth = Png::read(&t.path().join("o.png"));
+        assert!(!aliased(&smooth));
         let mut args = base.to_vec();
         args.extend(["--text-rendering", "optimizeSpeed"]);
         let r = strokex_in(t.path(), &args);
         r.expect_code(0);
-        assert_eq!(
-            r.strokex_lines(),
-            ["strokex: warning: t.svg: not drawn yet: crisp edges"],
-            "{}",
-            r.stderr
-        );
+        assert!(r.stderr.is_empty(), "{}", r.stderr);
+        let crisp = Png::read(&t.path().join("o.png"));
+        assert!(aliased(&crisp));
+        // The same glyphs: the two renders differ only at their edges.
+        assert!(crate::util::pixels_differing(&smooth, &crisp, 16) > 0);
     }
     for (flag, v) in [
         ("--shape-rendering", "optimizeSpeed"),

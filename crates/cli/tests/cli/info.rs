@@ -144,6 +144,9 @@ fn size_options_scale_the_scene() {
     assert_eq!(j["max_transform_scale"], 5.0);
 }
 
+/// Text with no font to lay it out with (no system fonts, no font
+/// directory) is the one feature still not drawn: listed as unsupported.
+/// `crispEdges` is drawn (aliased, as resvg) and listed among the features.
 #[test]
 fn unsupported_features_are_listed() {
     let t = TempDir::new();
@@ -151,16 +154,24 @@ fn unsupported_features_are_listed() {
         "p.svg",
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10">
   <rect width="10" height="10" shape-rendering="crispEdges"/>
+  <text x="1" y="8" font-family="Noto Sans">Hi</text>
 </svg>"#,
     );
-    let j = info_json(&t, "p.svg", &[]);
-    let list: Vec<&str> = j["unsupported"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter_map(Value::as_str)
-        .collect();
-    assert!(list.contains(&"crisp edges"), "{j:#}");
+    let j = info_json(&t, "p.svg", &["--skip-system-fonts"]);
+    let strs = |v: &Value| -> Vec<String> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .filter_map(Value::as_str)
+            .map(str::to_string)
+            .collect()
+    };
+    assert_eq!(strs(&j["unsupported"]), ["text"], "{j:#}");
+    assert!(
+        strs(&j["features"]).contains(&"aliased".to_string()),
+        "{j:#}"
+    );
+    assert_eq!(j["aliased_paths"], 1, "{j:#}");
 }
 
 /// Text goes through the lazily loaded system fonts; the file must load
@@ -200,4 +211,132 @@ fn closed_stdout_is_not_a_panic() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert_eq!(out.status.code(), Some(0), "{stderr}");
+}
+
+/// A pattern-filled rectangle (two circles in its tile) and a blurred
+/// group of three rectangles: two paths in the scene, five offscreen.
+const OFFSCREEN: &str = r#"<svg xmlns="http://www.w3.org/2000/svg" width="60" height="40">
+  <defs>
+    <pattern id="p" width="10" height="10" patternUnits="userSpaceOnUse">
+      <circle cx="3" cy="3" r="2" fill="red"/>
+      <circle cx="7" cy="7" r="2" fill="blue"/>
+    </pattern>
+    <filter id="f"><feGaussianBlur stdDeviation="1"/></filter>
+  </defs>
+  <rect width="30" height="40" fill="url(#p)"/>
+  <g filter="url(#f)">
+    <rect x="32" y="2" width="8" height="8"/>
+    <rect x="42" y="12" width="8" height="8"/>
+    <rect x="52" y="22" width="6" height="8"/>
+  </g>
+</svg>"#;
+
+/// `runs` names where each stage would run under `--backend`, and why:
+/// parsing, encoding, the dash pass, offscreen scenes and filters on the
+/// CPU; expansion and rasterizing where the backend says, except that a
+/// scene painting offscreen content is drawn on the CPU twins whole, and
+/// `auto` keeps a small scene on the CPU twins.
+#[test]
+fn runs_lists_where_each_stage_runs() {
+    let t = TempDir::new();
+    t.write("a.svg", SCENE);
+    t.write("o.svg", OFFSCREEN);
+    let on = |j: &Value, stage: &str| {
+        j["runs"]["stages"][stage]["on"]
+            .as_str()
+            .unwrap()
+            .to_string()
+    };
+    let why = |j: &Value, stage: &str| {
+        j["runs"]["stages"][stage]["why"]
+            .as_str()
+            .unwrap()
+            .to_string()
+    };
+
+    let j = info_json(&t, "a.svg", &["--backend", "cpu"]);
+    assert_eq!(j["runs"]["backend"], "cpu", "{j:#}");
+    for (stage, want) in [
+        ("parse", "cpu"),
+        ("encode", "cpu"),
+        ("images", "-"),
+        ("offscreen", "-"),
+        ("filters", "-"),
+        ("dash", "cpu"),
+        ("expand", "cpu"),
+        ("raster", "cpu"),
+    ] {
+        assert_eq!(on(&j, stage), want, "{stage}: {j:#}");
+    }
+    assert_eq!(why(&j, "expand"), "--backend cpu");
+    assert!(why(&j, "dash").starts_with("1 dashed stroke(s)"), "{j:#}");
+
+    // auto: 13 segments stay on the CPU twins without looking for a device.
+    let j = info_json(&t, "a.svg", &[]);
+    assert_eq!(j["runs"]["backend"], "auto");
+    assert_eq!(on(&j, "expand"), "cpu");
+    assert!(
+        why(&j, "raster").contains("fewer than 10000 segments"),
+        "{j:#}"
+    );
+
+    let j = info_json(&t, "o.svg", &["--backend", "cpu"]);
+    assert_eq!(j["paths"], 2, "{j:#}");
+    assert_eq!(j["offscreen"]["paths"], 5, "{j:#}");
+    assert_eq!(on(&j, "offscreen"), "cpu");
+    assert_eq!(on(&j, "filters"), "cpu");
+    assert_eq!(on(&j, "dash"), "-");
+    let features: Vec<&str> = j["features"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(Value::as_str)
+        .collect();
+    for f in ["fill", "curves", "filter", "pattern"] {
+        assert!(features.contains(&f), "{f}: {j:#}");
+    }
+    assert!(!features.contains(&"stroke"), "{j:#}");
+
+    let r = strokex_in(t.path(), &["info", "o.svg"]);
+    r.expect_code(0);
+    for line in [
+        "offscreen paths: 5 (inside those layers and tiles; not in the counts above)",
+        "runs (--backend auto):",
+        "  filters: cpu (strokex-filter runs on the CPU)",
+        "  dash: skipped (no dashed strokes)",
+    ] {
+        assert!(
+            r.stdout.lines().any(|l| l == line),
+            "no line {line:?} in:\n{}",
+            r.stdout
+        );
+    }
+
+    if crate::util::have_gpu() {
+        let j = info_json(&t, "a.svg", &["--backend", "gpu"]);
+        assert_eq!(on(&j, "expand"), "gpu", "{j:#}");
+        assert_eq!(on(&j, "raster"), "gpu", "{j:#}");
+        assert!(why(&j, "raster").starts_with("adapter: "), "{j:#}");
+        assert_eq!(on(&j, "dash"), "cpu");
+        // Offscreen content puts the whole scene on the CPU twins.
+        let j = info_json(&t, "o.svg", &["--backend", "gpu"]);
+        for stage in ["expand", "raster"] {
+            assert_eq!(on(&j, stage), "cpu", "{stage}: {j:#}");
+            assert!(why(&j, stage).contains("filters or patterns"), "{j:#}");
+        }
+    }
+}
+
+/// `--backend gpu` where no adapter exists is the same error as for
+/// `render`, not a silent CPU answer.
+#[test]
+fn runs_with_gpu_and_no_adapter_is_an_error() {
+    let t = TempDir::new();
+    t.write("a.svg", SCENE);
+    let r = crate::util::strokex_env(
+        t.path(),
+        &["info", "a.svg", "--backend", "gpu"],
+        crate::util::NO_ADAPTER_ENV,
+    );
+    assert_ne!(r.code, Some(0), "{}", r.stdout);
 }

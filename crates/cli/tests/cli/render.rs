@@ -322,34 +322,42 @@ fn backend_gpu_falls_back_to_the_cpu_rasterizer_for_deep_scenes() {
     assert_eq!(crate::util::pixels_differing(&cpu, &gpu, 1), 0);
 }
 
+/// What is still not drawn is named once in a warning, unless `-q`: text
+/// without a font to lay it out with (`--skip-system-fonts` and no font
+/// directory), the one feature the encoder still cannot draw.
 #[test]
 fn unsupported_features_warn_once_unless_quiet() {
     let t = TempDir::new();
     t.write(
-        "crisp.svg",
+        "text.svg",
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10">
-  <rect width="10" height="10" shape-rendering="crispEdges"/>
+  <rect width="10" height="10"/>
+  <text x="1" y="8" font-family="Noto Sans">Hi</text>
 </svg>"#,
     );
-    let r = strokex_in(
-        t.path(),
-        &["render", "crisp.svg", "out.png", "--backend", "cpu"],
-    );
+    let args = [
+        "render",
+        "text.svg",
+        "out.png",
+        "--backend",
+        "cpu",
+        "--skip-system-fonts",
+    ];
+    let r = strokex_in(t.path(), &args);
     r.expect_code(0);
     assert_eq!(
         r.stderr
-            .matches("strokex: warning: crisp.svg: not drawn yet: crisp edges")
+            .matches("strokex: warning: text.svg: not drawn yet: text")
             .count(),
         1,
         "{}",
         r.stderr
     );
-    assert_eq!(r.stderr.matches("crisp edges").count(), 1, "{}", r.stderr);
+    assert_eq!(r.stderr.matches("not drawn yet").count(), 1, "{}", r.stderr);
     assert!(t.path().join("out.png").exists());
-    let r = strokex_in(
-        t.path(),
-        &["-q", "render", "crisp.svg", "out.png", "--backend", "cpu"],
-    );
+    let mut quiet = vec!["-q"];
+    quiet.extend(args);
+    let r = strokex_in(t.path(), &quiet);
     r.expect_code(0);
     assert!(r.stderr.is_empty(), "{}", r.stderr);
 }

@@ -248,3 +248,47 @@ fn an_empty_scene_renders_on_the_gpu() {
         );
     }
 }
+
+/// Paths drawn without anti-aliasing (`testdata/shape-rendering`:
+/// crispEdges and optimizeSpeed fills, strokes, clips and mask content):
+/// the GPU's per-pixel winding at pixel centres (`shaders/shared/aliased.wgsl`)
+/// gives the CPU twin's bytes exactly, from the same soup, and every pixel
+/// of an aliased path is wholly painted or untouched.
+#[test]
+fn aliased_paths_are_the_cpus_bytes_on_the_gpu() {
+    let Some(gpu) = gpu_or_skip() else {
+        return;
+    };
+    let r = GpuRasterizer::new(&gpu).unwrap();
+    let mut files = Vec::new();
+    svgs(&workspace().join("testdata/shape-rendering"), &mut files);
+    assert!(files.len() >= 4, "{files:?}");
+    for f in &files {
+        let tree = parse_svg(f).unwrap();
+        let enc = encode(&tree, &EncodeOptions::for_tree(&tree)).unwrap();
+        assert!(
+            enc.draws.iter().any(|d| d.aliased),
+            "{}: no aliased path",
+            f.display()
+        );
+        let soup = expand_cpu(&enc, TOL).unwrap();
+        let cpu = render(&enc, &soup, None).unwrap();
+        let gpu_img = r.render(&gpu, &enc, &soup, None).unwrap().0;
+        assert!(
+            cpu.image == gpu_img.image,
+            "{}: GPU bytes differ from the CPU twin's",
+            f.display()
+        );
+    }
+    // One aliased path alone: alpha 0 or 255 at every pixel on both.
+    let enc = scene(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="50" height="40">
+           <path d="M3 4 C 40 -10, 60 30, 10 37 Z" fill-rule="evenodd"
+                 stroke="black" stroke-width="3.3" shape-rendering="crispEdges"/></svg>"#,
+    );
+    let soup = expand_cpu(&enc, TOL).unwrap();
+    let g = r.render(&gpu, &enc, &soup, None).unwrap().0.image;
+    assert!(g.rgba.chunks(4).all(|p| p[3] == 0 || p[3] == 255));
+    assert!(g.rgba.chunks(4).any(|p| p[3] == 255));
+    assert_eq!(render(&enc, &soup, None).unwrap().image, g);
+}
