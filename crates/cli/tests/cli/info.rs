@@ -144,9 +144,10 @@ fn size_options_scale_the_scene() {
     assert_eq!(j["max_transform_scale"], 5.0);
 }
 
-/// Text with no font to lay it out with (no system fonts, no font
-/// directory) is the one feature still not drawn: listed as unsupported.
-/// `crispEdges` is drawn (aliased, as resvg) and listed among the features.
+/// `unsupported` lists what the encoder met but cannot draw. Nothing usvg
+/// gives it is left now: `crispEdges`, the last such feature, is drawn
+/// aliased as resvg draws it, and listed among the features instead (text
+/// with no font is dropped by usvg and is a warning of its own).
 #[test]
 fn unsupported_features_are_listed() {
     let t = TempDir::new();
@@ -158,6 +159,7 @@ fn unsupported_features_are_listed() {
 </svg>"#,
     );
     let j = info_json(&t, "p.svg", &["--skip-system-fonts"]);
+    assert_eq!(j["paths"], 1, "{j:#}");
     let strs = |v: &Value| -> Vec<String> {
         v.as_array()
             .unwrap()
@@ -166,7 +168,7 @@ fn unsupported_features_are_listed() {
             .map(str::to_string)
             .collect()
     };
-    assert_eq!(strs(&j["unsupported"]), ["text"], "{j:#}");
+    assert!(strs(&j["unsupported"]).is_empty(), "{j:#}");
     assert!(
         strs(&j["features"]).contains(&"aliased".to_string()),
         "{j:#}"

@@ -322,9 +322,10 @@ fn backend_gpu_falls_back_to_the_cpu_rasterizer_for_deep_scenes() {
     assert_eq!(crate::util::pixels_differing(&cpu, &gpu, 1), 0);
 }
 
-/// What is still not drawn is named once in a warning, unless `-q`: text
-/// without a font to lay it out with (`--skip-system-fonts` and no font
-/// directory), the one feature the encoder still cannot draw.
+/// What is not drawn is named once in a warning, unless `-q`. The encoder
+/// now draws every feature it meets (crispEdges, the last one named "not
+/// drawn yet", is drawn aliased), so the example is text with no font to
+/// lay it out with (`--skip-system-fonts` and no font directory).
 #[test]
 fn unsupported_features_warn_once_unless_quiet() {
     let t = TempDir::new();
@@ -346,14 +347,14 @@ fn unsupported_features_warn_once_unless_quiet() {
     let r = strokex_in(t.path(), &args);
     r.expect_code(0);
     assert_eq!(
-        r.stderr
-            .matches("strokex: warning: text.svg: not drawn yet: text")
-            .count(),
-        1,
+        r.strokex_lines(),
+        [
+            "strokex: warning: text.svg: no loaded font matches font-family '\"Noto Sans\"': \
+          that text is not drawn"
+        ],
         "{}",
         r.stderr
     );
-    assert_eq!(r.stderr.matches("not drawn yet").count(), 1, "{}", r.stderr);
     assert!(t.path().join("out.png").exists());
     let mut quiet = vec!["-q"];
     quiet.extend(args);
