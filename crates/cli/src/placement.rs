@@ -141,10 +141,12 @@ pub(crate) fn placement(
     } else {
         place("dash", "-", "no dashed strokes")
     });
-    let (on, why) = match (scene_on_cpu(enc), device) {
-        (Some(why), _) => ("cpu", why.to_string()),
-        (None, Some(adapter)) => ("gpu", adapter),
-        (None, None) => ("cpu", device_why),
+    // Why the CPU twins: the backend's own choice first, then the
+    // offscreen rule, which moves a scene off a device it would have had.
+    let (on, why) = match (device, scene_on_cpu(enc)) {
+        (None, _) => ("cpu", device_why),
+        (Some(_), Some(why)) => ("cpu", why.to_string()),
+        (Some(adapter), None) => ("gpu", adapter),
     };
     if enc.path_tags.is_empty() {
         stages.push(place("expand", "-", "no paths"));
