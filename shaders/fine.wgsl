@@ -6,7 +6,9 @@
 // The GPU twin of crates/raster/src/composite.rs (`run_tile`, the command
 // interpreter: groups, clips, masks), crates/raster/src/blend.rs (`blend`,
 // the blend modes), crates/raster/src/fine.rs (`piece_pixel_area`, exact
-// area coverage in fixed point) and crates/raster/src/paint.rs
+// area coverage in fixed point), crates/raster/src/aliased.rs
+// (`aliased_coverage`: 0 or 1 by the winding at the pixel centre, for a path
+// whose flags hold PATH_ALIASED) and crates/raster/src/paint.rs
 // (`color_at`).
 // The invocations share only the culled command list; the fixed-point sums
 // make the result independent of the order of a tile's pieces, which

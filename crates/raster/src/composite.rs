@@ -4,6 +4,8 @@
 //!
 //! * Pixels are premultiplied RGBA in f32. A draw with coverage `k` and
 //!   premultiplied paint `s` does source-over: `d ← s k + d (1 − s_a k)`.
+//!   `k` is the exact covered area ([`crate::fine`]), or 0 or 1 for a path
+//!   drawn without anti-aliasing ([`crate::aliased`]).
 //! * A group allocates a layer only when it needs one
 //!   ([`strokex_encode::Group::needs_layer`]). At its end the layer `l` has
 //!   been multiplied by its clip mask (at `END_CLIP`) and by each of its

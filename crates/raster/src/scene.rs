@@ -8,7 +8,7 @@
 //!
 //! | tag | meaning |
 //! | --- | --- |
-//! | `DRAW path` | source-over the path's paint, by its coverage, onto the top layer |
+//! | `DRAW path` | source-over the path's paint, by its coverage (exact area, or 0 / 1 by the winding at the pixel centre for an aliased path: [`crate::aliased`]), onto the top layer |
 //! | `BEGIN skip flags bbox` | a group starts. With `NEVER` (mask or filter: not drawn) or outside `bbox` the tile jumps `skip` commands, to just past the group's `END`; else with `LAYER` it pushes a transparent layer |
 //! | `END blend opacity flags bbox` | with `LAYER`: pop layer `l`, then composite `s = l·opacity` onto the top layer with blend mode `blend` ([`crate::blend`]; normal: `top ← s + top·(1 − s_a)`); `bbox` is its `BEGIN`'s |
 //! | `BEGIN_CLIP bbox` | push a transparent layer for a clip's own drawing |
