@@ -8,7 +8,7 @@
 //!
 //! | tag | meaning |
 //! | --- | --- |
-//! | `DRAW path` | source-over the path's paint, by its coverage, onto the top layer |
+//! | `DRAW path` | source-over the path's paint, by its coverage (exact area, or 0 / 1 by the winding at the pixel centre for an aliased path: [`crate::aliased`]), onto the top layer |
 //! | `BEGIN skip flags bbox` | a group starts. With `NEVER` (mask or filter: not drawn) or outside `bbox` the tile jumps `skip` commands, to just past the group's `END`; else with `LAYER` it pushes a transparent layer |
 //! | `END blend opacity flags bbox` | with `LAYER`: pop layer `l`, then composite `s = l·opacity` onto the top layer with blend mode `blend` ([`crate::blend`]; normal: `top ← s + top·(1 − s_a)`); `bbox` is its `BEGIN`'s |
 //! | `BEGIN_CLIP bbox` | push a transparent layer for a clip's own drawing |
@@ -78,6 +78,9 @@ pub struct ScenePath {
     pub rule: FillRule,
     /// Index into [`FlatScene::paints`].
     pub paint: u32,
+    /// Covered by the winding at pixel centres, without anti-aliasing
+    /// ([`crate::aliased`]; the encoding's `Draw::aliased`).
+    pub aliased: bool,
 }
 
 /// An encoding flattened for the rasterizers (module docs).
@@ -133,7 +136,11 @@ pub fn flatten_scene(enc: &Encoding) -> Result<FlatScene, RasterError> {
         let paint = scene.paints.len() as u32;
         let rec = PaintRecord::new(&d.paint, d.opacity, &mut scene.stops);
         scene.paints.push(rec);
-        scene.paths.push(ScenePath { rule, paint });
+        scene.paths.push(ScenePath {
+            rule,
+            paint,
+            aliased: d.aliased,
+        });
     }
     let mut cmds: Vec<Cmd> = Vec::with_capacity(enc.scene.len());
     // The BEGIN of each open group, and the group; the kind of each open
