@@ -1,6 +1,6 @@
 //! Run time against error: stroke expansion of the Nehab "timings" set and
 //! the tiger (from `../shared/corpus`, skipped loudly when absent) at
-//! tolerances 1, 0.25, 0.05, 0.01 by strokex (`expand_cpu`), tiny-skia 0.12
+//! tolerances 1, 0.25, 0.1, 0.05, 0.01 by strokex (`expand_cpu`), tiny-skia 0.12
 //! (stroker + Wang flattening) and kurbo 0.13 (stroke + `kurbo::flatten`),
 //! each at the same overall tolerance (budget in `tests/oracle/peers.rs`).
 //!
@@ -20,7 +20,7 @@ use criterion::{BenchmarkId, Criterion};
 use oracle::geom::Seg;
 use oracle::peers::{kurbo_lines, tiny_skia_lines};
 
-const TOLERANCES: [f64; 4] = [1.0, 0.25, 0.05, 0.01];
+const TOLERANCES: [f64; 5] = [1.0, 0.25, 0.1, 0.05, 0.01];
 const NEHAB: [&str; 6] = [
     "blender",
     "lorenz",
