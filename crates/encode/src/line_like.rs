@@ -21,6 +21,22 @@
 //!
 //! Fills are unaffected: a line-like curve is within that distance of its
 //! lines, and a fill has no tangent-dependent caps or joins.
+//!
+//! # The pen (issue 16)
+//!
+//! Skia's rule looks at the centre line only. Under a pen of half-width h
+//! the stroke's outline is the centre line moved by h along the normal, and
+//! where the shortcut turns the end tangents onto the chord by an angle θ,
+//! the outline (and the butt or square cap) moves by up to 2h·sin(θ/2)
+//! beside the centre line's own deviation: a curve 0.2 px from straight
+//! under a 185 px pen is drawn 1.6 px off. So the shortcut is taken only
+//! where the whole outline stays within [`LINE_LIKE_TOL`] device pixels of
+//! the curve's exact outline ([`pen_error`] bounds it), and only for curves
+//! that do not turn back along the line: a turning point is a cusp of the
+//! centre line, whose exact stroke sweeps the pen's whole disc round the tip
+//! (the limit of near cusps), which a join of the split lines does not draw;
+//! the stroker's cusp handling does. Curves beyond either test are stroked
+//! as the curves they are.
 
 /// Squared distance of `p` from the line through `a` and `b` (from `a`
 /// when the two coincide).
@@ -127,10 +143,70 @@ fn turning_points(pts: &[[f32; 2]], d: [f64; 2]) -> Vec<f64> {
     roots
 }
 
+/// Largest distance, in device pixels, by which the shortcut may move a
+/// stroke's outline (see the module docs): a tenth of strokex's default
+/// tolerance, so that the shortcut stays invisible at every tolerance in
+/// use (tolerances below it are met by the stroker, not by the shortcut).
+pub const LINE_LIKE_TOL: f64 = 0.01;
+
+/// A bound, in the curve's own units, on how far the outline of the stroke
+/// of `pts` with half-width `h` moves when the curve is replaced by its
+/// chord, or `None` when the curve turns back along the chord. The curve
+/// lies in its control polygon's hull, so its centre line is within `d` (the
+/// largest distance of a control point from the chord's line) of the chord;
+/// its tangent lies in the cone of the control polygon's edges (the
+/// hodograph's control points), so the angle θ between the tangent and the
+/// chord is at most the largest edge angle, and the unit normal and tangent
+/// each move by at most 2·sin(θ/2): the offset and a square cap's corner
+/// (p ± h·n + h·u) move by at most d + 2·h·2·sin(θ/2).
+pub fn pen_error(pts: &[[f32; 2]], h: f64) -> Option<f64> {
+    let a = pts[0];
+    let b = pts[pts.len() - 1];
+    let (cx, cy) = (f64::from(b[0] - a[0]), f64::from(b[1] - a[1]));
+    let cl = (cx * cx + cy * cy).sqrt();
+    if !(cl > 0.0) {
+        return None;
+    }
+    let mut d2 = 0.0f64;
+    for &p in &pts[1..pts.len() - 1] {
+        d2 = d2.max(dist2_to_line(p, a, b));
+    }
+    let mut worst = 0.0f64;
+    for w in pts.windows(2) {
+        let (ex, ey) = (f64::from(w[1][0] - w[0][0]), f64::from(w[1][1] - w[0][1]));
+        let el = (ex * ex + ey * ey).sqrt();
+        if el == 0.0 {
+            continue;
+        }
+        let cos = (ex * cx + ey * cy) / (el * cl);
+        if !(cos > 0.0) {
+            return None;
+        }
+        // 2·sin(θ/2) = √(2(1 − cos θ)).
+        worst = worst.max((2.0 * (1.0 - cos.min(1.0))).sqrt());
+    }
+    Some(d2.sqrt() + 2.0 * h.abs() * worst)
+}
+
 /// For a stroked quadratic or cubic `pts` (start point included: 3 or 4
-/// points), the points of the lines to stroke instead when it is line-like
-/// (end point last, start point excluded), or `None` to stroke the curve.
-pub fn line_like(pts: &[[f32; 2]]) -> Option<Vec<[f32; 2]>> {
+/// points) with half-width `h` (local units) drawn at most `scale` device
+/// pixels per local unit, the points of the lines to stroke instead when it
+/// is line-like and the pen keeps it so (end point last, start point
+/// excluded), or `None` to stroke the curve.
+pub fn line_like(pts: &[[f32; 2]], h: f32, scale: f32) -> Option<Vec<[f32; 2]>> {
+    let kept = line_like_centre(pts)?;
+    if kept.len() == 1 && pts.iter().all(|&p| p == pts[0]) {
+        // A curve collapsed to a point: a zero-length line keeps the caps.
+        return Some(kept);
+    }
+    let err = pen_error(pts, f64::from(h))?;
+    (kept.len() == 1 && f64::from(scale) * err <= LINE_LIKE_TOL).then_some(kept)
+}
+
+/// Skia's rule on the centre line alone (the module docs): the lines'
+/// points when `pts` is within its slop of a line, split where it turns
+/// back.
+pub fn line_like_centre(pts: &[[f32; 2]]) -> Option<Vec<[f32; 2]>> {
     if !(pts.len() == 3 || pts.len() == 4) || !in_line(pts) {
         return None;
     }
@@ -178,43 +254,112 @@ mod tests {
             ],
             [[20.0, 160.0], [20.1, 160.0], [160.0, 20.0], [160.1, 20.0]],
         ] {
-            assert_eq!(line_like(&c), Some(vec![c[3]]), "{c:?}");
+            assert_eq!(line_like_centre(&c), Some(vec![c[3]]), "{c:?}");
         }
         // control-points-clamping-1: ends with a near-zero handle.
         let c = [[175.0, 15.0], [175.0, 30.0], [175.1, 175.0], [175.0, 175.0]];
-        assert_eq!(line_like(&c), Some(vec![[175.0, 175.0]]));
+        assert_eq!(line_like_centre(&c), Some(vec![[175.0, 175.0]]));
+    }
+
+    #[test]
+    fn the_pen_decides_whether_a_near_line_is_a_line() {
+        // 0.2 px off a 100 px chord: within Skia's slop.
+        let c = [[0.0, 0.0], [30.0, 0.2], [70.0, 0.2], [100.0, 0.0]];
+        assert!(line_like_centre(&c).is_some());
+        // The end tangents are 0.38° off the chord: a 185 px pen moves the
+        // outline by ~1.2 px, a hairline by ~0.2 px: both stay curves.
+        assert_eq!(line_like(&c, 92.5, 1.0), None);
+        assert_eq!(line_like(&c, 0.5, 1.0), None);
+        // 10⁻⁴ px off: a 2 px pen keeps the outline within 0.01 px.
+        let c = [[0.0, 0.0], [30.0, 1e-4], [70.0, 1e-4], [100.0, 0.0]];
+        assert_eq!(line_like(&c, 1.0, 1.0), Some(vec![[100.0, 0.0]]));
+        // ...and at 100× zoom it does not.
+        assert_eq!(line_like(&c, 1.0, 100.0), None);
+        // The corpus line-as-curve cubic: its start tangent is horizontal,
+        // 45° off the chord, so any pen shows it.
+        let c = [[20.0, 160.0], [20.0001, 160.0], [160.0, 20.0], [160.0001, 20.0]];
+        assert_eq!(line_like(&c, 0.5, 1.0), None);
+        // An exact line drawn as a cubic is a line under any pen.
+        let c = [[0.0, 0.0], [25.0, 25.0], [50.0, 50.0], [100.0, 100.0]];
+        assert_eq!(line_like(&c, 500.0, 10.0), Some(vec![[100.0, 100.0]]));
+    }
+
+    #[test]
+    fn pen_error_bounds_the_outline_of_the_curve() {
+        // Sample the curve's offsets at ±h and the square cap corners, and
+        // check their distance to the chord's offsets and cap corners.
+        let c = [[0.0f32, 0.0], [30.0, 0.3], [80.0, -0.2], [100.0, 0.0]];
+        let h = 40.0f64;
+        let bound = pen_error(&c, h).unwrap();
+        let p = |t: f64| -> [f64; 2] {
+            let mt = 1.0 - t;
+            let w = [mt * mt * mt, 3.0 * mt * mt * t, 3.0 * mt * t * t, t * t * t];
+            let mut q = [0.0; 2];
+            for (k, wk) in w.iter().enumerate() {
+                q[0] += wk * f64::from(c[k][0]);
+                q[1] += wk * f64::from(c[k][1]);
+            }
+            q
+        };
+        let mut worst = 0.0f64;
+        for i in 0..=1000 {
+            let t = i as f64 / 1000.0;
+            let (a, b) = (p((t - 1e-6).max(0.0)), p((t + 1e-6).min(1.0)));
+            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+            let l = dx.hypot(dy);
+            let (ux, uy) = (dx / l, dy / l);
+            let q = p(t);
+            for s in [-1.0, 1.0] {
+                // Offset point and square-cap corner against the chord's
+                // (the chord is the x axis from 0 to 100).
+                let o = [q[0] - s * h * uy, q[1] + s * h * ux];
+                let lo = [o[0].clamp(0.0, 100.0), s * h];
+                worst = worst.max((o[0] - lo[0]).hypot(o[1] - lo[1]));
+                let k = [o[0] + h * ux, o[1] + h * uy];
+                let kc = [lo[0] + h, s * h];
+                if t == 1.0 {
+                    worst = worst.max((k[0] - kc[0]).hypot(k[1] - kc[1]));
+                }
+            }
+        }
+        assert!(worst <= bound, "{worst} > {bound}");
+        assert!(worst > 0.25 * bound, "bound {bound} far above {worst}");
     }
 
     #[test]
     fn real_curves_stay_curves() {
         let c = [[0.0, 0.0], [30.0, 40.0], [70.0, 40.0], [100.0, 0.0]];
-        assert_eq!(line_like(&c), None);
+        assert_eq!(line_like_centre(&c), None);
         // 1 % of the extent off the line is a visible bend.
         let c = [[0.0, 0.0], [30.0, 1.0], [70.0, 1.0], [100.0, 0.0]];
-        assert_eq!(line_like(&c), None);
+        assert_eq!(line_like_centre(&c), None);
         let q = [[0.0, 0.0], [50.0, 2.0], [100.0, 0.0]];
-        assert_eq!(line_like(&q), None);
-        assert_eq!(line_like(&[[0.0, 0.0], [1.0, 1.0]]), None);
+        assert_eq!(line_like_centre(&q), None);
+        assert_eq!(line_like_centre(&[[0.0, 0.0], [1.0, 1.0]]), None);
     }
 
     #[test]
     fn a_collinear_curve_that_turns_back_is_split_where_it_turns() {
         // Goes right to x = 50 + turn, back, then to 50.
         let q = [[0.0, 0.0], [100.0, 0.0], [50.0, 0.0]];
-        let lines = line_like(&q).unwrap();
+        let lines = line_like_centre(&q).unwrap();
         assert_eq!(lines.len(), 2);
         // s(t) = 200t - 150t², turning at t = 2/3, x = 66.67.
         assert!((lines[0][0] - 200.0 / 3.0).abs() < 1e-3, "{lines:?}");
         assert_eq!(lines[1], [50.0, 0.0]);
         let c = [[0.0, 0.0], [100.0, 0.0], [-50.0, 0.0], [50.0, 0.0]];
-        let lines = line_like(&c).unwrap();
+        let lines = line_like_centre(&c).unwrap();
         assert_eq!(lines.len(), 3, "{lines:?}");
         assert!(lines[0][0] > 30.0 && lines[1][0] < 20.0, "{lines:?}");
+        // Stroked, it stays a curve: its turning points are cusps.
+        assert_eq!(line_like(&c, 1.0, 1.0), None);
+        assert_eq!(line_like(&q, 1.0, 1.0), None);
     }
 
     #[test]
     fn a_curve_collapsed_to_a_point_is_a_zero_length_line() {
         let c = [[5.0, 5.0]; 4];
-        assert_eq!(line_like(&c), Some(vec![[5.0, 5.0]]));
+        assert_eq!(line_like_centre(&c), Some(vec![[5.0, 5.0]]));
+        assert_eq!(line_like(&c, 10.0, 1.0), Some(vec![[5.0, 5.0]]));
     }
 }

@@ -112,15 +112,17 @@ pub(crate) fn prepare_fill(s: &SourceSubpath) -> Option<Subpath> {
 }
 
 /// Applies the stroke rules of the module docs. Line-like curves become
-/// lines first ([`crate::line_like`], Skia's convention).
-pub(crate) fn prepare_stroke(s: &SourceSubpath) -> Subpath {
+/// lines first ([`crate::line_like`], Skia's convention, where the pen of
+/// half-width `h` drawn at `scale` device pixels per unit keeps the outline
+/// within its tolerance).
+pub(crate) fn prepare_stroke(s: &SourceSubpath, h: f32, scale: f32) -> Subpath {
     let mut segs = Vec::with_capacity(s.segs.len());
     let mut at = s.start;
     for seg in &s.segs {
         let (p, n) = seg.points();
         let mut pts = [at; 4];
         pts[1..=n].copy_from_slice(&p[..n]);
-        match crate::line_like::line_like(&pts[..=n]) {
+        match crate::line_like::line_like(&pts[..=n], h, scale) {
             Some(ends) => segs.extend(ends.into_iter().map(Seg::Line)),
             None => segs.push(*seg),
         }

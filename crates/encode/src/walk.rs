@@ -864,7 +864,14 @@ impl Builder {
                         return Err(non_finite(element(), "stroke width in output pixels"));
                     }
                 }
-                let prepared: Vec<_> = subs.iter().map(subpath::prepare_stroke).collect();
+                let (h, scale) = match &style {
+                    Style::Stroke(st) => (0.5 * st.width, transform.max_scale()),
+                    Style::Fill(_) => (0.0, 1.0),
+                };
+                let prepared: Vec<_> = subs
+                    .iter()
+                    .map(|s| subpath::prepare_stroke(s, h, scale))
+                    .collect();
                 (style, s.paint(), s.opacity().get(), prepared)
             };
             if self.skip_unseen && !prepared.is_empty() {

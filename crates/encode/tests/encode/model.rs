@@ -105,7 +105,9 @@ pub fn expected_fill(src: &[Sub]) -> Vec<Sub> {
 }
 
 /// Expected encoded stroke subpaths.
-pub fn expected_stroke(src: &[Sub]) -> Vec<Sub> {
+/// `h` and `scale`: the pen's half-width and the transform's largest
+/// stretch, which decide the line-like rule.
+pub fn expected_stroke(src: &[Sub], h: f32, scale: f32) -> Vec<Sub> {
     src.iter()
         .map(|s| {
             let mut e = s.clone();
@@ -118,7 +120,7 @@ pub fn expected_stroke(src: &[Sub]) -> Vec<Sub> {
                         Segment::Quad(p) => p.to_vec(),
                         Segment::Cubic(p) => p.to_vec(),
                     };
-                    match strokex_encode::line_like::line_like(&pts) {
+                    match strokex_encode::line_like::line_like(&pts, h, scale) {
                         Some(ends) => {
                             let mut at = pts[0];
                             ends.into_iter()
@@ -470,7 +472,8 @@ fn path(p: &usvg::Path, ts: [f64; 6], clip: bool, out: &mut Vec<Expected>) {
     }
     if let Some(s) = p.stroke() {
         if paints(s.paint(), ts) {
-            both.push((true, expected_stroke(&src)));
+            let scale = strokex_encode::Transform(ts.map(|v| v as f32)).max_scale();
+            both.push((true, expected_stroke(&src, 0.5 * s.width().get(), scale)));
         }
     }
     if p.paint_order() == usvg::PaintOrder::StrokeAndFill {
