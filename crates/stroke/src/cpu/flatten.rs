@@ -31,10 +31,13 @@
 //! Guards: a transform with σ_max ≤ [`MIN_SCALE`] (or non-finite) collapses
 //! the path to (almost) a point; the thread draws nothing. A huge σ_max gives
 //! a tiny tol_local; it is floored at [`REL_PRECISION`] times the segment's
-//! local coordinate magnitude, the finest distance f32 coordinates can
-//! resolve anyway, so output stays bounded.
+//! extent relative to its first point (with the half-width), the finest
+//! distance the spiral fit and flattener resolve in f32, since they work
+//! relative to that point ([`super::curve`], issue 16), so output stays
+//! bounded. The output's absolute coordinates are rounded once more (half an
+//! ulp of their magnitude); that is reserved from the tolerance first.
 
-use strokex_encode::{Encoding, PathTag, SegmentIndices, Style, TagMonoid};
+use strokex_encode::{Cap, Encoding, Join, PathTag, SegmentIndices, Style, TagMonoid};
 
 use super::cap::{emit_end_cap, emit_start_cap, CapStyle};
 use super::curve::{offset_interior, offset_interior_both};
@@ -126,6 +129,10 @@ pub fn flatten_segment(
     let mag = pts
         .iter()
         .fold(h_style, |m, p| m.max(p.x.abs()).max(p.y.abs()));
+    // The extent the curve code computes at (relative to the first point).
+    let rel_mag = pts.iter().fold(h_style, |m, p| {
+        m.max((p.x - pts[0].x).abs()).max((p.y - pts[0].y).abs())
+    });
     // The output vertices are rounded to f32 in device space, which moves
     // them by up to half an ulp of the device coordinates per coordinate
     // (and the transform adds a few more roundings): keep that much of the
@@ -134,7 +141,7 @@ pub fn flatten_segment(
     let dev_mag = tx.abs().max(ty.abs()) + sigma * (mag + h_style);
     let tol = (tol - 4.0 * f32::EPSILON * dev_mag).max(0.5 * tol);
     // Local tolerance (module docs), floored at what f32 can resolve.
-    let tol_local = (tol / sigma).max(mag * REL_PRECISION);
+    let tol_local = (tol / sigma).max(rel_mag * REL_PRECISION);
     match style {
         Style::Fill(_) => {
             let mut chain = Chain::new(pts[0], false);
@@ -163,6 +170,23 @@ pub fn flatten_segment(
             }
             let p0 = pts[0];
             let p3 = pts[pts.len() - 1];
+            let (next, next_idx) = read_tag(enc, monoids, ix + 1)?;
+            let next_pts = read_points(enc, ix + 1, next, next_idx.point)?;
+            // Whether the pen is round at each end (a round cap, or a round
+            // join), for the end fans of `offset_interior_both`. A segment
+            // after a subpath end starts its subpath: its start cap decides
+            // (a closed subpath's closing join is taken as that cap).
+            let first = ix == 0 || enc.path_tags[ix - 1].is_subpath_end();
+            let start_round = if first {
+                s.start_cap == Cap::Round
+            } else {
+                s.join == Join::Round
+            };
+            let end_round = if next.is_subpath_end() && !next.is_closed() {
+                s.end_cap == Cap::Round
+            } else {
+                s.join == Join::Round
+            };
             let t_first = start_tangent(pts);
             let t_last = end_tangent(pts);
             // Both parallel curves from one Euler spiral conversion; the
@@ -170,7 +194,15 @@ pub fn flatten_segment(
             // orientation.
             let mut left = Chain::new(offset_point(p0, t_first, h), false);
             let mut right = Chain::new(offset_point(p0, t_first, -h), true);
-            offset_interior_both(&mut em, [&mut left, &mut right], pts, h, tol_local)?;
+            offset_interior_both(
+                &mut em,
+                [&mut left, &mut right],
+                pts,
+                h,
+                tol_local,
+                [t_first, t_last],
+                [start_round, end_round],
+            )?;
             left.finish(&mut em, offset_point(p3, t_last, h));
             right.finish(&mut em, offset_point(p3, t_last, -h));
             let join_style = JoinStyle {
@@ -180,8 +212,6 @@ pub fn flatten_segment(
                 r_dev,
                 tol_dev: tol,
             };
-            let (next, next_idx) = read_tag(enc, monoids, ix + 1)?;
-            let next_pts = read_points(enc, ix + 1, next, next_idx.point)?;
             if !next.is_subpath_end() {
                 emit_join(
                     &mut em,

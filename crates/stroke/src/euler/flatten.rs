@@ -270,8 +270,34 @@ impl OffsetFlattener {
     /// (the stroke of an exact cusp is the limit of near cusps, whose
     /// parallel curves sweep round the tip); on the inner side a line, as
     /// for any join. At a 180° turn both sides are outer and go round the
-    /// front of the tip, through c + |h|·t_in.
+    /// front of the tip, through c + |h|·t_in; the left side (h > 0) then
+    /// goes once more round the whole circle, in the same sense. The limit
+    /// of near cusps sweeps the pen's whole disc (the normal turns by π, so
+    /// p + h·n and p − h·n sweep the two half circles): where the curve
+    /// runs back less than h behind the tip, the back half of that disc is
+    /// not covered by the two sides, and the extra turn covers it. It turns
+    /// the way the rest of the outline does (both sides' arcs run clockwise
+    /// in the outline's orientation, the right side being reversed), so its
+    /// winding adds to the outline's and opens no hole under nonzero.
     fn corner(&mut self, c: Vec2, a: Vec2, b: Vec2, t_in: Vec2, emit: &mut impl FnMut(Vec2)) {
+        self.turn(c, a, b, t_in, false, false, emit);
+    }
+
+    /// [`Self::corner`] with two options for end fans: `inner_arc` goes
+    /// round the inner side of the turn too (the exact parallel curve does,
+    /// the normal turning at a point), and `disc` adds one whole turn on the
+    /// outer side (the pen's disc, for round caps and joins).
+    #[allow(clippy::too_many_arguments)]
+    fn turn(
+        &mut self,
+        c: Vec2,
+        a: Vec2,
+        b: Vec2,
+        t_in: Vec2,
+        inner_arc: bool,
+        disc: bool,
+        emit: &mut impl FnMut(Vec2),
+    ) {
         let (va, vb) = (a - c, b - c);
         let mut angle = va.cross(vb).atan2(va.dot(vb));
         let r = self.h.abs();
@@ -280,17 +306,22 @@ impl OffsetFlattener {
             // Turn towards the front: from va, the rotation whose first
             // step moves along t_in.
             let toward_front = va.perp().dot(t_in) >= 0.0;
-            angle = if toward_front {
-                angle.abs()
+            let turn = if self.h > 0.0 {
+                angle.abs() + core::f32::consts::TAU
             } else {
-                -angle.abs()
+                angle.abs()
             };
+            angle = if toward_front { turn } else { -turn };
         } else {
             // Inner side: the short arc would pass behind the corner.
             let mid = va.cmul(Vec2::from_angle(0.5 * angle));
             if mid.dot(t_in) < 0.0 {
-                self.vertex(b, emit);
-                return;
+                if !inner_arc {
+                    self.vertex(b, emit);
+                    return;
+                }
+            } else if disc {
+                angle += core::f32::consts::TAU.copysign(angle);
             }
         }
         let n = crate::cpu::arc::arc_steps(angle.abs(), r, self.tol);
@@ -299,6 +330,36 @@ impl OffsetFlattener {
             self.vertex(v, emit);
         }
         self.vertex(b, emit);
+    }
+
+    /// The fan at an end of a source segment whose first (or last) spiral
+    /// does not leave along the segment's canonical end tangent (a control
+    /// point within the derivative threshold of its end point: the spiral
+    /// takes the one-sided limit direction, the caps and joins the encoded
+    /// difference). The pen's normal turns between the two directions at
+    /// the end point `c`, so the offset goes round from `a` to `b` like a
+    /// join of the two directions, `t_in` being the direction of travel
+    /// into the turn. `a` must be the last vertex (the chain's start, or the
+    /// last spiral's end), `b` is emitted last.
+    ///
+    /// Unlike a join, both sides go round (the parallel curve of the curve
+    /// itself turns with the normal on both sides, so this is the exact weak
+    /// outline), and with `round` (a round cap or join at this end) the
+    /// outer side goes once more round the whole circle: the stroke under a
+    /// round pen holds the disc round the end point, which the inner arc's
+    /// opposite winding would otherwise cut into; the extra turn winds the
+    /// way the outline does (see [`Self::corner`]).
+    pub fn end_fan(
+        &mut self,
+        c: Vec2,
+        a: Vec2,
+        b: Vec2,
+        t_in: Vec2,
+        round: bool,
+        emit: &mut impl FnMut(Vec2),
+    ) {
+        self.last = a;
+        self.turn(c, a, b, t_in, true, round, emit);
     }
 
     /// A straight piece whose source tangents differ: the subdivision

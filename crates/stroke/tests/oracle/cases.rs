@@ -104,3 +104,162 @@ pub fn case_from_seed(seed: u64) -> Case {
 pub fn cases(base: u64, n: usize) -> impl Iterator<Item = Case> {
     (0..n as u64).map(move |i| case_from_seed(base.wrapping_add(i)))
 }
+
+/// The generated corner categories of issue 16: inputs where the exact
+/// stroke's outlines may not coincide (or where f32 is stretched), each drawn
+/// with every cap (the caller loops over caps and joins).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Category {
+    /// p1 = p0 and/or p2 = p3.
+    Coincident,
+    /// A control point within 10⁻⁴..10⁻² px of its end point.
+    NearCoincident,
+    /// All four points on one line, running back over itself.
+    Collinear,
+    /// A control point a short way behind its end point (against the
+    /// curve's direction): the curve starts (or ends) with a cusp or
+    /// near-cusp a tiny distance from the end.
+    CuspAtEnd,
+    /// The whole curve within 10⁻³..10⁻² px, under a pen of 2 to 60 px.
+    Tiny,
+    /// Control points 0.01..0.5 px off the chord of a 50..140 px curve,
+    /// under a pen of 40 to 200 px.
+    NearLine,
+    /// An ordinary smooth case ([`case_from_seed`]) moved to near 10⁵.
+    Far,
+}
+
+pub const CATEGORIES: [Category; 7] = [
+    Category::Coincident,
+    Category::NearCoincident,
+    Category::Collinear,
+    Category::CuspAtEnd,
+    Category::Tiny,
+    Category::NearLine,
+    Category::Far,
+];
+
+fn rand_pt(rng: &mut Rng, lo: f64, hi: f64) -> V2 {
+    v2(rng.range(lo, hi), rng.range(lo, hi))
+}
+
+fn rand_dir(rng: &mut Rng) -> V2 {
+    let a = rng.range(0.0, std::f64::consts::TAU);
+    v2(a.cos(), a.sin())
+}
+
+/// Log-uniform in [lo, hi].
+fn log_range(rng: &mut Rng, lo: f64, hi: f64) -> f64 {
+    (rng.range(lo.ln(), hi.ln())).exp()
+}
+
+/// The case of category `cat` for one seed (the cap is set by the caller;
+/// `r_min` is the minimum radius of curvature where finite).
+pub fn corner_case(cat: Category, seed: u64) -> Case {
+    let mut rng = Rng::new(seed ^ (cat as u64 + 1).wrapping_mul(0xA24B_AED4_963E_E407));
+    let wide = |rng: &mut Rng| 0.5 * log_range(rng, 2.0, 180.0);
+    let (p, h) = match cat {
+        Category::Coincident => {
+            let mut p = [V2::default(); 4];
+            for q in p.iter_mut() {
+                *q = rand_pt(&mut rng, 0.0, 100.0);
+            }
+            match rng.next_u64() % 3 {
+                0 => p[1] = p[0],
+                1 => p[2] = p[3],
+                _ => {
+                    p[1] = p[0];
+                    p[2] = p[3];
+                }
+            }
+            (p, wide(&mut rng))
+        }
+        Category::NearCoincident => {
+            let mut p = [V2::default(); 4];
+            for q in p.iter_mut() {
+                *q = rand_pt(&mut rng, 0.0, 100.0);
+            }
+            let d = log_range(&mut rng, 1e-4, 1e-2);
+            if rng.next_u64() % 2 == 0 {
+                p[1] = p[0] + rand_dir(&mut rng) * d;
+            } else {
+                p[2] = p[3] + rand_dir(&mut rng) * d;
+            }
+            (p, wide(&mut rng))
+        }
+        Category::Collinear => {
+            let o = rand_pt(&mut rng, 20.0, 80.0);
+            let u = rand_dir(&mut rng);
+            // Positions along the line: the ends inside, at least one
+            // control point beyond the far end or behind the start.
+            let s = [
+                0.0,
+                rng.range(-60.0, 120.0),
+                rng.range(-60.0, 120.0),
+                rng.range(-40.0, 80.0),
+            ];
+            (s.map(|s| o + u * s), wide(&mut rng))
+        }
+        Category::CuspAtEnd => {
+            let mut p = [V2::default(); 4];
+            for q in p.iter_mut() {
+                *q = rand_pt(&mut rng, 0.0, 100.0);
+            }
+            let d = log_range(&mut rng, 1e-3, 2.0);
+            // Straight behind, or off by up to 0.2 rad.
+            let a = if rng.next_u64() % 2 == 0 {
+                0.0
+            } else {
+                rng.range(-0.2, 0.2)
+            };
+            let (e, c, k) = if rng.next_u64() % 2 == 0 {
+                (0, 2, 1)
+            } else {
+                (3, 1, 2)
+            };
+            let back = (p[e] - p[c]).normalize();
+            let r = v2(back.x * a.cos() - back.y * a.sin(), back.x * a.sin() + back.y * a.cos());
+            p[k] = p[e] + r * d;
+            (p, wide(&mut rng))
+        }
+        Category::Tiny => {
+            let o = rand_pt(&mut rng, 20.0, 80.0);
+            let size = log_range(&mut rng, 1e-3, 1e-2);
+            let mut p = [V2::default(); 4];
+            for q in p.iter_mut() {
+                *q = o + rand_pt(&mut rng, 0.0, size);
+            }
+            (p, 0.5 * log_range(&mut rng, 2.0, 60.0))
+        }
+        Category::NearLine => {
+            let a = rand_pt(&mut rng, 0.0, 40.0);
+            let len = rng.range(50.0, 140.0);
+            let u = rand_dir(&mut rng);
+            let n = u.perp();
+            let off = log_range(&mut rng, 0.01, 0.5);
+            let s1 = if rng.next_u64() % 2 == 0 { 1.0 } else { -1.0 };
+            let s2 = if rng.next_u64() % 2 == 0 { 1.0 } else { -1.0 };
+            let p = [
+                a,
+                a + u * (len * rng.range(0.1, 0.45)) + n * (off * s1),
+                a + u * (len * rng.range(0.55, 0.9)) + n * (off * s2),
+                a + u * len,
+            ];
+            (p, 0.5 * rng.range(40.0, 200.0))
+        }
+        Category::Far => {
+            let c = case_from_seed(seed);
+            let o = v2(1e5 + rng.range(-2e3, 2e3), 1e5 + rng.range(-2e3, 2e3));
+            (c.cubic.p.map(|q| q + o), c.h)
+        }
+    };
+    let cubic = Cubic::new(p);
+    let r_min = 1.0 / cubic.max_abs_curvature();
+    Case {
+        seed,
+        cubic,
+        h,
+        cap: Cap::Butt,
+        r_min,
+    }
+}

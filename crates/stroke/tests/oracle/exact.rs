@@ -152,6 +152,9 @@ pub struct Sampled {
     /// Pieces accepted only because the t-interval became tiny (the sagitta
     /// bound was not established there). Zero for every valid test case.
     pub forced: usize,
+    /// Centre points of the forced pieces across which the tangent reverses
+    /// (turns by more than π/2): exact cusps of the centre curve.
+    pub forced_at: Vec<V2>,
 }
 
 /// Sample the parallel curve at offset `h` over t ∈ [0, 1] so that the
@@ -160,6 +163,7 @@ pub fn sample_offset(c: &Cubic, h: f64, eps: f64) -> Sampled {
     let mut out = Sampled {
         pts: vec![c.offset_point(0.0, h)],
         forced: 0,
+        forced_at: Vec::new(),
     };
     // Explicit stack of intervals, popped left to right. Start with a few
     // pieces so that the 5-sample estimates see the whole curve.
@@ -201,6 +205,11 @@ pub fn sample_offset(c: &Cubic, h: f64, eps: f64) -> Sampled {
         } else if t1 - t0 < 1e-9 {
             out.forced += 1;
             out.pts.push(q[4]);
+            if let (Some(a), Some(b)) = (c.tangent(t0), c.tangent(t1)) {
+                if a.dot(b) < 0.0 {
+                    out.forced_at.push(c.eval(0.5 * (t0 + t1)));
+                }
+            }
         } else {
             let tm = 0.5 * (t0 + t1);
             stack.push((tm, t1));

@@ -11,6 +11,9 @@
 //!   with a uniform-grid nearest-segment index.
 //! * [`nopt`]: the paper's near-optimal line count n = ∫√|κ| ds · √(1/(8d))
 //!   (§2.1) evaluated numerically on the two parallel curves.
+//! * [`area`]: the nonzero region of a soup against the exact stroked region
+//!   (Minkowski sum for round caps, weak outline otherwise), as an area error
+//!   against the tolerance band T·(2·length + 2π·h) (issue 16).
 //! * [`cases`]: seeded random single-cubic stroke cases (h below the radius of
 //!   curvature everywhere).
 //! * [`flatten`]: Wang's-formula flattener with a known bound (for peers whose
@@ -19,6 +22,7 @@
 //!   tolerance.
 #![allow(dead_code)]
 
+pub mod area;
 pub mod cases;
 pub mod exact;
 pub mod flatten;
