@@ -222,8 +222,10 @@ fn cubic_to_euler(c: &[Vec2; 4], tol: f32, f: &mut impl FnMut(&EulerSeg)) -> u32
         let cl = chord.length();
         let th0 = -chord.cross(tan0).atan2(chord.dot(tan0));
         let th1 = chord.cross(tan1).atan2(chord.dot(tan1));
-        let trusted =
-            cl > MIN_CHORD_FRAC * hull && th0.abs() <= ANGLE_FIT_MAX && th1.abs() <= ANGLE_FIT_MAX;
+        let trusted = cl > MIN_CHORD_FRAC * hull
+            && th0.abs() <= ANGLE_FIT_MAX
+            && th1.abs() <= ANGLE_FIT_MAX
+            && !runs_back(chord, q1 - q0, q2 - q1, q3 - q2);
         let bound = hull + cl * CHORD_TO_ARC_MAX;
         let err = if trusted {
             (ESTIMATE_SAFETY * es_fit_error_normalized(th0, th1, arm0 / cl, arm1 / cl) * cl)
@@ -255,6 +257,20 @@ fn cubic_to_euler(c: &[Vec2; 4], tol: f32, f: &mut impl FnMut(&EulerSeg)) -> u32
         }
     }
     count
+}
+
+/// Whether the sub-cubic with control polygon edges `e0`, `e1`, `e2` runs
+/// back along its chord somewhere (issue 16): its projection onto the chord
+/// has derivative ∝ a(1−t)² + 2b·t(1−t) + c·t² with a, b, c the edges'
+/// projections, which dips below zero iff b < 0 and b² > a·c (a, c > 0 here:
+/// both end angles are below π/2). The §7.1 estimate sees only the end
+/// angles and arm lengths, and with both angles near 0 it is near 0 however
+/// far the curve overshoots its ends (a collinear cubic that backtracks
+/// would become its chord); such a piece is not trusted, so it is split
+/// until no piece turns back, and the turning point becomes a cusp piece.
+fn runs_back(chord: Vec2, e0: Vec2, e1: Vec2, e2: Vec2) -> bool {
+    let b = e1.dot(chord);
+    b < 0.0 && b * b > e0.dot(chord) * e2.dot(chord)
 }
 
 fn hermite_ok(th0: f32, th1: f32) -> bool {

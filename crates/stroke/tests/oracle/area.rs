@@ -12,11 +12,17 @@
 //!   0), and the region is the union of the capsules (segment ⊕ disc) of its
 //!   pieces, which is within `eps` of the true region in the Hausdorff sense.
 //! * butt and square caps: the nonzero region of the exact weak outline
-//!   ([`super::exact::outline`]: both parallel curves and the caps). Where the
-//!   centre curve has an exact cusp (the sampler forces a vertex: the tangent
-//!   reverses within 10⁻⁹ of t), the weak outline is the limit of near cusps,
-//!   whose two parallel curves p ± h·n sweep the two halves of the circle of
-//!   radius h round the tip as n turns by π: that disc is added.
+//!   ([`super::exact::outline`]: both parallel curves and the caps), with the
+//!   pen's disc added at every cusp of the centre curve. At a cusp the normal
+//!   turns by π at (almost) one point, so the line swept along the curve
+//!   covers the whole disc of radius h round the tip (p + h·n and p − h·n
+//!   sweep its two halves), while the weak outline's nonzero region can have
+//!   a hole there (the two half circles wind against each other where the
+//!   curve runs back less than h). A cusp is where the tangent reverses
+//!   (turns by more than π − [`CUSP_TURN_MARGIN`]) within a parameter step of
+//!   [`CUSP_DT`], the finest step of the stroker's spiral fit (2⁻¹⁶, which
+//!   treats such a turn as an exact cusp), or where the sampler forces a
+//!   vertex across a reversal (an exact cusp).
 //!
 //! Measure: on horizontal scanlines spaced `g` apart (midpoint rule), both
 //! regions are exact unions of intervals (the soup's by its crossings and
@@ -33,6 +39,35 @@
 
 use super::exact::{outline, sample_offset, Cap, Cubic};
 use super::geom::{Seg, V2};
+
+/// A reversal of the tangent within this step of t is a cusp (module docs).
+pub const CUSP_DT: f64 = 1.0 / 65536.0;
+/// ...turning by more than π minus this.
+pub const CUSP_TURN_MARGIN: f64 = 0.05;
+
+/// Points of the centre curve where its tangent reverses within
+/// [`CUSP_DT`] of t.
+pub fn cusps(c: &Cubic) -> Vec<V2> {
+    let n = (1.0 / CUSP_DT) as usize;
+    let lim = -(CUSP_TURN_MARGIN.cos());
+    let tan = |i: usize| c.tangent(i as f64 * CUSP_DT);
+    let mut out = Vec::new();
+    let mut prev = tan(0);
+    // Window of two steps: a reversal spread over neighbouring steps.
+    let mut prev2 = prev;
+    for i in 1..=n {
+        let cur = tan(i);
+        if let (Some(a), Some(b)) = (prev2, cur) {
+            if a.dot(b) < lim {
+                out.push(c.eval((i as f64 - 1.0) * CUSP_DT));
+            }
+        }
+        prev2 = prev;
+        prev = cur;
+    }
+    out.dedup_by(|a, b| (*a - *b).len() < 1e-9);
+    out
+}
 
 /// The area measure of one soup.
 #[derive(Clone, Copy, Debug)]
@@ -212,7 +247,13 @@ pub fn area_rows(
     // the discs at exact cusps (forced vertices) only.
     let capsules: Vec<Seg> = match cap {
         Cap::Round => super::geom::polyline_segs(&centre.pts),
-        _ => centre.forced_at.iter().map(|&p| (p, p)).collect(),
+        _ => centre
+            .forced_at
+            .iter()
+            .copied()
+            .chain(cusps(c))
+            .map(|p| (p, p))
+            .collect(),
     };
     let weak = match cap {
         Cap::Round => Vec::new(),
