@@ -158,7 +158,7 @@ fn run_all(tol: f64, backend: &str, expand: &Expand<'_>) {
     for cat in CATEGORIES {
         fails.extend(check(cat, tol, backend, expand));
     }
-    for f in fails.iter().take(12) {
+    for f in fails.iter().take(60) {
         println!("  FAIL {f}");
     }
     assert!(fails.is_empty(), "{} failures; first: {}", fails.len(), fails[0]);

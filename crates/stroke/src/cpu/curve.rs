@@ -125,6 +125,8 @@ pub fn offset_interior_both<F: FnMut(Line)>(
     let [left, right] = chains;
     let mut fl = OffsetFlattener::new(h, flat_tol)?;
     let mut fr = OffsetFlattener::new(-h, flat_tol)?;
+    fl.set_round(round[0] || round[1]);
+    fr.set_round(round[0] || round[1]);
     let (q, n, o) = localize(pts);
     let gap = FAN_GAP * flat_tol;
     let [t_first, t_last] = ends;

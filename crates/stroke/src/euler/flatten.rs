@@ -140,6 +140,8 @@ pub struct OffsetFlattener {
     /// Whether curve has been covered since the last emitted vertex.
     open: bool,
     lines: u32,
+    /// The pen is round ([`Self::set_round`]).
+    round: bool,
 }
 
 /// The part of one spiral under the open chord: integral fractions x0..x1,
@@ -179,6 +181,7 @@ impl OffsetFlattener {
             n_portions: 0,
             open: false,
             lines: 0,
+            round: false,
         })
     }
 
@@ -279,8 +282,22 @@ impl OffsetFlattener {
     /// the way the rest of the outline does (both sides' arcs run clockwise
     /// in the outline's orientation, the right side being reversed), so its
     /// winding adds to the outline's and opens no hole under nonzero.
+    ///
+    /// Both sides go round (issue 16): a corner inside a source segment is
+    /// where the normal turns at a point (a cusp, or a tiny curve kept in
+    /// one piece), and the exact parallel curves p ± h·n then sweep two
+    /// opposite arcs, the inner one winding against the outline; the stroke
+    /// of a tiny curve under a wide butt pen is that fan. Under a round pen
+    /// ([`Self::set_round`]) the outer side adds the whole disc, which the
+    /// stroke under a round pen holds round every point of the curve.
     fn corner(&mut self, c: Vec2, a: Vec2, b: Vec2, t_in: Vec2, emit: &mut impl FnMut(Vec2)) {
-        self.turn(c, a, b, t_in, false, false, emit);
+        self.turn(c, a, b, t_in, true, self.round, emit);
+    }
+
+    /// Whether the pen is round (round caps or joins): the corners inside
+    /// the segment then add the pen's disc ([`Self::corner`]).
+    pub fn set_round(&mut self, round: bool) {
+        self.round = round;
     }
 
     /// [`Self::corner`] with two options for end fans: `inner_arc` goes
