@@ -33,7 +33,7 @@
 //
 // | binding | WGSL                                      | content |
 // |---------|-------------------------------------------|---------|
-// | 0 | var<uniform> config: Config                 | Config { n_tags, line_capacity: u32, tol: f32, _pad: u32 }, 16 bytes |
+// | 0 | var<uniform> config: Config                 | Config { n_tags, line_capacity: u32, tol: f32, first_starts: u32 }, 16 bytes |
 // | 1 | var<storage, read> tags: array<u32>         | one tag per u32 (the u8 PathTag zero-extended) |
 // | 2 | var<storage, read> monoids: array<TagMonoid>| exclusive prefix (shaders/shared/tag.wgsl), 20 bytes |
 // | 3 | var<storage, read> path_data: array<vec2<f32>> | points (local coordinates) |
@@ -67,7 +67,7 @@ struct Config {
     n_tags: u32,
     line_capacity: u32,
     tol: f32,
-    _pad: u32,
+    first_starts: u32,
 }
 
 // rust: crate::gpu::streams::GpuStyleWords
@@ -212,16 +212,21 @@ fn flatten_tag(ix: u32) {
     for (var i = 0u; i < n; i++) {
         mag = max(max(mag, abs(pts[i].x)), abs(pts[i].y));
     }
+    var rel_mag = h_style;
+    for (var i = 0u; i < n; i++) {
+        rel_mag = max(max(rel_mag, abs(pts[i].x - pts[0].x)), abs(pts[i].y - pts[0].y));
+    }
     // Reserve for the device-space rounding of the output (see the CPU).
     let dev_mag = max(abs(g_xf[4]), abs(g_xf[5])) + sigma * (mag + h_style);
     let tol = max(config.tol - 4.0 * F32_EPSILON * dev_mag, 0.5 * config.tol);
-    let tol_local = max(tol / sigma, mag * REL_PRECISION);
+    let tol_local = max(tol / sigma, rel_mag * REL_PRECISION);
     var left: Chain;
     var right: Chain;
     if !is_stroke {
         left = chain_new(pts[0], false);
         right = left;
-        offset_interior(pts, n, 0.0, tol_local, false, &left, &right);
+        let z = vec2<f32>(0.0);
+        offset_interior(pts, n, 0.0, tol_local, false, &left, &right, z, z, false, false);
         chain_finish(&left, pts[n - 1u]);
         return;
     }
@@ -247,13 +252,6 @@ fn flatten_tag(ix: u32) {
     }
     let p0 = pts[0];
     let p3 = pts[n - 1u];
-    let t_first = first_tangent(pts, n);
-    let t_last = last_tangent(pts, n);
-    left = chain_new(offset_point(p0, t_first, h), false);
-    right = chain_new(offset_point(p0, t_first, -h), true);
-    offset_interior(pts, n, h, tol_local, true, &left, &right);
-    chain_finish(&left, offset_point(p3, t_last, h));
-    chain_finish(&right, offset_point(p3, t_last, -h));
     let next = read_tag(ix + 1u);
     if !next.ok {
         return;
@@ -263,6 +261,27 @@ fn flatten_tag(ix: u32) {
         return;
     }
     let next_pts = np.p;
+    // Whether the pen is round at each end (cpu::flatten).
+    var first = config.first_starts != 0u;
+    if ix > 0u {
+        first = (tags[ix - 1u] & TAG_SUBPATH_END) != 0u;
+    }
+    var start_round = join == JOIN_ROUND;
+    if first {
+        start_round = start_cap == CAP_ROUND;
+    }
+    var end_round = join == JOIN_ROUND;
+    if (next.tag & TAG_SUBPATH_END) != 0u && (next.tag & TAG_CLOSED) == 0u {
+        end_round = end_cap == CAP_ROUND;
+    }
+    let t_first = first_tangent(pts, n);
+    let t_last = last_tangent(pts, n);
+    left = chain_new(offset_point(p0, t_first, h), false);
+    right = chain_new(offset_point(p0, t_first, -h), true);
+    offset_interior(pts, n, h, tol_local, true, &left, &right, t_first, t_last, start_round,
+                    end_round);
+    chain_finish(&left, offset_point(p3, t_last, h));
+    chain_finish(&right, offset_point(p3, t_last, -h));
     if (next.tag & TAG_SUBPATH_END) == 0u {
         emit_join(p3, t_last, next_pts[0], first_tangent(next_pts, np.n), join,
                   style.miter_limit, h, r_dev, tol);

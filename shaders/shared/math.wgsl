@@ -10,6 +10,7 @@
 // twin: - (Rust's f32 methods and libm), checked in strokex-stroke
 
 const PI: f32 = 3.14159265358979323846; // rust: core::f32::consts::PI
+const TAU: f32 = 6.28318530717958647692; // rust: core::f32::consts::TAU
 const FRAC_PI_4: f32 = 0.785398163397448309616; // rust: core::f32::consts::FRAC_PI_4
 const F32_EPSILON: f32 = 1.1920929e-7; // rust: f32::EPSILON
 

@@ -108,6 +108,12 @@ fn es_fit_error_normalized(th0: f32, th1: f32, d0: f32, d1: f32) -> f32 {
     return fit + area + imb;
 }
 
+// runs_back: the piece's projection onto its chord turns back somewhere.
+fn runs_back(chord: vec2<f32>, e0: vec2<f32>, e1: vec2<f32>, e2: vec2<f32>) -> bool {
+    let b = dot2(e1, chord);
+    return b < 0.0 && b * b > dot2(e0, chord) * dot2(e2, chord);
+}
+
 fn hermite_ok(th0: f32, th1: f32) -> bool {
     return abs(th0) <= ANGLE_FIT_MAX && abs(th1) <= ANGLE_FIT_MAX;
 }
@@ -195,7 +201,7 @@ fn euler_next(it: ptr<function, EulerIter>) -> bool {
         let th0 = -atan2_ieee(cross2(chord, tan0), dot2(chord, tan0));
         let th1 = atan2_ieee(cross2(chord, tan1), dot2(chord, tan1));
         let trusted = cl > MIN_CHORD_FRAC * hull && abs(th0) <= ANGLE_FIT_MAX
-            && abs(th1) <= ANGLE_FIT_MAX;
+            && abs(th1) <= ANGLE_FIT_MAX && !runs_back(chord, q1 - q0, q2 - q1, q3 - q2);
         let bound = hull + cl * CHORD_TO_ARC_MAX;
         var err = hull;
         if trusted {

@@ -120,6 +120,7 @@ struct Flattener {
     n_portions: u32,
     open: bool,
     lines: u32,
+    round: bool,
 }
 
 fn fl_new(h: f32, tol: f32) -> Flattener {
@@ -133,11 +134,17 @@ fn fl_new(h: f32, tol: f32) -> Flattener {
     f.n_portions = 0u;
     f.open = false;
     f.lines = 0u;
+    f.round = false;
     return f;
 }
 
+// The segment's local origin (stroke/curve's offset_interior): vertices are
+// computed relative to it and pushed at v + g_origin, as the CPU's closures
+// do.
+var<private> g_origin: vec2<f32>;
+
 fn fl_vertex(f: ptr<function, Flattener>, ch: ptr<function, Chain>, v: vec2<f32>) {
-    chain_push(ch, v);
+    chain_push(ch, v + g_origin);
     (*f).last = v;
     (*f).lines += 1u;
 }
@@ -260,8 +267,12 @@ fn fl_chord_ok(f: ptr<function, Flattener>, c: Portion, end: vec2<f32>) -> bool 
 }
 
 // Round the corner at c from a (emitted) to b (emitted last).
-fn fl_corner(f: ptr<function, Flattener>, ch: ptr<function, Chain>, c: vec2<f32>, a: vec2<f32>,
-             b: vec2<f32>, t_in: vec2<f32>) {
+// OffsetFlattener::turn: round the corner at c from a (emitted) to b
+// (emitted last); `inner_arc`: the inner side goes round too; `disc`: the
+// outer side adds a whole turn. Near a half turn both sides go round the
+// front and the left side (h > 0) adds a whole turn.
+fn fl_turn(f: ptr<function, Flattener>, ch: ptr<function, Chain>, c: vec2<f32>, a: vec2<f32>,
+           b: vec2<f32>, t_in: vec2<f32>, inner_arc: bool, disc: bool) {
     let va = a - c;
     let vb = b - c;
     var angle = atan2_ieee(cross2(va, vb), dot2(va, vb));
@@ -269,16 +280,24 @@ fn fl_corner(f: ptr<function, Flattener>, ch: ptr<function, Chain>, c: vec2<f32>
     let near_half_turn = abs(angle) > PI - HALF_TURN_MARGIN;
     if near_half_turn {
         let toward_front = dot2(perp(va), t_in) >= 0.0;
+        var turn = abs(angle);
+        if (*f).h > 0.0 {
+            turn = abs(angle) + TAU;
+        }
         if toward_front {
-            angle = abs(angle);
+            angle = turn;
         } else {
-            angle = -abs(angle);
+            angle = -turn;
         }
     } else {
         let mid = cmul(va, from_angle(0.5 * angle));
         if dot2(mid, t_in) < 0.0 {
-            fl_vertex(f, ch, b);
-            return;
+            if !inner_arc {
+                fl_vertex(f, ch, b);
+                return;
+            }
+        } else if disc {
+            angle += select(-TAU, TAU, angle >= 0.0);
         }
     }
     let n = arc_steps(abs(angle), r, (*f).tol);
@@ -287,6 +306,19 @@ fn fl_corner(f: ptr<function, Flattener>, ch: ptr<function, Chain>, c: vec2<f32>
         fl_vertex(f, ch, v);
     }
     fl_vertex(f, ch, b);
+}
+
+// OffsetFlattener::corner: both sides round, the disc under a round pen.
+fn fl_corner(f: ptr<function, Flattener>, ch: ptr<function, Chain>, c: vec2<f32>, a: vec2<f32>,
+             b: vec2<f32>, t_in: vec2<f32>) {
+    fl_turn(f, ch, c, a, b, t_in, true, (*f).round);
+}
+
+// OffsetFlattener::end_fan: the fan at a source segment's end.
+fn fl_end_fan(f: ptr<function, Flattener>, ch: ptr<function, Chain>, c: vec2<f32>, a: vec2<f32>,
+              b: vec2<f32>, t_in: vec2<f32>, round: bool) {
+    (*f).last = a;
+    fl_turn(f, ch, c, a, b, t_in, true, round);
 }
 
 fn fl_cusp_piece(f: ptr<function, Flattener>, ch: ptr<function, Chain>, es: EulerSeg,

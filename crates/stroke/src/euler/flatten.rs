@@ -338,7 +338,11 @@ impl OffsetFlattener {
                     return;
                 }
             } else if disc {
-                angle += core::f32::consts::TAU.copysign(angle);
+                angle += if angle >= 0.0 {
+                    core::f32::consts::TAU
+                } else {
+                    -core::f32::consts::TAU
+                };
             }
         }
         let n = crate::cpu::arc::arc_steps(angle.abs(), r, self.tol);

@@ -241,6 +241,7 @@ impl GpuStroker {
                 styles: streams.styles.clone(),
                 has_strokes: streams.has_strokes,
                 has_curves: streams.has_curves,
+                starts_subpath: start == 0 || tags[start - 1].is_subpath_end(),
             };
             let t0 = std::time::Instant::now();
             let out = flatten.run(gpu, &view, &c.monoids, tol, budget);

@@ -8,7 +8,7 @@
 //!
 //! | binding | WGSL | content |
 //! |---------|------|---------|
-//! | 0 | `var<uniform> config: Config` | `struct Config { n_tags: u32, line_capacity: u32, tol: f32, _pad: u32 }`, 16 bytes ([`Config`]) |
+//! | 0 | `var<uniform> config: Config` | `struct Config { n_tags: u32, line_capacity: u32, tol: f32, first_starts: u32 }`, 16 bytes ([`Config`]) |
 //! | 1 | `var<storage, read> tags: array<u32>` | one tag per u32 (the u8 `PathTag` zero-extended) |
 //! | 2 | `var<storage, read> monoids: array<TagMonoid>` | exclusive prefix, `struct TagMonoid { trans_ix, pathseg_offset, style_ix, path_ix, subpath_ix: u32 }`, 20 bytes |
 //! | 3 | `var<storage, read> path_data: array<vec2<f32>>` | points |
@@ -75,7 +75,9 @@ pub struct Config {
     pub line_capacity: u32,
     /// Device tolerance, already clamped to [`MIN_TOLERANCE`].
     pub tol: f32,
-    pub _pad: u32,
+    /// 1 when tag 0 of this dispatch starts a subpath (it has no previous
+    /// tag in the buffer to tell; see `GpuStreams::starts_subpath`).
+    pub first_starts: u32,
 }
 
 /// Which pipeline runs: the values of the shader's `STROKES` and `CURVES`.
@@ -334,7 +336,7 @@ impl FlattenKernel {
             n_tags: streams.n_tags,
             line_capacity: u32::try_from(capacity).unwrap_or(u32::MAX),
             tol,
-            _pad: 0,
+            first_starts: u32::from(streams.starts_subpath),
         };
         let timed = self
             .timing

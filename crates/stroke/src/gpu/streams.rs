@@ -74,6 +74,9 @@ pub struct GpuStreams {
     pub has_strokes: bool,
     /// Some tag is a quadratic or cubic segment (not a stroke cap marker).
     pub has_curves: bool,
+    /// The first tag starts a subpath (the stream's start, or a chunk whose
+    /// previous tag ends a subpath): the kernel's `Config::first_starts`.
+    pub starts_subpath: bool,
 }
 
 fn gpu_err(e: strokex_gpu::GpuError) -> StrokeError {
@@ -206,6 +209,7 @@ impl GpuStreams {
             n_tags,
             has_strokes,
             has_curves,
+            starts_subpath: true,
         })
     }
 }
