@@ -78,11 +78,14 @@ fn segs(lines: &[Line]) -> Vec<Seg> {
 }
 
 /// Cases of a category at a tolerance: enough to cover the category's
-/// variants, few enough for a few seconds on two cores.
-fn count(cat: Category) -> usize {
+/// variants (each with all three caps and, across the cases, every join),
+/// few enough for a few seconds per test on two cores (the exact regions
+/// of wide pens at fine tolerances are many scanlines).
+fn count(cat: Category, tol: f64) -> usize {
+    let n = if tol >= 0.2 { 40 } else { 14 };
     match cat {
-        Category::Far => 40,
-        _ => 60,
+        Category::Far => n / 2,
+        _ => n,
     }
 }
 
@@ -101,7 +104,7 @@ fn check(cat: Category, tol: f64, backend: &str, expand: &Expand<'_>) -> Vec<Str
     let mut worst_area = 0.0f64;
     let mut worst_hd = 0.0f64;
     let mut n = 0;
-    for i in 0..count(cat) {
+    for i in 0..count(cat, tol) {
         let base = rounded(&corner_case(cat, 0x16_0000 + i as u64));
         for (k, &cap) in CAPS.iter().enumerate() {
             // Every join with every cap: the join varies with the case.

@@ -300,3 +300,79 @@ fn astronomically_many_dashes_are_bounded() {
         Err(StrokeError::TooManyDashes { .. })
     ));
 }
+
+/// Dashes over the degenerate curves of issue 16 (collinear back-tracking,
+/// a control point 10⁻³ from its end) with round caps: each dash is a piece
+/// of the curve stroked with its own round caps, so with gaps far below the
+/// tolerance the dashes together are the undashed stroke, the Minkowski sum
+/// of the curve and the pen's disc. Every point within 0.9·h of the curve
+/// must be covered (nonzero), and the dashed area must match the undashed
+/// one within the tolerance band T·(2·length + 2π·h) (both measured by
+/// rows, exactly in x).
+#[test]
+fn dashes_over_degenerate_curves_keep_the_round_pen() {
+    use stroke_util::degenerate::{segment_points, ISSUE16};
+    for c in ISSUE16 {
+        let pts = &segment_points(&c)[0];
+        let h = 0.5 * c.width as f64;
+        // Dense centre polyline and its length.
+        let n = 4000;
+        let poly: Vec<[f64; 2]> = (0..=n)
+            .map(|i| {
+                let t = i as f64 / n as f64;
+                let mt = 1.0 - t;
+                let w = [mt * mt * mt, 3.0 * mt * mt * t, 3.0 * mt * t * t, t * t * t];
+                let mut q = [0.0; 2];
+                for (k, wk) in w.iter().enumerate() {
+                    q[0] += wk * pts[k][0];
+                    q[1] += wk * pts[k][1];
+                }
+                q
+            })
+            .collect();
+        let len: f64 = poly
+            .windows(2)
+            .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+            .sum();
+        let sp = subpaths_of(&c);
+        let dash = (len / 5.0) as f32;
+        let (_, dashed) = dashed_lines(&sp, c.width, Cap::Round, &[dash, 1e-4], 0.0);
+        let solid = expand_cpu(
+            &one_path(Transform::IDENTITY, &stroke(c.width, Join::Round, Cap::Round), &sp),
+            TOL,
+        )
+        .unwrap()
+        .lines;
+        // Deep coverage on a grid over the bounding box.
+        let b = bbox(&solid);
+        let steps = 120;
+        let mut missed = 0;
+        for i in 0..=steps {
+            for j in 0..=steps {
+                let p = [
+                    b[0] + (b[2] - b[0]) * i as f64 / steps as f64,
+                    b[1] + (b[3] - b[1]) * j as f64 / steps as f64,
+                ];
+                let d = poly
+                    .windows(2)
+                    .map(|w| dist_to_segment(p, w[0], w[1]))
+                    .fold(f64::INFINITY, f64::min);
+                if d <= 0.9 * h && winding(&dashed, p) == 0 {
+                    missed += 1;
+                }
+            }
+        }
+        assert_eq!(missed, 0, "{}: {missed} grid points within 0.9 h uncovered", c.name);
+        let band = TOL as f64 * (2.0 * len + 2.0 * PI * h);
+        let (ad, as_) = (nonzero_area(&dashed, 4000), nonzero_area(&solid, 4000));
+        assert!(
+            (ad - as_).abs() <= band,
+            "{}: dashed area {ad} vs solid {as_} (band {band})",
+            c.name
+        );
+    }
+}
+
+fn subpaths_of(c: &stroke_util::degenerate::Case) -> Vec<Subpath> {
+    stroke_util::degenerate::subpaths(c)
+}

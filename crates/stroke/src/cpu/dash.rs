@@ -40,6 +40,7 @@
 use strokex_encode::{decode, normalize_dashes, Cap, DecodedSubpath, Encoding, Segment, Style};
 
 use crate::builder::{EncodingBuilder, Seg, Subpath};
+use crate::euler::flatten::CUSP_PIECE_DOT;
 use crate::euler::{for_each_euler, EulerSeg, Vec2};
 use crate::StrokeError;
 
@@ -315,11 +316,24 @@ fn push_piece(d: &mut Dash, es: &EulerSeg, s0: f64, s1: f64, len: f64) {
     }
     let sub = es.subsegment(f0, f1);
     let p1 = sub.p1.to_array();
+    let chord = (sub.p1 - sub.p0).length();
     if sub.is_straight() {
-        d.segs.push(Seg::Line(p1));
+        if sub.tan0.dot(sub.tan1) < CUSP_PIECE_DOT {
+            // A cusp piece (the tangent reverses in it, issue 16): as a
+            // line it would meet its neighbours with the path's join, not
+            // the cusp's sweep round the tip. A tiny cubic leaving along
+            // tan0 and arriving along tan1 turns back the same way, and the
+            // stroker draws it as the cusp it is.
+            let m = sub.p0.x.abs().max(sub.p0.y.abs()).max(1.0);
+            let l = chord.max(m * (1.0 / 65536.0));
+            let c1 = sub.p0 + sub.tan0 * l;
+            let c2 = sub.p1 - sub.tan1 * l;
+            d.segs.push(Seg::Cubic(c1.to_array(), c2.to_array(), p1));
+        } else {
+            d.segs.push(Seg::Line(p1));
+        }
         return;
     }
-    let chord = (sub.p1 - sub.p0).length();
     let arm = |th: f32| 2.0 / (3.0 * (1.0 + th.cos())) * chord;
     let c1 = sub.p0 + sub.tan0 * arm(sub.th0);
     let c2 = sub.p1 - sub.tan1 * arm(sub.th1);

@@ -29,7 +29,9 @@
 //! nonzero winding, the capsules' by solving each capsule's intersection);
 //! the length of their symmetric difference is summed times `g`. With g =
 //! tol / 4 the quadrature error is far below the tolerance band the result
-//! is compared with.
+//! is compared with, and so is the sampling's (the exact curves within
+//! tol / 100, moving the exact region by at most that across its boundary:
+//! 1% of the band).
 //!
 //! Band (the issue's): an outline within T of the exact one everywhere
 //! moves the region by at most T across its boundary, whose length is at
@@ -239,7 +241,7 @@ pub fn area_rows(
     tol: f64,
     row: &mut dyn FnMut(f64, &[(f64, f64)], &[(f64, f64)]),
 ) -> AreaError {
-    let eps = 1e-3 * tol;
+    let eps = 1e-2 * tol;
     let centre = sample_offset(c, 0.0, eps);
     let length: f64 = centre.pts.windows(2).map(|w| (w[1] - w[0]).len()).sum();
     let band = tol * (2.0 * length + 2.0 * std::f64::consts::PI * h);

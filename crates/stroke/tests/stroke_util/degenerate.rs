@@ -49,7 +49,61 @@ use Seg::{Cubic as C, Line as L, Quad as Q};
 pub const S: &[Seg] = &[C([30.0, -40.0], [70.0, 40.0], [100.0, 0.0])];
 pub const CUSP: &[Seg] = &[C([100.0, 100.0], [0.0, 100.0], [100.0, 0.0])];
 
+/// The three examples of issue 16 (each alone in an SVG with round caps,
+/// strokex lost up to 40% of their area): shared with `stroke_dash.rs`.
+pub const ISSUE16: [Case; 3] = [
+    // Collinear control points, p2 = p3: the curve runs out past p0's side
+    // and back over itself to end behind its start (a cusp at the turn).
+    case(
+        "issue 16: collinear back-track, p2 = p3",
+        [189.0, 823.0],
+        &[C([236.5, 842.0], [171.5, 816.0], [171.5, 816.0])],
+        176.0,
+        true,
+    ),
+    // Collinear, running back past both ends (two turning points).
+    case(
+        "issue 16: collinear back-track past both ends",
+        [315.0, 569.0],
+        &[C([459.0, 749.0], [-149.0, -11.0], [451.0, 739.0])],
+        169.0,
+        true,
+    ),
+    // p1 within 10⁻³ of p0, pointing back: a cusp a hair from the start.
+    case(
+        "issue 16: p1 = p0 + 1e-3, cusp at the start",
+        [174.581, 958.2229],
+        &[C(
+            [174.58106, 958.22192],
+            [218.76443, 994.50897],
+            [220.6493, 995.42352],
+        )],
+        3.96,
+        true,
+    ),
+];
+
 pub const CASES: &[Case] = &[
+    ISSUE16[0],
+    ISSUE16[1],
+    ISSUE16[2],
+    // A tiny curve under a wide butt pen (issue 16): the stroke is the fan
+    // the normal sweeps.
+    case(
+        "issue 16: tiny curve 5e-3 px, w40",
+        [50.0, 50.0],
+        &[C([50.004, 50.001], [50.001, 50.004], [50.005, 50.005])],
+        40.0,
+        true,
+    ),
+    // A near-line under a wide pen (issue 16): 0.2 px off its chord.
+    case(
+        "issue 16: near-line 0.2 px off, w185",
+        [0.0, 0.0],
+        &[C([30.0, 0.2], [70.0, 0.2], [100.0, 0.0])],
+        185.0,
+        false,
+    ),
     // Cusps.
     case("cusp exact", [0.0, 0.0], CUSP, 10.0, true),
     case("cusp exact w60", [0.0, 0.0], CUSP, 60.0, true),
