@@ -259,7 +259,11 @@ fn compare_area(lines: &[Line], poly: &[[f64; 2]], h: f64, margin: f64) -> AreaC
         let ou = nonzero_row(lines, y);
         if margin < h {
             let deep = capsules(h - margin, y);
-            r.missing_deep += (total(&deep) - intersection(&deep, &ou)) * dy;
+            let miss = total(&deep) - intersection(&deep, &ou);
+            if miss > 0.0 && std::env::var("DEG_DEBUG").is_ok() {
+                println!("deep miss at y {y}: {miss} (deep {deep:?}, outline {ou:?})");
+            }
+            r.missing_deep += miss * dy;
         }
         let (te, to, ti) = (total(&ex), total(&ou), intersection(&ex, &ou));
         r.exact += te * dy;

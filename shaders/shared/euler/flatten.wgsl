@@ -277,6 +277,7 @@ fn fl_turn(f: ptr<function, Flattener>, ch: ptr<function, Chain>, c: vec2<f32>, 
     let vb = b - c;
     var angle = atan2_ieee(cross2(va, vb), dot2(va, vb));
     let r = abs((*f).h);
+    var looped = false;
     let near_half_turn = abs(angle) > PI - HALF_TURN_MARGIN;
     if near_half_turn {
         let toward_front = dot2(perp(va), t_in) >= 0.0;
@@ -297,12 +298,18 @@ fn fl_turn(f: ptr<function, Flattener>, ch: ptr<function, Chain>, c: vec2<f32>, 
                 return;
             }
         } else if disc {
+            looped = true;
             angle += select(-TAU, TAU, angle >= 0.0);
         }
     }
     let n = arc_steps(abs(angle), r, (*f).tol);
+    // With the disc: the circumscribed polygon (see the CPU).
+    var grow = 1.0;
+    if looped {
+        grow = 1.0 / from_angle(0.5 * angle / f32(n)).x;
+    }
     for (var i = 1u; i < n; i++) {
-        let v = c + cmul(va, from_angle(angle * (f32(i) / f32(n))));
+        let v = c + cmul(va, from_angle(angle * (f32(i) / f32(n)))) * grow;
         fl_vertex(f, ch, v);
     }
     fl_vertex(f, ch, b);

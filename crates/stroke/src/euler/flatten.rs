@@ -318,6 +318,7 @@ impl OffsetFlattener {
         let (va, vb) = (a - c, b - c);
         let mut angle = va.cross(vb).atan2(va.dot(vb));
         let r = self.h.abs();
+        let mut looped = false;
         let near_half_turn = angle.abs() > core::f32::consts::PI - HALF_TURN_MARGIN;
         if near_half_turn {
             // Turn towards the front: from va, the rotation whose first
@@ -338,6 +339,7 @@ impl OffsetFlattener {
                     return;
                 }
             } else if disc {
+                looped = true;
                 angle += if angle >= 0.0 {
                     core::f32::consts::TAU
                 } else {
@@ -346,8 +348,18 @@ impl OffsetFlattener {
             }
         }
         let n = crate::cpu::arc::arc_steps(angle.abs(), r, self.tol);
+        // With the disc, the interior vertices go out to the circumscribed
+        // polygon (radius r / cos(step / 2), still within the tolerance of
+        // the circle): an inscribed disc would leave slivers between its
+        // chords and the inner arc's, where that arc's opposite winding
+        // cancels the band's.
+        let grow = if looped {
+            1.0 / Vec2::from_angle(0.5 * angle / n as f32).x
+        } else {
+            1.0
+        };
         for i in 1..n {
-            let v = c + va.cmul(Vec2::from_angle(angle * (i as f32 / n as f32)));
+            let v = c + va.cmul(Vec2::from_angle(angle * (i as f32 / n as f32))) * grow;
             self.vertex(v, emit);
         }
         self.vertex(b, emit);

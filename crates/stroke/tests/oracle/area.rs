@@ -20,9 +20,12 @@
 //!   a hole there (the two half circles wind against each other where the
 //!   curve runs back less than h). A cusp is where the tangent reverses
 //!   (turns by more than π − [`CUSP_TURN_MARGIN`]) within a parameter step of
-//!   [`CUSP_DT`], the finest step of the stroker's spiral fit (2⁻¹⁶, which
-//!   treats such a turn as an exact cusp), or where the sampler forces a
-//!   vertex across a reversal (an exact cusp).
+//!   [`CUSP_DT`] = 2⁻¹⁷, half the finest piece of the stroker's spiral fit
+//!   (2⁻¹⁶), which cannot resolve such a turn and draws it as an exact
+//!   cusp, or where the sampler forces a vertex across a reversal (an exact
+//!   cusp). A reversal spread over more than that is a near cusp, which the
+//!   fit follows, and whose exact weak outline is the reference as it is
+//!   (with whatever hole its windings leave).
 //!
 //! Measure: on horizontal scanlines spaced `g` apart (midpoint rule), both
 //! regions are exact unions of intervals (the soup's by its crossings and
@@ -43,7 +46,7 @@ use super::exact::{outline, sample_offset, Cap, Cubic};
 use super::geom::{Seg, V2};
 
 /// A reversal of the tangent within this step of t is a cusp (module docs).
-pub const CUSP_DT: f64 = 1.0 / 65536.0;
+pub const CUSP_DT: f64 = 1.0 / 131072.0;
 /// ...turning by more than π minus this.
 pub const CUSP_TURN_MARGIN: f64 = 0.05;
 
@@ -55,16 +58,13 @@ pub fn cusps(c: &Cubic) -> Vec<V2> {
     let tan = |i: usize| c.tangent(i as f64 * CUSP_DT);
     let mut out = Vec::new();
     let mut prev = tan(0);
-    // Window of two steps: a reversal spread over neighbouring steps.
-    let mut prev2 = prev;
     for i in 1..=n {
         let cur = tan(i);
-        if let (Some(a), Some(b)) = (prev2, cur) {
+        if let (Some(a), Some(b)) = (prev, cur) {
             if a.dot(b) < lim {
-                out.push(c.eval((i as f64 - 1.0) * CUSP_DT));
+                out.push(c.eval((i as f64 - 0.5) * CUSP_DT));
             }
         }
-        prev2 = prev;
         prev = cur;
     }
     out.dedup_by(|a, b| (*a - *b).len() < 1e-9);
