@@ -277,7 +277,12 @@ mod tests {
         assert_eq!(line_like(&c, 1.0, 100.0), None);
         // The corpus line-as-curve cubic: its start tangent is horizontal,
         // 45° off the chord, so any pen shows it.
-        let c = [[20.0, 160.0], [20.0001, 160.0], [160.0, 20.0], [160.0001, 20.0]];
+        let c = [
+            [20.0, 160.0],
+            [20.0001, 160.0],
+            [160.0, 20.0],
+            [160.0001, 20.0],
+        ];
         assert_eq!(line_like(&c, 0.5, 1.0), None);
         // An exact line drawn as a cubic is a line under any pen.
         let c = [[0.0, 0.0], [25.0, 25.0], [50.0, 50.0], [100.0, 100.0]];

@@ -188,7 +188,12 @@ fn run_all(tol: f64, backend: &str, part: Part, expand: &Expand<'_>) {
     for f in fails.iter().take(60) {
         println!("  FAIL {f}");
     }
-    assert!(fails.is_empty(), "{} failures; first: {}", fails.len(), fails[0]);
+    assert!(
+        fails.is_empty(),
+        "{} failures; first: {}",
+        fails.len(),
+        fails[0]
+    );
 }
 
 #[test]
@@ -239,8 +244,24 @@ fn corners_within_the_band_on_the_gpu() {
 #[test]
 fn the_issue_examples_keep_their_area() {
     let examples: [([[f64; 2]; 4], f64); 3] = [
-        ([[189.0, 823.0], [236.5, 842.0], [171.5, 816.0], [171.5, 816.0]], 176.0),
-        ([[315.0, 569.0], [459.0, 749.0], [-149.0, -11.0], [451.0, 739.0]], 169.0),
+        (
+            [
+                [189.0, 823.0],
+                [236.5, 842.0],
+                [171.5, 816.0],
+                [171.5, 816.0],
+            ],
+            176.0,
+        ),
+        (
+            [
+                [315.0, 569.0],
+                [459.0, 749.0],
+                [-149.0, -11.0],
+                [451.0, 739.0],
+            ],
+            169.0,
+        ),
         (
             [
                 [174.581, 958.2229],
@@ -295,7 +316,9 @@ fn picture() {
         .find(|c| format!("{c:?}") == cat)
         .expect("category");
     let i: u64 = env("CORNER_I").and_then(|s| s.parse().ok()).unwrap_or(0);
-    let tol: f64 = env("CORNER_TOL").and_then(|s| s.parse().ok()).unwrap_or(0.25);
+    let tol: f64 = env("CORNER_TOL")
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0.25);
     let cap = match env("CORNER_CAP").as_deref() {
         Some("round") => Cap::Round,
         Some("square") => Cap::Square,
@@ -315,7 +338,12 @@ fn picture() {
     let a = oracle::area::area_rows(&case.cubic, case.h, cap, &soup, tol, &mut |y, g, w| {
         rows.push((y, g.to_vec(), w.to_vec()))
     });
-    println!("{} area {:?} of band {:.3}", case.describe(), a, a.of_band());
+    println!(
+        "{} area {:?} of band {:.3}",
+        case.describe(),
+        a,
+        a.of_band()
+    );
     if let Some(m) = measure(&case, &soup, tol) {
         println!("hausdorff ≤ {:.4}: {:?}", m.upper, m.hd);
     }
@@ -327,7 +355,9 @@ fn picture() {
         }
     }
     let (y0, y1) = (rows[0].0, rows[rows.len() - 1].0);
-    let zoom: f64 = env("CORNER_ZOOM").and_then(|s| s.parse().ok()).unwrap_or(1.0);
+    let zoom: f64 = env("CORNER_ZOOM")
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1.0);
     let (cx, cy) = match (env("CORNER_CX"), env("CORNER_CY")) {
         (Some(x), Some(y)) => (x.parse().unwrap(), y.parse().unwrap()),
         _ => (0.5 * (x0 + x1), 0.5 * (y0 + y1)),
@@ -353,14 +383,16 @@ fn picture() {
                 (false, true) => [0, 0, 255],
                 _ => [255, 255, 255],
             };
-            px[j * n + i] = tiny_skia::PremultipliedColorU8::from_rgba(c[0], c[1], c[2], 255).unwrap();
+            px[j * n + i] =
+                tiny_skia::PremultipliedColorU8::from_rgba(c[0], c[1], c[2], 255).unwrap();
         }
     }
     for (a, _) in &soup {
         let i = ((a.x - (cx - half)) / (2.0 * half) * n as f64) as i64;
         let j = ((a.y - (cy - half)) / (2.0 * half) * n as f64) as i64;
         if i >= 0 && j >= 0 && (i as usize) < n && (j as usize) < n {
-            px[j as usize * n + i as usize] = tiny_skia::PremultipliedColorU8::from_rgba(0, 0, 0, 255).unwrap();
+            px[j as usize * n + i as usize] =
+                tiny_skia::PremultipliedColorU8::from_rgba(0, 0, 0, 255).unwrap();
         }
     }
     pm.save_png("/tmp/corner.png").unwrap();

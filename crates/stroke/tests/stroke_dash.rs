@@ -338,7 +338,11 @@ fn dashes_over_degenerate_curves_keep_the_round_pen() {
         let dash = (len / 5.0) as f32;
         let (_, dashed) = dashed_lines(&sp, c.width, Cap::Round, &[dash, 1e-4], 0.0);
         let solid = expand_cpu(
-            &one_path(Transform::IDENTITY, &stroke(c.width, Join::Round, Cap::Round), &sp),
+            &one_path(
+                Transform::IDENTITY,
+                &stroke(c.width, Join::Round, Cap::Round),
+                &sp,
+            ),
             TOL,
         )
         .unwrap()
@@ -362,7 +366,11 @@ fn dashes_over_degenerate_curves_keep_the_round_pen() {
                 }
             }
         }
-        assert_eq!(missed, 0, "{}: {missed} grid points within 0.9 h uncovered", c.name);
+        assert_eq!(
+            missed, 0,
+            "{}: {missed} grid points within 0.9 h uncovered",
+            c.name
+        );
         let band = TOL as f64 * (2.0 * len + 2.0 * PI * h);
         let (ad, as_) = (nonzero_area(&dashed, 4000), nonzero_area(&solid, 4000));
         assert!(

@@ -161,9 +161,13 @@ pub fn offset_interior_both<F: FnMut(Line)>(
         let p3 = q[n - 1];
         let e = |s: f32| p3 + unit_normal(tan_end) * s;
         let (a, b) = (e(h), offset_point(p3, t_last, h));
-        fl.end_fan(p3, a, b, tan_end, round[1], &mut |v: Vec2| left.push(em, v + o));
+        fl.end_fan(p3, a, b, tan_end, round[1], &mut |v: Vec2| {
+            left.push(em, v + o)
+        });
         let (a, b) = (e(-h), offset_point(p3, t_last, -h));
-        fr.end_fan(p3, a, b, tan_end, round[1], &mut |v: Vec2| right.push(em, v + o));
+        fr.end_fan(p3, a, b, tan_end, round[1], &mut |v: Vec2| {
+            right.push(em, v + o)
+        });
     }
     Ok(())
 }

@@ -218,7 +218,10 @@ pub fn corner_case(cat: Category, seed: u64) -> Case {
                 (3, 1, 2)
             };
             let back = (p[e] - p[c]).normalize();
-            let r = v2(back.x * a.cos() - back.y * a.sin(), back.x * a.sin() + back.y * a.cos());
+            let r = v2(
+                back.x * a.cos() - back.y * a.sin(),
+                back.x * a.sin() + back.y * a.cos(),
+            );
             p[k] = p[e] + r * d;
             (p, wide(&mut rng))
         }
