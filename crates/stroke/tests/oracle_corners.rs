@@ -18,6 +18,13 @@
 //! The GPU output is also held to the same bounds (both backends), on every
 //! case, when an adapter exists (skipped with a message otherwise; a failure
 //! under STROKEX_REQUIRE_GPU=1).
+//!
+//! Not held yet (issue 16, open): butt and square caps on collinear
+//! back-tracking and cusps at the ends, where a few cases (4 of 160 at 0.25)
+//! whose reversal straddles the spiral fit's resolution differ from the
+//! reference by the back half of the pen's disc; `open_cusps_under_butt_pens`
+//! (ignored) asserts them, so that it fails until that is fixed. Round caps
+//! on the same categories are held.
 
 mod oracle;
 

@@ -38,9 +38,11 @@
 //! offset points (what the chain would draw) cuts a sliver out of it, or a
 //! hole under a round cap. So when the two offset points are further apart
 //! than [`FAN_GAP`] of the tolerance (a cheap test that ordinary segments,
-//! whose two tangents agree to an ulp, fail at once), the offset goes round
-//! the end point like a join ([`OffsetFlattener::end_fan`]): an arc on the
-//! outer side, a line on the inner.
+//! whose two tangents agree to an ulp, fail at once), both offsets go round
+//! the end point ([`OffsetFlattener::end_fan`]), as the exact parallel
+//! curves do when the normal turns at a point, and where the pen is round
+//! at that end (a round cap, or a round join) the outer side adds the pen's
+//! whole disc, which the stroke under a round pen holds there.
 
 use super::emit::{Chain, Emitter};
 use super::tangent::{offset_point, unit_normal};
