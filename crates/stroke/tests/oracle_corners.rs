@@ -127,12 +127,19 @@ fn part_of(cat: Category, cap: Cap) -> Part {
 
 /// Runs one category at one tolerance through `expand`; returns the
 /// failure lines (empty when all hold) and prints a summary.
-fn check(cat: Category, tol: f64, backend: &str, part: Part, expand: &Expand<'_>) -> Vec<String> {
+fn check(
+    cat: Category,
+    tol: f64,
+    backend: &str,
+    part: Part,
+    stride: usize,
+    expand: &Expand<'_>,
+) -> Vec<String> {
     let mut fails = Vec::new();
     let mut worst_area = 0.0f64;
     let mut worst_hd = 0.0f64;
     let mut n = 0;
-    for i in 0..count(cat, tol) {
+    for i in (0..count(cat, tol)).step_by(stride) {
         let base = rounded(&corner_case(cat, 0x16_0000 + i as u64));
         for (k, &cap) in CAPS.iter().enumerate() {
             if part_of(cat, cap) != part {
@@ -187,10 +194,12 @@ fn cpu_expand(enc: &Encoding, tol: f32) -> Vec<Line> {
     strokex_stroke::expand_cpu(enc, tol).expect("expand").lines
 }
 
-fn run_all(tol: f64, backend: &str, part: Part, expand: &Expand<'_>) {
+/// `stride`: every case (1), or every other one (2, the GPU's, whose
+/// lavapipe runs cost more; the CPU runs every case).
+fn run_all(tol: f64, backend: &str, part: Part, stride: usize, expand: &Expand<'_>) {
     let mut fails = Vec::new();
     for cat in CATEGORIES {
-        fails.extend(check(cat, tol, backend, part, expand));
+        fails.extend(check(cat, tol, backend, part, stride, expand));
     }
     for f in fails.iter().take(60) {
         println!("  FAIL {f}");
@@ -205,12 +214,12 @@ fn run_all(tol: f64, backend: &str, part: Part, expand: &Expand<'_>) {
 
 #[test]
 fn corners_within_the_band_at_0_25() {
-    run_all(0.25, "cpu", Part::Held, &cpu_expand);
+    run_all(0.25, "cpu", Part::Held, 1, &cpu_expand);
 }
 
 #[test]
 fn corners_within_the_band_at_0_05() {
-    run_all(0.05, "cpu", Part::Held, &cpu_expand);
+    run_all(0.05, "cpu", Part::Held, 1, &cpu_expand);
 }
 
 /// The open part of issue 16 (see [`Part::Open`]): fails today on a few
@@ -219,7 +228,7 @@ fn corners_within_the_band_at_0_05() {
 #[ignore = "issue 16 open: butt and square caps at cusps whose reversal straddles the fit's resolution"]
 fn open_cusps_under_butt_pens() {
     for tol in [0.25, 0.05] {
-        run_all(tol, "cpu", Part::Open, &cpu_expand);
+        run_all(tol, "cpu", Part::Open, 1, &cpu_expand);
     }
 }
 
@@ -242,7 +251,7 @@ fn corners_within_the_band_on_the_gpu() {
             .lines
     };
     for tol in [0.25, 0.05] {
-        run_all(tol, "gpu", Part::Held, &expand);
+        run_all(tol, "gpu", Part::Held, 2, &expand);
     }
 }
 

@@ -71,6 +71,9 @@ pub fn cusps(c: &Cubic) -> Vec<V2> {
     out
 }
 
+/// Disjoint x intervals of one scanline.
+pub type Intervals = [(f64, f64)];
+
 /// The area measure of one soup.
 #[derive(Clone, Copy, Debug)]
 pub struct AreaError {
@@ -239,7 +242,7 @@ pub fn area_rows(
     cap: Cap,
     soup: &[Seg],
     tol: f64,
-    row: &mut dyn FnMut(f64, &[(f64, f64)], &[(f64, f64)]),
+    row: &mut dyn FnMut(f64, &Intervals, &Intervals),
 ) -> AreaError {
     let eps = 1e-2 * tol;
     let centre = sample_offset(c, 0.0, eps);

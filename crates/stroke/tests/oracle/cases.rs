@@ -180,7 +180,7 @@ pub fn corner_case(cat: Category, seed: u64) -> Case {
                 *q = rand_pt(&mut rng, 0.0, 100.0);
             }
             let d = log_range(&mut rng, 1e-4, 1e-2);
-            if rng.next_u64() % 2 == 0 {
+            if rng.next_u64().is_multiple_of(2) {
                 p[1] = p[0] + rand_dir(&mut rng) * d;
             } else {
                 p[2] = p[3] + rand_dir(&mut rng) * d;
@@ -207,12 +207,12 @@ pub fn corner_case(cat: Category, seed: u64) -> Case {
             }
             let d = log_range(&mut rng, 1e-3, 2.0);
             // Straight behind, or off by up to 0.2 rad.
-            let a = if rng.next_u64() % 2 == 0 {
+            let a = if rng.next_u64().is_multiple_of(2) {
                 0.0
             } else {
                 rng.range(-0.2, 0.2)
             };
-            let (e, c, k) = if rng.next_u64() % 2 == 0 {
+            let (e, c, k) = if rng.next_u64().is_multiple_of(2) {
                 (0, 2, 1)
             } else {
                 (3, 1, 2)
@@ -240,8 +240,16 @@ pub fn corner_case(cat: Category, seed: u64) -> Case {
             let u = rand_dir(&mut rng);
             let n = u.perp();
             let off = log_range(&mut rng, 0.01, 0.5);
-            let s1 = if rng.next_u64() % 2 == 0 { 1.0 } else { -1.0 };
-            let s2 = if rng.next_u64() % 2 == 0 { 1.0 } else { -1.0 };
+            let s1 = if rng.next_u64().is_multiple_of(2) {
+                1.0
+            } else {
+                -1.0
+            };
+            let s2 = if rng.next_u64().is_multiple_of(2) {
+                1.0
+            } else {
+                -1.0
+            };
             let p = [
                 a,
                 a + u * (len * rng.range(0.1, 0.45)) + n * (off * s1),

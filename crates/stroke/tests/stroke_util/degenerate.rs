@@ -70,13 +70,15 @@ pub const ISSUE16: [Case; 3] = [
         true,
     ),
     // p1 within 10⁻³ of p0, pointing back: a cusp a hair from the start.
+    // (The issue's 174.58106, 958.22192, 994.50897 and 995.42352, written
+    // as the f32 values they parse to.)
     case(
         "issue 16: p1 = p0 + 1e-3, cusp at the start",
         [174.581, 958.2229],
         &[C(
-            [174.58106, 958.22192],
-            [218.76443, 994.50897],
-            [220.6493, 995.42352],
+            [174.58105, 958.2219],
+            [218.76443, 994.509],
+            [220.6493, 995.4235],
         )],
         3.96,
         true,
