@@ -506,7 +506,7 @@ fn windings_adjacent(ix: array<u32, 16>, n: u32, c: u32, r: u32) -> bool {
     return hi - lo <= 1;
 }
 
-// overlap.rs: spanning_strips: 1 complex, 0 simple, -1 not decided (a
+// overlap.rs: spanning_segs (from the pieces): 1 complex, 0 simple, -1 not decided (a
 // horizontal piece, an end inside the row, two pieces meeting in it).
 fn spanning_strips(ix: array<u32, 16>, n: u32, r: u32) -> i32 {
     let top = f32(r);

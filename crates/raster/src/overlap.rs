@@ -19,13 +19,13 @@
 //! adds a constant to the pixel's winding and does not count). The
 //! accumulated value is exact for both rules wherever the pixel's winding
 //! takes at most two adjacent values (the fold is linear between adjacent
-//! integers), so a pixel is *complex* ([`is_complex`]) unless one of these
+//! integers), so a pixel is *complex* ([`RowCache::is_complex`]) unless one of these
 //! proves it does:
 //!
 //! * at most one piece touches it;
 //! * its touching pieces all span the whole row without meeting in it
 //!   (strictly ordered at the row's top and bottom) and alternate in
-//!   direction from left to right ([`spanning_strips`]): they cut the pixel
+//!   direction from left to right ([`spanning_segs`]): they cut the pixel
 //!   into strips whose windings step by `±1` and back, the common case of
 //!   thin strokes and parallel edges, decided by one sort (where such
 //!   pieces do not alternate, the pixel is complex);
@@ -288,29 +288,7 @@ fn mid_in_pixel(p: &Piece, c: usize, r: usize) -> Option<[f32; 2]> {
     ])
 }
 
-/// Whether pixel `(c, r)` needs [`overlap_coverage`]: `n` pieces touch it,
-/// the first `min(n, MAX_TOUCH)` of them listed in `touching` (module
-/// docs, "Which pixels"). The answer does not depend on the order of
-/// `touching`.
-pub fn is_complex(pieces: &[Piece], touching: &[u32], n: usize, c: usize, r: usize) -> bool {
-    if n <= 1 {
-        return false;
-    }
-    if n > MAX_TOUCH {
-        return true;
-    }
-    let mut ps = [&pieces[0]; MAX_TOUCH];
-    for (p, &i) in ps.iter_mut().zip(&touching[..n]) {
-        *p = &pieces[i as usize];
-    }
-    let ps = &ps[..n];
-    if let Some(complex) = spanning_strips(ps, r) {
-        return complex;
-    }
-    complex_past_strips(ps, c, r)
-}
-
-/// The rest of [`is_complex`] where [`spanning_strips`] did not decide:
+/// The rest of [`RowCache::is_complex`] where [`spanning_segs`] did not decide:
 /// a chain, nested chords, sampled windings.
 fn complex_past_strips(ps: &[&Piece], c: usize, r: usize) -> bool {
     let n = ps.len();
@@ -334,24 +312,8 @@ fn complex_past_strips(ps: &[&Piece], c: usize, r: usize) -> bool {
 /// chords with distinct boundary points; every strip reaches the
 /// boundary), found without clipping: the common case of thin strokes and
 /// parallel edges, decided by one sort.
-fn spanning_strips(ps: &[&Piece], r: usize) -> Option<bool> {
-    let (top, bot) = (r as f32, (r + 1) as f32);
-    let mut xs = [(0f32, 0f32, 0f32); MAX_TOUCH];
-    for (x, p) in xs.iter_mut().zip(ps) {
-        if p.p0[1] == p.p1[1] {
-            return None;
-        }
-        let (sign, t, b, slope) = piece_frame(p);
-        if t[1] > top || b[1] < bot {
-            return None;
-        }
-        *x = (x_at(t, b, slope, top), x_at(t, b, slope, bot), sign);
-    }
-    strips_order(&mut xs[..ps.len()])
-}
-
-/// [`spanning_strips`] of row parts already found (a part spans the row
-/// when its heights are the row's; its abscissas there are `xa`, `xb`).
+/// Read off the row parts already found (a part spans the row when its
+/// heights are the row's; its abscissas there are `xa`, `xb`).
 fn spanning_segs(segs: &[&RowSeg], r: usize) -> Option<bool> {
     let (top, bot) = (r as f32, (r + 1) as f32);
     let mut xs = [(0f32, 0f32, 0f32); MAX_TOUCH];
@@ -700,16 +662,6 @@ pub struct RowCache {
 }
 
 impl RowCache {
-    /// The row `r` of a tile whose pieces are `pieces`.
-    pub fn new(pieces: &[Piece], r: usize) -> RowCache {
-        let mut rc = RowCache::default();
-        let frames: Vec<Frame> = pieces.iter().map(piece_frame).collect();
-        let list: Vec<u32> = (0..pieces.len() as u32).collect();
-        rc.edge_ends = edge_ends(pieces).collect();
-        rc.fill(pieces, &frames, &list, r);
-        rc
-    }
-
     /// Makes this the row `r` of a tile whose pieces are `pieces` (with
     /// their frames `frames`), from the pieces `list` that may have a part
     /// in the row (every piece that does must be listed; others are
@@ -770,30 +722,10 @@ impl RowCache {
         self.counts[c] as usize
     }
 
-    /// The pieces that touch cell `c` of the row ([`piece_touches`]), at
-    /// most `out.len()`; how many were written.
-    pub fn touching(&self, c: usize, out: &mut [u32]) -> usize {
-        let mut k = 0;
-        let hit = |cells: &Option<(u8, u8)>| {
-            cells.is_some_and(|(a, b)| a as usize <= c && c <= b as usize)
-        };
-        let segs = self.segs.iter().zip(&self.seg_cells);
-        let flats = self.flats.iter().map(|f| f.3).zip(&self.flat_cells);
-        for (i, cells) in segs.map(|((i, _), cells)| (*i, cells)).chain(flats) {
-            if hit(cells) {
-                if k == out.len() {
-                    break;
-                }
-                out[k] = i;
-                k += 1;
-            }
-        }
-        k
-    }
-
-    /// Whether pixel `c` of the row, touched by two pieces or more and at
-    /// most [`MAX_TOUCH`], needs [`overlap_coverage`]: the decision of
-    /// [`is_complex`], with the strips test read off the row's parts.
+    /// Whether pixel `c` of the row needs [`overlap_coverage`] (module
+    /// docs, "Which pixels"): the decision of `is_complex` in `fine.wgsl`,
+    /// which evaluates the same expressions from the tile's pieces. The
+    /// answer does not depend on the order of the pixel's pieces.
     pub fn is_complex(&self, pieces: &[Piece], c: usize) -> bool {
         let r = self.r;
         let n = self.count(c);
@@ -1071,10 +1003,10 @@ mod tests {
     }
 
     /// On pieces that span the row, the one-sort decision of
-    /// `spanning_strips` is the boundary walk's of `nested_chords` wherever
+    /// `spanning_segs` is the boundary walk's of `nested_chords` wherever
     /// it decides, and it decides every case whose pieces do not meet.
     #[test]
-    fn spanning_strips_agrees_with_nested_chords() {
+    fn spanning_segs_agrees_with_nested_chords() {
         let mut g = Lcg(0x5eed_0013);
         let (c, r) = (5usize, 7usize);
         let (mut decided, mut complex, mut simple) = (0, 0, 0);
@@ -1102,7 +1034,11 @@ mod tests {
             if ps.len() < 2 {
                 continue;
             }
-            let Some(is_cx) = spanning_strips(&ps, r) else {
+            let Some(segs) = ps.iter().map(|p| row_seg(p, r)).collect::<Option<Vec<_>>>() else {
+                continue;
+            };
+            let segs: Vec<&RowSeg> = segs.iter().collect();
+            let Some(is_cx) = spanning_segs(&segs, r) else {
                 continue;
             };
             decided += 1;
