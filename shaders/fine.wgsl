@@ -8,7 +8,9 @@
 // the blend modes), crates/raster/src/fine.rs (`piece_pixel_area`, exact
 // area coverage in fixed point), crates/raster/src/aliased.rs
 // (`aliased_coverage`: 0 or 1 by the winding at the pixel centre, for a path
-// whose flags hold PATH_ALIASED), crates/raster/src/paint.rs
+// whose flags hold PATH_ALIASED), crates/raster/src/sampled.rs
+// (`sampled_coverage`: 4 x 4 samples as tiny-skia sums them, PATH_SAMPLED),
+// crates/raster/src/paint.rs
 // (`color_at`) and crates/raster/src/bytes.rs (`to_byte`, `from_byte`,
 // `round_pixel`, `mask_value`, `masked`, `store`: layers and masks held as
 // resvg's bytes, the steps that decide a rounding in shared/softfloat.wgsl).
@@ -25,7 +27,8 @@
 //           the clipped or masked group's; each cut to the clipped and
 //           masked groups around it)
 //   Path    { bbox: vec4<u32>, tile_offset, rule (0 nonzero, 1 even-odd), paint,
-//           flags (PATH_ALIASED: coverage by the winding at pixel centres) },
+//           flags (PATH_ALIASED: coverage by the winding at pixel centres;
+//           PATH_SAMPLED: by 4 x 4 samples as tiny-skia) },
 //           32 bytes, written by bin.wgsl as `PathBin`       = gpu::GpuPath
 //   Tile    { start, count: u32, backdrop: i32, fill: u32 }, 16 bytes
 //   pieces  vec4<f32> (p0.xy, p1.xy), tile-local              = crate::Piece
@@ -112,6 +115,10 @@ const FLAG_LAYER: u32 = 1u; // rust: crate::scene::FLAG_LAYER
 const FLAG_NEVER: u32 = 2u; // rust: crate::scene::FLAG_NEVER
 const MASK_ALPHA: u32 = 1u; // rust: crate::scene::MASK_ALPHA
 const PATH_ALIASED: u32 = 1u; // rust: crate::gpu::PATH_ALIASED
+const PATH_SAMPLED: u32 = 2u; // rust: crate::gpu::PATH_SAMPLED
+// sampled.rs: INV_255, 1/255 rounded to f32 (0x3B808081), written out
+// exactly.
+const SAMPLED_INV_255: f32 = 0.0039215688593685627; // rust: crate::sampled::INV_255
 
 // blend.rs: the blend modes an END carries.
 const BLEND_NORMAL: u32 = 0u; // rust: crate::blend::BLEND_NORMAL
@@ -1345,6 +1352,45 @@ fn aliased_coverage(p: Path, tx: u32, ty: u32, c: u32, r: u32) -> f32 {
     return select(0.0, 1.0, winding_inside(w, p.rule));
 }
 
+// sampled.rs: tile_of_spans per pixel. Coverage of path `p` at pixel
+// (c, r) of tile (tx, ty) by 4 x 4 samples summed as tiny-skia sums them:
+// the 16 sample windings are piece_centre_winding (shared/aliased.wgsl) on
+// the tile's pieces scaled by 4 (exact), at the sub-pixel (4c + i, 4r + j);
+// -1 where the path covers nothing in this tile.
+fn sampled_coverage(p: Path, tx: u32, ty: u32, c: u32, r: u32) -> f32 {
+    if tx < p.bbox.x || tx >= p.bbox.z || ty < p.bbox.y || ty >= p.bbox.w {
+        return -1.0;
+    }
+    let bw = p.bbox.z - p.bbox.x;
+    let t = tiles[p.tile_offset + (ty - p.bbox.y) * bw + (tx - p.bbox.x)];
+    var w: array<i32, 16>;
+    for (var k = 0u; k < 16u; k += 1u) {
+        w[k] = t.backdrop;
+    }
+    for (var j = t.start; j < t.start + t.count; j += 1u) {
+        let q = pieces[j] * 4.0;
+        for (var sj = 0u; sj < 4u; sj += 1u) {
+            for (var si = 0u; si < 4u; si += 1u) {
+                w[sj * 4u + si] += piece_centre_winding(q, c * 4u + si, r * 4u + sj);
+            }
+        }
+    }
+    // sampled.rs: pixel_value.
+    var v = 0u;
+    for (var sj = 0u; sj < 4u; sj += 1u) {
+        var n = 0u;
+        for (var si = 0u; si < 4u; si += 1u) {
+            n += select(0u, 1u, winding_inside(w[sj * 4u + si], p.rule));
+        }
+        if n == 4u {
+            v += select(64u, 63u, sj == 3u);
+        } else {
+            v += 16u * n;
+        }
+    }
+    return f32(v) * SAMPLED_INV_255;
+}
+
 // The commands of one chunk that this tile needs (every command but the
 // DRAWs whose box misses the tile), in stream order.
 var<workgroup> wg_list: array<u32, 256>;
@@ -1420,6 +1466,8 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) l
                         var k: f32;
                         if (path.flags & PATH_ALIASED) != 0u {
                             k = aliased_coverage(path, tx, ty, c, r);
+                        } else if (path.flags & PATH_SAMPLED) != 0u {
+                            k = sampled_coverage(path, tx, ty, c, r);
                         } else {
                             k = coverage(path, tx, ty, c, r);
                         }

@@ -3,11 +3,12 @@
 //! by the suite README's rule (see `tests/render/suite.rs`):
 //!
 //! ```sh
-//! cargo run --release -p strokex --example suite -- [--gpu] [--resvg] [--depth N] [--fails] [FILTER...]
+//! cargo run --release -p strokex --example suite -- [--gpu] [--resvg] [--anti-alias exact|resvg|both] [--depth N] [--fails] [FILTER...]
 //! ```
 //!
 //! `--gpu` adds the GPU backend's column (any wgpu adapter, lavapipe
-//! included), `--resvg` resvg's; `--depth N` groups by the first N folder
+//! included), `--resvg` resvg's; `--anti-alias` picks strokex's
+//! anti-aliasing (`both`: a column for each); `--depth N` groups by the first N folder
 //! levels (default 2: `masking/mask`); `--fails` lists each failing file
 //! with its figures; FILTER arguments keep the files whose path contains
 //! one of them. Prints a markdown table.
@@ -35,7 +36,10 @@ fn main() {
     let filters: Vec<&String> = args
         .iter()
         .enumerate()
-        .filter(|(i, a)| !a.starts_with("--") && (*i == 0 || args[i - 1] != "--depth"))
+        .filter(|(i, a)| {
+            !a.starts_with("--")
+                && (*i == 0 || (args[i - 1] != "--depth" && args[i - 1] != "--anti-alias"))
+        })
         .map(|(_, a)| a)
         .collect();
     let files: Vec<_> = svgs(&root.join("tests"))
@@ -47,12 +51,35 @@ fn main() {
                     .any(|s| f.to_string_lossy().contains(s.as_str()))
         })
         .collect();
-    let mut who = vec![("strokex CPU", Renderer::Strokex(strokex::Backend::Cpu))];
-    if args.iter().any(|a| a == "--gpu") {
-        who.push(("strokex GPU", Renderer::Strokex(strokex::Backend::Gpu)));
+    use strokex::{AntiAlias, Backend};
+    let aa_modes: &[(AntiAlias, &str)] = match args.iter().position(|a| a == "--anti-alias") {
+        None => &[(AntiAlias::Exact, "")],
+        Some(i) => match args.get(i + 1).map(String::as_str) {
+            Some("exact") => &[(AntiAlias::Exact, "")],
+            Some("resvg") => &[(AntiAlias::Resvg, ", resvg AA")],
+            Some("both") => &[(AntiAlias::Exact, ""), (AntiAlias::Resvg, ", resvg AA")],
+            other => {
+                eprintln!("suite: --anti-alias takes exact, resvg or both, got {other:?}");
+                std::process::exit(2);
+            }
+        },
+    };
+    let gpu = args.iter().any(|a| a == "--gpu");
+    let mut who: Vec<(String, Renderer)> = Vec::new();
+    for &(aa, tag) in aa_modes {
+        who.push((
+            format!("strokex CPU{tag}"),
+            Renderer::Strokex(Backend::Cpu, aa),
+        ));
+        if gpu {
+            who.push((
+                format!("strokex GPU{tag}"),
+                Renderer::Strokex(Backend::Gpu, aa),
+            ));
+        }
     }
     if args.iter().any(|a| a == "--resvg") {
-        who.push(("resvg 0.50", Renderer::Resvg));
+        who.push(("resvg 0.50".into(), Renderer::Resvg));
     }
     let group = |folder: &str| -> String {
         folder
@@ -65,7 +92,7 @@ fn main() {
     for (name, r) in &who {
         let t = std::time::Instant::now();
         let run = |f: &std::path::PathBuf| evaluate(&root, f, *r, false);
-        let outcomes: Vec<Outcome> = if matches!(r, Renderer::Strokex(strokex::Backend::Gpu)) {
+        let outcomes: Vec<Outcome> = if matches!(r, Renderer::Strokex(Backend::Gpu, _)) {
             files.iter().map(run).collect()
         } else {
             files.par_iter().map(run).collect()
@@ -88,7 +115,7 @@ fn main() {
         }
         columns.push(grouped);
     }
-    let header: Vec<&str> = who.iter().map(|(n, _)| *n).collect();
+    let header: Vec<&str> = who.iter().map(|(n, _)| n.as_str()).collect();
     println!("| folder | files | {} |", header.join(" | "));
     println!("| --- | ---: |{}", " ---: |".repeat(who.len()));
     let mut totals = vec![0usize; who.len()];

@@ -24,7 +24,7 @@ use std::cell::RefCell;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use strokex_encode::{EncodeWarning, Encoding, ImagePixels, ImageSource, SubScene};
+use strokex_encode::{Coverage, EncodeWarning, Encoding, ImagePixels, ImageSource, SubScene};
 
 use crate::Warning;
 
@@ -61,6 +61,8 @@ pub(crate) struct Resolved<'a> {
 /// What one resolve collects on its way down.
 struct Collect {
     tol: f32,
+    /// The coverage of anti-aliased paths in feImage content.
+    anti_aliased: Coverage,
     warnings: Vec<Warning>,
     stats: OffscreenStats,
 }
@@ -89,11 +91,13 @@ pub(crate) fn encode_warning(w: &EncodeWarning) -> Warning {
 
 /// `enc` with every encoded image decoded and every offscreen scene drawn
 /// (borrowed when there is none); `tol` is the expansion tolerance for the
-/// offscreen scenes.
-pub(crate) fn resolve(enc: &Encoding, tol: f32) -> Resolved<'_> {
+/// offscreen scenes, `anti_aliased` the coverage of the anti-aliased paths
+/// that a filter's feImage draws (the encoder has set the others').
+pub(crate) fn resolve(enc: &Encoding, tol: f32, anti_aliased: Coverage) -> Resolved<'_> {
     let t = Instant::now();
     let mut c = Collect {
         tol,
+        anti_aliased,
         warnings: Vec::new(),
         stats: OffscreenStats::default(),
     };
@@ -173,6 +177,7 @@ fn draw_sub_scene(
             .ok_or_else(|| offscreen("the layer has no pixels".into()))?;
         let renderer = SubRenderer {
             tol: c.tol,
+            anti_aliased: c.anti_aliased,
             depth: feimage_depth + 1,
             warnings: RefCell::new(Vec::new()),
         };
@@ -220,6 +225,7 @@ fn filter_names(sub: &SubScene) -> String {
 #[derive(Debug)]
 pub struct SubRenderer {
     tol: f32,
+    anti_aliased: Coverage,
     depth: u32,
     warnings: RefCell<Vec<Warning>>,
 }
@@ -252,7 +258,13 @@ impl strokex_filter::GroupRenderer for SubRenderer {
         }
         let t = transform;
         let ts = strokex_encode::Transform([t.sx, t.ky, t.kx, t.sy, t.tx, t.ty]);
-        let enc = match strokex_encode::encode_group(group, ts, target.width(), target.height()) {
+        let enc = match strokex_encode::encode_group(
+            group,
+            ts,
+            target.width(),
+            target.height(),
+            self.anti_aliased,
+        ) {
             Ok(e) => e,
             Err(e) => {
                 self.warn(feimage(e.to_string()));
@@ -261,6 +273,7 @@ impl strokex_filter::GroupRenderer for SubRenderer {
         };
         let mut c = Collect {
             tol: self.tol,
+            anti_aliased: self.anti_aliased,
             warnings: enc.warnings.iter().map(encode_warning).collect(),
             stats: OffscreenStats::default(),
         };

@@ -66,7 +66,8 @@ pub use backend::AUTO_GPU_MIN_SEGMENTS;
 pub use error::Error;
 pub use image::{encode_png, Image, RenderStats, Warning};
 pub use options::{
-    Backend, FontOptions, Options, DEFAULT_MAX_PIXELS, DEFAULT_PARSE_TIMEOUT, DEFAULT_TOLERANCE,
+    AntiAlias, Backend, FontOptions, Options, DEFAULT_MAX_PIXELS, DEFAULT_PARSE_TIMEOUT,
+    DEFAULT_TOLERANCE,
 };
 pub use outlines::{OutlinePath, Outlines};
 pub use parse::{parse_svg, parse_svg_with_warnings};

@@ -49,6 +49,32 @@ impl From<Backend> for strokex_gpu::BackendRequest {
     }
 }
 
+/// How anti-aliased edges are covered (paths whose `shape-rendering` is
+/// `crispEdges` or `optimizeSpeed` are drawn without anti-aliasing either
+/// way).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum AntiAlias {
+    /// Each pixel's exact share of area inside the path
+    /// (`strokex_raster::fine`): the nearest to the true coverage.
+    #[default]
+    Exact,
+    /// As resvg draws: tiny-skia's 4 × 4 samples per pixel
+    /// (`strokex_raster::sampled`), so that golden images made with resvg
+    /// match where an edge falls on a row or column of sample centres (an
+    /// edge 7/8 into a pixel is 0 or 1/4 covered there, 1/8 exactly).
+    Resvg,
+}
+
+impl AntiAlias {
+    /// The encoder's coverage for anti-aliased paths.
+    pub fn coverage(self) -> strokex_encode::Coverage {
+        match self {
+            AntiAlias::Exact => strokex_encode::Coverage::Area,
+            AntiAlias::Resvg => strokex_encode::Coverage::Sampled,
+        }
+    }
+}
+
 /// Which fonts text is laid out with (usvg turns text into paths while it
 /// parses, so this matters only to [`crate::render_svg`] and friends).
 #[derive(Debug, Clone)]
@@ -153,6 +179,8 @@ pub struct Options {
     /// Which part of the picture to render: the page, the drawing's
     /// bounding box, or one element ([`crate::Area`]).
     pub area: crate::Area,
+    /// How anti-aliased edges are covered: exact area, or as resvg.
+    pub anti_alias: AntiAlias,
 }
 
 impl Default for Options {
@@ -174,6 +202,7 @@ impl Default for Options {
             text_rendering: usvg::TextRendering::default(),
             image_rendering: usvg::ImageRendering::default(),
             area: crate::Area::Page,
+            anti_alias: AntiAlias::Exact,
         }
     }
 }

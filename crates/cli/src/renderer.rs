@@ -84,8 +84,9 @@ impl Renderer {
         let t = Instant::now();
         let placed = crate::area::place(tree, options)?;
         let size = placed.size;
-        let encoding =
-            strokex_encode::encode(placed.tree.as_ref().unwrap_or(tree), &size.encode_options())?;
+        let mut eo = size.encode_options();
+        eo.anti_aliased = options.anti_alias.coverage();
+        let encoding = strokex_encode::encode(placed.tree.as_ref().unwrap_or(tree), &eo)?;
         Ok(Scene {
             svg_size,
             size,
@@ -131,7 +132,8 @@ impl Renderer {
     pub fn render_encoding(&self, enc: &Encoding, options: &Options) -> Result<Image, Error> {
         check_tolerance(options.tolerance)?;
         let offscreen = crate::placement::scene_on_cpu(enc);
-        let resolved = crate::images::resolve(enc, options.tolerance);
+        let resolved =
+            crate::images::resolve(enc, options.tolerance, options.anti_alias.coverage());
         let enc = resolved.enc.as_ref();
         let mut target = self.devices.target(options.backend, enc)?;
         if offscreen.is_some() {
@@ -220,7 +222,9 @@ impl Renderer {
         let svg_size = (tree.size().width(), tree.size().height());
         let size = crate::size::outline_size(svg_size, options)?;
         let t = Instant::now();
-        let encoding = strokex_encode::encode_all(tree, &size.encode_options())?;
+        let mut eo = size.encode_options();
+        eo.anti_aliased = options.anti_alias.coverage();
+        let encoding = strokex_encode::encode_all(tree, &eo)?;
         Ok(Scene {
             svg_size,
             size,

@@ -51,6 +51,7 @@ impl OutputSize {
                 self.offset_x,
                 self.offset_y,
             ]),
+            anti_aliased: strokex_encode::Coverage::Area,
         }
     }
 }

@@ -91,7 +91,7 @@ pub fn black_draw(id: &str) -> Draw {
         }),
         opacity: 1.0,
         id: id.to_string(),
-        aliased: false,
+        coverage: crate::Coverage::Area,
     }
 }
 

@@ -56,6 +56,11 @@ pub struct EncodeOptions {
     /// Maps usvg's user space (after its own view box handling) to output
     /// pixels, e.g. a scale for `--zoom` / `--width`.
     pub root_transform: Transform,
+    /// The coverage of every path drawn with anti-aliasing (those whose
+    /// `shape-rendering` turns it off are [`Coverage::Aliased`] whatever
+    /// this says): [`Coverage::Area`] (the default) or resvg's
+    /// [`Coverage::Sampled`].
+    pub anti_aliased: Coverage,
 }
 
 impl EncodeOptions {
@@ -68,6 +73,7 @@ impl EncodeOptions {
             width: px(size.width()),
             height: px(size.height()),
             root_transform: Transform::IDENTITY,
+            anti_aliased: Coverage::Area,
         }
     }
 }

@@ -41,7 +41,7 @@ pub struct SceneStats {
     /// Paths inside those offscreen scenes, nested ones included: drawn
     /// into their images, not counted in `paths` or the counts above.
     pub offscreen_paths: usize,
-    /// Of `paths`, those drawn without anti-aliasing (`Draw::aliased`).
+    /// Of `paths`, those drawn without anti-aliasing (`Coverage::Aliased`).
     pub aliased_paths: usize,
     /// What the scene uses, offscreen scenes included ([`features`]).
     pub features: BTreeSet<&'static str>,
@@ -92,7 +92,7 @@ pub fn features(enc: &Encoding) -> BTreeSet<&'static str> {
             }
         }
         for d in &e.draws {
-            if d.aliased {
+            if d.coverage == crate::Coverage::Aliased {
                 f.insert("aliased");
             }
             if let crate::Paint::Gradient(_) = d.paint {
@@ -163,7 +163,11 @@ impl SceneStats {
                 .fold(0.0, f32::max),
             unsupported: enc.unsupported.clone(),
             skipped: enc.skipped,
-            aliased_paths: enc.draws.iter().filter(|d| d.aliased).count(),
+            aliased_paths: enc
+                .draws
+                .iter()
+                .filter(|d| d.coverage == crate::Coverage::Aliased)
+                .count(),
             features: features(enc),
             ..SceneStats::default()
         };

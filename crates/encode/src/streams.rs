@@ -406,14 +406,32 @@ pub struct Draw {
     pub opacity: f32,
     /// The SVG element id, or empty.
     pub id: String,
-    /// Drawn without anti-aliasing, as resvg draws a path whose
+    /// How its pixels are covered: exact area, tiny-skia's 4 × 4 samples,
+    /// or without anti-aliasing ([`Coverage`]).
+    pub coverage: Coverage,
+}
+
+/// How a path's pixels are covered (`strokex_raster`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Coverage {
+    /// The exact share of each pixel's area where the winding is inside by
+    /// the fill rule (`strokex_raster::fine`, `overlap`).
+    #[default]
+    Area,
+    /// Anti-aliased as resvg draws (tiny-skia's supersampling scan
+    /// converter): 4 × 4 samples per pixel at sub-pixel centres, weighted
+    /// as tiny-skia sums them (`strokex_raster::sampled`). For output that
+    /// matches golden images made by resvg; it is further from the true
+    /// coverage (up to 1/16 of a pixel per edge).
+    Sampled,
+    /// Without anti-aliasing, as resvg draws a path whose
     /// `shape-rendering` is `crispEdges` or `optimizeSpeed` (usvg gives the
     /// glyphs of `text-rendering="optimizeSpeed"` `crispEdges`), in a clip
     /// too: a pixel is covered wholly where the path's winding at its
     /// centre is inside by the fill rule, else not at all (tiny-skia's
     /// non-AA scan converter; `strokex_raster::aliased`). A stroke is its
     /// outline filled so.
-    pub aliased: bool,
+    Aliased,
 }
 
 /// How a group's layer is composited onto what lies below it

@@ -39,8 +39,8 @@ use crate::builder::{EncodingBuilder, Subpath};
 use crate::offscreen::{self, MAX_DEPTH, MAX_TOTAL_PIXELS};
 use crate::subpath;
 use crate::{
-    BlendMode, Color, Draw, EncodeError, EncodeOptions, EncodeWarning, Encoding, Extend, Group,
-    ImagePaint, ImageQuality, ImageSource, MaskKind, Paint, Style, SubScene, Transform,
+    BlendMode, Color, Coverage, Draw, EncodeError, EncodeOptions, EncodeWarning, Encoding, Extend,
+    Group, ImagePaint, ImageQuality, ImageSource, MaskKind, Paint, Style, SubScene, Transform,
 };
 
 /// Shared across the main encoding and its clip, mask and offscreen
@@ -115,6 +115,9 @@ struct Builder {
     /// Tiles made for this encoding (the image, or `None` for a tile that
     /// draws nothing), so a pattern painted many times is drawn once.
     tiles: BTreeMap<TileKey, Option<u32>>,
+    /// The coverage of paths drawn with anti-aliasing
+    /// ([`EncodeOptions::anti_aliased`]).
+    smooth: Coverage,
 }
 
 /// A clip path encoded on its own, waiting to be written after the content
@@ -156,6 +159,7 @@ fn encode_inner(
     let mut walk = Walk::new((opts.width, opts.height));
     let mut b = Builder::new(opts.width, opts.height, false);
     b.skip_unseen = skip_unseen;
+    b.smooth = opts.anti_aliased;
     b.group(tree.root(), root, &mut walk)?;
     let mut enc = b.finish();
     enc.warnings = walk.warnings;
@@ -171,6 +175,7 @@ pub fn encode_group(
     transform: Transform,
     width: u32,
     height: u32,
+    anti_aliased: Coverage,
 ) -> Result<Encoding, EncodeError> {
     let ts = Affine::from_transform(transform);
     if ts.to_f32().is_none() {
@@ -179,6 +184,7 @@ pub fn encode_group(
     let mut walk = Walk::new((width, height));
     let mut b = Builder::new(width, height, false);
     b.skip_unseen = true;
+    b.smooth = anti_aliased;
     let root = b.out.begin_group(Group::plain());
     for child in group.children() {
         b.child(child, root, ts, &mut walk)?;
@@ -189,6 +195,21 @@ pub fn encode_group(
     Ok(enc)
 }
 
+/// Whether resvg draws a stroke `width` wide under `ts` as a hairline
+/// (tiny-skia 0.12's `treat_as_hairline`: the pen's two axes mapped by the
+/// linear part of `ts`, each at most 1 px by tiny-skia's `fast_len`, the
+/// longer coordinate plus half the shorter). tiny-skia then draws a
+/// one-pixel anti-aliased line faded by the width instead of filling the
+/// outline by 4 × 4 samples.
+fn resvg_hairline(width: f32, ts: &Transform) -> bool {
+    let fast_len = |x: f32, y: f32| {
+        let (x, y) = (x.abs(), y.abs());
+        x.max(y) + 0.5 * x.min(y)
+    };
+    let [sx, ky, kx, sy, _, _] = ts.0;
+    fast_len(sx * width, ky * width) <= 1.0 && fast_len(kx * width, sy * width) <= 1.0
+}
+
 fn non_finite(element: String, what: &'static str) -> EncodeError {
     EncodeError::NonFinite { element, what }
 }
@@ -196,7 +217,7 @@ fn non_finite(element: String, what: &'static str) -> EncodeError {
 /// The draw of a path inside a clip: opaque black (only coverage counts),
 /// aliased as the path's `shape-rendering` says (resvg fills clip children
 /// with their own anti-aliasing setting).
-fn clip_draw(id: &str, aliased: bool) -> Draw {
+fn clip_draw(id: &str, coverage: Coverage) -> Draw {
     Draw {
         paint: Paint::Solid(Color {
             r: 0.0,
@@ -206,7 +227,7 @@ fn clip_draw(id: &str, aliased: bool) -> Draw {
         }),
         opacity: 1.0,
         id: id.to_string(),
-        aliased,
+        coverage,
     }
 }
 
@@ -241,6 +262,7 @@ impl Builder {
             clip_mode,
             skip_unseen: false,
             tiles: BTreeMap::new(),
+            smooth: Coverage::Area,
         }
     }
 
@@ -260,6 +282,7 @@ impl Builder {
     fn offscreen(&self, w: u32, h: u32) -> (Builder, u32) {
         let mut sub = Builder::new(w, h, false);
         sub.skip_unseen = self.skip_unseen;
+        sub.smooth = self.smooth;
         let root = sub.out.begin_group(Group::plain());
         (sub, root)
     }
@@ -392,6 +415,7 @@ impl Builder {
             let name = || format!("mask {}", m.id());
             let region = ts.to_f32().ok_or_else(|| non_finite(name(), "transform"))?;
             let mut sub = Builder::new(self.out.enc.width, self.out.enc.height, false);
+            sub.smooth = self.smooth;
             let root = sub.out.begin_group(Group::plain());
             let draws_at = sub.out.enc.draws.len();
             for child in m.root().children() {
@@ -418,7 +442,7 @@ impl Builder {
                     .try_path(
                         region,
                         &crate::style::fill_style(usvg::FillRule::NonZero),
-                        clip_draw(m.id(), false),
+                        clip_draw(m.id(), self.smooth),
                         &[rect],
                     )
                     .map_err(|w| non_finite(name(), w))?;
@@ -529,7 +553,7 @@ impl Builder {
             }),
             opacity: 1.0,
             id: g.id().to_string(),
-            aliased: false,
+            coverage: self.smooth,
         };
         let rect = Subpath::polyline(&corners, true);
         self.push(
@@ -745,7 +769,7 @@ impl Builder {
             }),
             opacity: 1.0,
             id: img.id().to_string(),
-            aliased: false,
+            coverage: self.smooth,
         };
         let rect = crate::builder::Subpath::polyline(&corners, true);
         self.push(
@@ -769,6 +793,7 @@ impl Builder {
             return Err(non_finite(format!("clipPath {}", clip.id()), "transform"));
         }
         let mut sub = Builder::new(self.out.enc.width, self.out.enc.height, true);
+        sub.smooth = self.smooth;
         sub.group_at(clip.root(), base, walk)?;
         let inner = match clip.clip_path() {
             Some(c2) => Some(Box::new(self.clip(c2, group_base, walk)?)),
@@ -841,10 +866,14 @@ impl Builder {
         // resvg turns anti-aliasing off for optimizeSpeed and crispEdges
         // (usvg gives glyphs of text-rendering="optimizeSpeed" crispEdges),
         // for fills, strokes and clip children alike.
-        let aliased = !p.rendering_mode().use_shape_antialiasing();
+        let coverage = if p.rendering_mode().use_shape_antialiasing() {
+            self.smooth
+        } else {
+            Coverage::Aliased
+        };
         if self.clip_mode {
             if let Some(f) = p.fill() {
-                let draw = clip_draw(p.id(), aliased);
+                let draw = clip_draw(p.id(), coverage);
                 let prepared: Vec<_> = subs.iter().filter_map(subpath::prepare_fill).collect();
                 self.push(
                     &prepared,
@@ -912,11 +941,22 @@ impl Builder {
             if let Paint::Unsupported(what) = paint {
                 self.unsupported.insert(what);
             }
+            // resvg strokes a path at most a pixel wide as a hairline,
+            // not by 4 x 4 samples: exact area is the nearer of strokex's
+            // rules to tiny-skia's hairlines.
+            let coverage = match &style {
+                Style::Stroke(st)
+                    if coverage == Coverage::Sampled && resvg_hairline(st.width, &transform) =>
+                {
+                    Coverage::Area
+                }
+                _ => coverage,
+            };
             let draw = Draw {
                 paint,
                 opacity,
                 id: p.id().to_string(),
-                aliased,
+                coverage,
             };
             self.push(&prepared, transform, style, draw)
                 .map_err(|w| non_finite(element(), w))?;
@@ -1010,7 +1050,7 @@ mod tests {
             paint: Paint::Unsupported("test"),
             opacity: 1.0,
             id: String::new(),
-            aliased: false,
+            coverage: Coverage::Area,
         };
         let r = b.push(&[sp], Transform::IDENTITY, style, draw);
         assert_eq!(r, Err("start tangent"));

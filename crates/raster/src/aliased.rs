@@ -59,7 +59,7 @@ pub fn winding_inside(w: i32, rule: FillRule) -> bool {
 
 /// A piece's direction (`+1` going down) and its top and bottom ends.
 #[inline]
-fn frame(p: &Piece) -> (i32, [f32; 2], [f32; 2]) {
+pub(crate) fn frame(p: &Piece) -> (i32, [f32; 2], [f32; 2]) {
     if p.p1[1] > p.p0[1] {
         (1, p.p0, p.p1)
     } else {
@@ -93,21 +93,22 @@ pub fn piece_centre_winding(p: &Piece, c: usize, r: usize) -> i32 {
     w
 }
 
-/// The first column `c` in `0..16` whose centre the piece (active at `cy`)
-/// crosses left of, or 16 if none: the crossing test is monotone in `c`, so
-/// a guess from the abscissa is corrected by the test itself, and the
-/// result is exactly the per-pixel form's.
-fn first_column(top: [f32; 2], bot: [f32; 2], cy: f32) -> usize {
+/// The first column `c` in `0..n` whose centre the piece (active at `cy`)
+/// crosses left of, or `n` if none: the crossing test is monotone in `c`,
+/// so a guess from the abscissa is corrected by the test itself, and the
+/// result is exactly the per-pixel form's. (`n` is 16 here, 64 for the
+/// sub-sample columns of [`crate::sampled`].)
+pub(crate) fn first_column(top: [f32; 2], bot: [f32; 2], cy: f32, n: usize) -> usize {
     let x = top[0] + (cy - top[1]) * (bot[0] - top[0]) / (bot[1] - top[1]);
     let mut c = if x.is_finite() {
-        floor_i32(x + 0.5).clamp(0, T as i32) as usize
+        floor_i32(x + 0.5).clamp(0, n as i32) as usize
     } else {
         0
     };
     while c > 0 && crosses_left(top, bot, (c - 1) as f32 + 0.5, cy) {
         c -= 1;
     }
-    while c < T && !crosses_left(top, bot, c as f32 + 0.5, cy) {
+    while c < n && !crosses_left(top, bot, c as f32 + 0.5, cy) {
         c += 1;
     }
     c
@@ -147,7 +148,7 @@ pub fn tile_coverage_aliased(
         for (r, row) in steps.iter_mut().enumerate().take(r1 + 1).skip(r0) {
             let cy = r as f32 + 0.5;
             if top[1] < cy && cy <= bot[1] {
-                row[first_column(top, bot, cy)] += s;
+                row[first_column(top, bot, cy, T)] += s;
             }
         }
     }

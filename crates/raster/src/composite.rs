@@ -32,6 +32,7 @@ use crate::scene::{
     CMD_END_MASK, FLAG_LAYER, FLAG_NEVER,
 };
 use crate::tile::{RowSpans, TILE, TILE_PIXELS};
+use strokex_encode::Coverage;
 
 /// Premultiplied RGBA pixels of one tile, row-major.
 pub type TileRgba = [[f32; 4]; TILE_PIXELS];
@@ -137,11 +138,12 @@ pub fn run_tile(
                 let path = &scene.paths[cmd.arg as usize];
                 let paint = &scene.paints[path.paint as usize];
                 // An aliased path's coverage is 0 or 1 by the winding at
-                // pixel centres; any other's is its exact area.
-                let coverage = if path.aliased {
-                    crate::aliased::tile_of_spans
-                } else {
-                    tile_of_spans
+                // pixel centres, a sampled one's tiny-skia's 4 × 4 samples,
+                // any other's its exact area.
+                let coverage = match path.coverage {
+                    Coverage::Area => tile_of_spans,
+                    Coverage::Sampled => crate::sampled::tile_of_spans,
+                    Coverage::Aliased => crate::aliased::tile_of_spans,
                 };
                 if paint.kind() != PAINT_NOTHING
                     && coverage(

@@ -5,7 +5,8 @@
 //! loops per path) is binned into 16 × 16 tiles ([`bin`]), rasterized per
 //! tile by exact signed-area accumulation in fixed point ([`fine`]), or by
 //! the winding at pixel centres for paths drawn without anti-aliasing
-//! ([`aliased`]), and
+//! ([`aliased`]), or by tiny-skia's 4 × 4 samples to match resvg
+//! ([`sampled`]), and
 //! composited in draw order, source-over on premultiplied RGBA, with group
 //! layers and clip masks ([`composite`]), all driven by one flat scene
 //! ([`scene`]: every path numbered once, paints as flat records
@@ -38,6 +39,7 @@ mod piece;
 
 pub mod paint;
 mod render;
+pub mod sampled;
 pub mod scene;
 pub mod tile;
 mod validate;

@@ -32,7 +32,7 @@
 //! drops every command whose box misses its tile before any pixel runs the
 //! stream, which gives the pixels of the CPU's jump.
 
-use strokex_encode::{Encoding, FillRule, ImagePixels, ImageSource, MaskKind, SceneItem};
+use strokex_encode::{Coverage, Encoding, FillRule, ImagePixels, ImageSource, MaskKind, SceneItem};
 
 use crate::paint::PaintRecord;
 use crate::validate::{check, path_rules};
@@ -78,9 +78,11 @@ pub struct ScenePath {
     pub rule: FillRule,
     /// Index into [`FlatScene::paints`].
     pub paint: u32,
-    /// Covered by the winding at pixel centres, without anti-aliasing
-    /// ([`crate::aliased`]; the encoding's `Draw::aliased`).
-    pub aliased: bool,
+    /// How its pixels are covered: exact area ([`crate::fine`]), 4 × 4
+    /// samples as tiny-skia ([`crate::sampled`]), or the winding at pixel
+    /// centres without anti-aliasing ([`crate::aliased`]); the encoding's
+    /// `Draw::coverage`.
+    pub coverage: Coverage,
 }
 
 /// An encoding flattened for the rasterizers (module docs).
@@ -139,7 +141,7 @@ pub fn flatten_scene(enc: &Encoding) -> Result<FlatScene, RasterError> {
         scene.paths.push(ScenePath {
             rule,
             paint,
-            aliased: d.aliased,
+            coverage: d.coverage,
         });
     }
     let mut cmds: Vec<Cmd> = Vec::with_capacity(enc.scene.len());

@@ -101,7 +101,7 @@ fn check(pts: &[[f32; 2]], rule: FillRule, clip: Option<&[[f32; 2]]>, w: u32, h:
     }
     let mut enc = s.encoding();
     for d in &mut enc.draws {
-        d.aliased = true;
+        d.coverage = strokex_encode::Coverage::Aliased;
     }
     let img = render_cpu(&enc, &s.lines, None).unwrap();
     let mut checked = 0;
@@ -174,7 +174,7 @@ fn square_on_pixel_centres() {
         1.0,
     );
     let mut enc = s.encoding();
-    enc.draws[0].aliased = true;
+    enc.draws[0].coverage = strokex_encode::Coverage::Aliased;
     let img = render_cpu(&enc, &s.lines, None).unwrap();
     for y in 0..24 {
         for x in 0..24 {

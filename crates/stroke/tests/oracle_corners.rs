@@ -74,6 +74,7 @@ fn encode(case: &Case, cap: Cap, join: &str) -> Encoding {
         width: 300_000,
         height: 300_000,
         root_transform: Transform::IDENTITY,
+        anti_aliased: Default::default(),
     };
     strokex_encode::encode_all(&tree, &opts).expect("encode")
 }

@@ -307,3 +307,52 @@ fn pixels_transparent_in_both_are_ignored() {
         r.stdout
     );
 }
+
+/// A file at the diff path that strokex did not write (here a user's own
+/// `a.diff.png`) is never lost: a match leaves it with a note, a mismatch
+/// refuses with exit 2 rather than overwrite it. A diff image strokex wrote
+/// is replaced by the next failure and removed by the next match.
+#[test]
+fn a_users_file_at_the_diff_path_is_never_lost() {
+    let t = TempDir::new();
+    let p = |n: &str| t.path().join(n);
+    write_png(&p("e.png"), 10, 10, BASE, None);
+    write_png(&p("a.png"), 10, 10, BASE, None);
+    write_png(&p("a.diff.png"), 4, 4, OFF50, None);
+    let mine = std::fs::read(p("a.diff.png")).unwrap();
+
+    let r = strokex_in(t.path(), &["compare", "e.png", "a.png"]);
+    r.expect_code(0);
+    assert!(r.stderr.contains("left alone"), "{}", r.stderr);
+    assert_eq!(std::fs::read(p("a.diff.png")).unwrap(), mine);
+
+    write_png(&p("a.png"), 10, 10, BASE, Some((3, 4, OFF50)));
+    let r = strokex_in(t.path(), &["compare", "e.png", "a.png"]);
+    r.expect_code(2);
+    assert!(
+        r.stderr.contains("not a diff image strokex wrote"),
+        "{}",
+        r.stderr
+    );
+    assert_eq!(std::fs::read(p("a.diff.png")).unwrap(), mine);
+    // The same through an explicit --diff.
+    let r = strokex_in(
+        t.path(),
+        &["compare", "e.png", "a.png", "--diff", "a.diff.png"],
+    );
+    r.expect_code(2);
+    assert_eq!(std::fs::read(p("a.diff.png")).unwrap(), mine);
+
+    // strokex's own diff images: written, replaced, removed.
+    std::fs::remove_file(p("a.diff.png")).unwrap();
+    strokex_in(t.path(), &["compare", "e.png", "a.png"]).expect_code(1);
+    assert_eq!(Png::read(&p("a.diff.png")).width, 30);
+    write_png(&p("a.png"), 10, 10, BASE, Some((5, 5, OFF50)));
+    strokex_in(t.path(), &["compare", "e.png", "a.png"]).expect_code(1);
+    assert_eq!(Png::read(&p("a.diff.png")).pixel(25, 5), OFF50);
+    write_png(&p("a.png"), 10, 10, BASE, None);
+    let r = strokex_in(t.path(), &["compare", "e.png", "a.png"]);
+    r.expect_code(0);
+    assert!(r.stderr.is_empty(), "{}", r.stderr);
+    assert_eq!(dir_entries(t.path()), vec!["a.png", "e.png"]);
+}

@@ -141,6 +141,7 @@ pub fn view_options() -> strokex_encode::EncodeOptions {
         width: OUT_PX,
         height: OUT_PX,
         root_transform: strokex_encode::Transform([s, 0.0, 0.0, s, 0.0, 0.0]),
+        anti_aliased: Default::default(),
     }
 }
 

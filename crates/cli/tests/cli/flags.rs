@@ -295,3 +295,42 @@ fn rendering_hints_are_defaults_as_in_resvg() {
         strokex_in(t.path(), &["render", "c.svg", "o.png", flag, "blurry"]).expect_code(2);
     }
 }
+
+/// `--anti-alias resvg` draws tiny-skia's 4 x 4 samples: a rectangle whose
+/// top edge lies on the last sample row of a pixel (y = 1.875) leaves that
+/// pixel empty, where exact area (the default, and `--anti-alias exact`)
+/// covers it by 1/8; its bottom edge on a sample row (y = 5.625) takes
+/// three sub-scanlines whole (192) where exact area gives 5/8 (159). A
+/// value outside the two is refused with exit code 2.
+#[test]
+fn anti_alias_resvg_samples_as_tiny_skia() {
+    let t = TempDir::new();
+    t.write(
+        "r.svg",
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="8" height="8"><rect x="1" y="1.875" width="5" height="3.75"/></svg>"#,
+    );
+    let alpha = |png: &Png, x: usize, y: usize| png.rgba[4 * (y * 8 + x) + 3];
+    for (args, top, bottom) in [
+        (&[][..], 32, 159),
+        (&["--anti-alias", "exact"][..], 32, 159),
+        (&["--anti-alias", "resvg"][..], 0, 192),
+    ] {
+        let mut a = vec!["render", "r.svg", "o.png"];
+        a.extend(args);
+        let r = strokex_in(t.path(), &a);
+        r.expect_code(0);
+        assert!(r.stderr.is_empty(), "{}", r.stderr);
+        let png = Png::read(&t.path().join("o.png"));
+        assert_eq!(
+            (alpha(&png, 3, 1), alpha(&png, 3, 3), alpha(&png, 3, 5)),
+            (top, 255, bottom),
+            "{args:?}"
+        );
+    }
+    let r = strokex_in(
+        t.path(),
+        &["render", "r.svg", "o.png", "--anti-alias", "4x4"],
+    );
+    r.expect_code(2);
+    assert!(r.stderr.contains("expected exact or resvg"), "{}", r.stderr);
+}

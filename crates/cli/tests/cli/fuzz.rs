@@ -133,6 +133,7 @@ fn fit(tree: &usvg::Tree) -> EncodeOptions {
         width: px(w),
         height: px(h),
         root_transform: Transform([scale, 0.0, 0.0, scale, 0.0, 0.0]),
+        anti_aliased: Default::default(),
     }
 }
 

@@ -46,6 +46,7 @@ fn culling_changes_no_pixel() {
                 width: w,
                 height: h,
                 root_transform: root,
+                anti_aliased: Default::default(),
             };
             let culled = encode(&tree, &opts).unwrap();
             let all = encode_all(&tree, &opts).unwrap();

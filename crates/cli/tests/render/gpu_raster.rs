@@ -280,7 +280,9 @@ fn aliased_paths_are_the_cpus_bytes_on_the_gpu() {
         let tree = parse_svg(f).unwrap();
         let enc = encode(&tree, &EncodeOptions::for_tree(&tree)).unwrap();
         assert!(
-            enc.draws.iter().any(|d| d.aliased),
+            enc.draws
+                .iter()
+                .any(|d| d.coverage == strokex_encode::Coverage::Aliased),
             "{}: no aliased path",
             f.display()
         );
@@ -304,4 +306,94 @@ fn aliased_paths_are_the_cpus_bytes_on_the_gpu() {
     assert!(g.rgba.chunks(4).all(|p| p[3] == 0 || p[3] == 255));
     assert!(g.rgba.chunks(4).any(|p| p[3] == 255));
     assert_eq!(render(&enc, &soup, None).unwrap().image, g);
+}
+
+/// Paths covered by tiny-skia's 4 x 4 samples (`strokex_raster::sampled`,
+/// `sampled_coverage` in `fine.wgsl`) on the files of `testdata/` whose
+/// edges and paints that mode changes (fills, strokes, overlaps, clips,
+/// crispEdges beside it): the GPU gives the CPU twin's bytes exactly, and
+/// the mode does change the bytes from exact area.
+#[test]
+fn sampled_paths_are_the_cpus_bytes_on_the_gpu() {
+    let Some(gpu) = gpu_or_skip() else {
+        return;
+    };
+    let r = GpuRasterizer::new(&gpu).unwrap();
+    let mut files = Vec::new();
+    for dir in [
+        "anti-alias",
+        "fill",
+        "stroke",
+        "overlap",
+        "clip",
+        "shape-rendering",
+    ] {
+        svgs(&workspace().join("testdata").join(dir), &mut files);
+    }
+    assert!(files.len() >= 20, "{files:?}");
+    let (mut changed, mut sampled) = (0, 0);
+    for f in &files {
+        let tree = parse_svg(f).unwrap();
+        let opts = EncodeOptions {
+            anti_aliased: strokex_encode::Coverage::Sampled,
+            ..EncodeOptions::for_tree(&tree)
+        };
+        let enc = encode(&tree, &opts).unwrap();
+        // A file of strokes at most a pixel wide alone has none: resvg
+        // draws those as hairlines, and strokex by exact area.
+        if enc
+            .draws
+            .iter()
+            .any(|d| d.coverage == strokex_encode::Coverage::Sampled)
+        {
+            sampled += 1;
+        } else {
+            assert!(
+                no_sampled_paths_wanted(tree.root()),
+                "{}: no sampled path",
+                f.display()
+            );
+        }
+        let soup = expand_cpu(&enc, TOL).unwrap();
+        let cpu = render(&enc, &soup, None).unwrap();
+        let gpu_img = r.render(&gpu, &enc, &soup, None).unwrap().0;
+        assert!(
+            cpu.image == gpu_img.image,
+            "{}: GPU bytes differ from the CPU twin's",
+            f.display()
+        );
+        let exact = encode(&tree, &EncodeOptions::for_tree(&tree)).unwrap();
+        if render(&exact, &expand_cpu(&exact, TOL).unwrap(), None)
+            .unwrap()
+            .image
+            != cpu.image
+        {
+            changed += 1;
+        }
+    }
+    println!(
+        "{} files: {sampled} with sampled paths, {changed} changed by them",
+        files.len()
+    );
+    assert!(
+        changed * 2 >= files.len(),
+        "of {} files, {sampled} have sampled paths and {changed} changed",
+        files.len()
+    );
+}
+
+/// Whether every path under `g` is drawn without anti-aliasing or is a
+/// stroke at most 1 px wide (by its transform's larger axis) without a
+/// fill.
+fn no_sampled_paths_wanted(g: &usvg::Group) -> bool {
+    g.children().iter().all(|n| match n {
+        usvg::Node::Group(g) => no_sampled_paths_wanted(g),
+        usvg::Node::Path(p) => {
+            let t = p.abs_transform();
+            let scale = t.sx.hypot(t.ky).max(t.kx.hypot(t.sy));
+            !p.rendering_mode().use_shape_antialiasing()
+                || p.fill().is_none() && p.stroke().is_some_and(|s| s.width().get() * scale <= 1.0)
+        }
+        _ => false,
+    })
 }

@@ -3,6 +3,7 @@
 //! on real SVGs. One test binary (the CLI's own process tests are the
 //! `cli` binary).
 
+mod anti_alias;
 mod banded;
 mod culling;
 mod gpu_raster;

@@ -35,7 +35,8 @@ pub fn suite_root() -> Option<PathBuf> {
 /// Who renders.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Renderer {
-    Strokex(strokex::Backend),
+    /// strokex on a backend, with exact-area or resvg-like anti-aliasing.
+    Strokex(strokex::Backend, strokex::AntiAlias),
     Resvg,
 }
 
@@ -192,15 +193,20 @@ pub fn evaluate(root: &Path, svg: &Path, who: Renderer, keep_image: bool) -> Out
                 data: pixmap.take_demultiplied(),
             }
         }
-        Renderer::Strokex(backend) => {
+        Renderer::Strokex(backend, anti_alias) => {
             let enc = strokex_encode::EncodeOptions {
                 width: w,
                 height: h,
                 root_transform: strokex_encode::Transform([sx, 0.0, 0.0, sy, 0.0, 0.0]),
+                anti_aliased: anti_alias.coverage(),
+            };
+            let opts = strokex::Options {
+                anti_alias,
+                ..options(root, svg, backend)
             };
             let rendered = strokex_encode::encode(&tree, &enc)
                 .map_err(strokex::Error::from)
-                .and_then(|e| shared_renderer().render_encoding(&e, &options(root, svg, backend)));
+                .and_then(|e| shared_renderer().render_encoding(&e, &opts));
             match rendered {
                 Ok(img) => Rgba {
                     width: img.width(),

@@ -78,7 +78,14 @@ fn filters_and_patterns_keep_their_floors_on_the_cpu() {
     };
     let outcomes: Vec<Outcome> = files
         .par_iter()
-        .map(|f| evaluate(&root, f, Renderer::Strokex(strokex::Backend::Cpu), false))
+        .map(|f| {
+            evaluate(
+                &root,
+                f,
+                Renderer::Strokex(strokex::Backend::Cpu, strokex::AntiAlias::Exact),
+                false,
+            )
+        })
         .collect();
     let got: BTreeMap<String, (usize, usize)> = tally(&outcomes);
     let mut low = Vec::new();
@@ -138,8 +145,18 @@ fn gpu_gives_the_cpu_bytes_on_filters_and_patterns() {
             .unwrap()
             .to_string_lossy()
             .into_owned();
-        let cpu = evaluate(&root, f, Renderer::Strokex(strokex::Backend::Cpu), true);
-        let gpu = evaluate(&root, f, Renderer::Strokex(strokex::Backend::Gpu), true);
+        let cpu = evaluate(
+            &root,
+            f,
+            Renderer::Strokex(strokex::Backend::Cpu, strokex::AntiAlias::Exact),
+            true,
+        );
+        let gpu = evaluate(
+            &root,
+            f,
+            Renderer::Strokex(strokex::Backend::Gpu, strokex::AntiAlias::Exact),
+            true,
+        );
         let (Some(a), Some(b)) = (&cpu.image, &gpu.image) else {
             assert_eq!(cpu.image.is_none(), gpu.image.is_none(), "{rel}");
             continue;

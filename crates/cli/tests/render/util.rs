@@ -155,6 +155,16 @@ pub fn render_pair(svg: &Path, sizing: Sizing) -> Result<Pair, String> {
 
 /// [`render_pair`] with strokex on `backend`.
 pub fn render_pair_with(svg: &Path, sizing: Sizing, backend: Backend) -> Result<Pair, String> {
+    render_pair_aa(svg, sizing, backend, strokex::AntiAlias::Exact)
+}
+
+/// [`render_pair_with`] with strokex's anti-aliasing `aa`.
+pub fn render_pair_aa(
+    svg: &Path,
+    sizing: Sizing,
+    backend: Backend,
+    aa: strokex::AntiAlias,
+) -> Result<Pair, String> {
     let tree = parse_svg(svg)?;
     let size = tree.size();
     let (w, h) = match sizing {
@@ -192,10 +202,17 @@ pub fn render_pair_with(svg: &Path, sizing: Sizing, backend: Backend) -> Result<
         width: w,
         height: h,
         root_transform: Transform([sx, 0.0, 0.0, sy, 0.0, 0.0]),
+        anti_aliased: aa.coverage(),
     };
     let enc = encode(&tree, &opts).map_err(|e| format!("strokex encode: {e}"))?;
     let img = renderer()
-        .render_encoding(&enc, &options(backend))
+        .render_encoding(
+            &enc,
+            &strokex::Options {
+                anti_alias: aa,
+                ..options(backend)
+            },
+        )
         .map_err(|e| format!("strokex: {e}"))?;
     if (img.width(), img.height()) != (w, h) {
         return Err(format!(

@@ -90,6 +90,7 @@ fn non_finite_root_transform() {
     for bad in [f32::INFINITY, f32::NAN] {
         let opts = EncodeOptions {
             root_transform: Transform([bad, 0.0, 0.0, 1.0, 0.0, 0.0]),
+            anti_aliased: Default::default(),
             ..EncodeOptions::for_tree(&tree)
         };
         let e = encode(&tree, &opts).unwrap_err();
@@ -110,6 +111,7 @@ fn non_finite_root_transform() {
     ));
     let opts = EncodeOptions {
         root_transform: Transform([1e30, 0.0, 0.0, 1e30, 0.0, 0.0]),
+        anti_aliased: Default::default(),
         ..EncodeOptions::for_tree(&tree)
     };
     assert_eq!(

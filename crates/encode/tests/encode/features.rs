@@ -110,6 +110,7 @@ fn root_transform_premultiplies() {
         width: 200,
         height: 200,
         root_transform: Transform([2.0, 0.0, 0.0, 2.0, 0.0, 0.0]),
+        anti_aliased: Default::default(),
     };
     let e = encode(&tree, &opts).unwrap();
     assert_eq!(

@@ -39,7 +39,7 @@
 //! its last bit and a channel by one step of rounding. Tests
 //! (`crates/raster/tests/gpu_raster.rs`) compare with the CPU twin.
 
-use strokex_encode::{Encoding, FillRule};
+use strokex_encode::{Coverage, Encoding, FillRule};
 use strokex_gpu::bind::{
     bind_in_order, layout_in_order, pipeline_layout, READ_ONLY, READ_WRITE, UNIFORM,
 };
@@ -102,7 +102,7 @@ pub struct GpuLine {
 /// `PathBin` of `bin.wgsl` / `Path` of `fine.wgsl`, 32 bytes. `bbox` is
 /// `[x0, y0, x1, y1)` in tiles, uploaded as `[MAX, MAX, 0, 0]` (empty) for
 /// the atomic min/max; `rule` 0 is nonzero, 1 even-odd; `flags` holds
-/// [`PATH_ALIASED`] (read by `fine.wgsl` only).
+/// [`PATH_ALIASED`] or [`PATH_SAMPLED`] (read by `fine.wgsl` only).
 #[derive(Clone, Copy, Debug, PartialEq, Default, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 pub struct GpuPath {
@@ -117,6 +117,10 @@ pub struct GpuPath {
 /// centres, without anti-aliasing ([`crate::aliased`];
 /// `PATH_ALIASED` in `fine.wgsl`).
 pub const PATH_ALIASED: u32 = 1;
+
+/// [`GpuPath::flags`] bit: the path is covered by 4 × 4 samples per pixel
+/// as tiny-skia draws ([`crate::sampled`]; `PATH_SAMPLED` in `fine.wgsl`).
+pub const PATH_SAMPLED: u32 = 2;
 
 /// Bytes of one tile record (`TileBin` / `Tile`).
 const TILE_BYTES: u64 = 16;
@@ -382,7 +386,11 @@ impl GpuRasterizer {
                 tile_offset: 0,
                 rule: u32::from(p.rule == FillRule::EvenOdd),
                 paint: p.paint,
-                flags: if p.aliased { PATH_ALIASED } else { 0 },
+                flags: match p.coverage {
+                    Coverage::Area => 0,
+                    Coverage::Sampled => PATH_SAMPLED,
+                    Coverage::Aliased => PATH_ALIASED,
+                },
             })
             .collect();
         let mut config = BinConfig {

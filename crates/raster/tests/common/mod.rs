@@ -119,7 +119,7 @@ impl SceneBuilder {
             paint,
             opacity,
             id: String::new(),
-            aliased: false,
+            coverage: strokex_encode::Coverage::Area,
         });
         self.lines.push(polygon(pts));
     }

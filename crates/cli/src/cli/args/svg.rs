@@ -14,8 +14,8 @@ use clap::Args;
 
 use super::fonts::FontArgs;
 use super::values::{
-    parse_dpi, parse_image_rendering, parse_languages, parse_shape_rendering, parse_text_rendering,
-    parse_zoom, Languages,
+    parse_anti_alias, parse_dpi, parse_image_rendering, parse_languages, parse_shape_rendering,
+    parse_text_rendering, parse_zoom, Languages,
 };
 
 /// Output size options.
@@ -64,6 +64,11 @@ pub struct SvgArgs {
     /// high-quality, crisp-edges or pixelated [default: optimizeQuality].
     #[arg(long, value_name = "HINT", value_parser = parse_image_rendering)]
     pub image_rendering: Option<usvg::ImageRendering>,
+    /// Anti-aliasing: exact (each pixel's exact share of area) or resvg
+    /// (tiny-skia's 4 x 4 samples per pixel, to match golden images made
+    /// with resvg) [default: exact].
+    #[arg(long, value_name = "MODE", value_parser = parse_anti_alias)]
+    pub anti_alias: Option<strokex::AntiAlias>,
     #[command(flatten)]
     pub fonts: FontArgs,
 }
@@ -112,6 +117,7 @@ impl SvgArgs {
             shape_rendering: self.shape_rendering.unwrap_or(d.shape_rendering),
             text_rendering: self.text_rendering.unwrap_or(d.text_rendering),
             image_rendering: self.image_rendering.unwrap_or(d.image_rendering),
+            anti_alias: self.anti_alias.unwrap_or(d.anti_alias),
             fonts: self.fonts.options()?,
             ..d
         })

@@ -111,6 +111,15 @@ pub fn parse_languages(s: &str) -> Result<Languages, String> {
     Ok(Languages(langs))
 }
 
+/// `--anti-alias`: `exact` or `resvg`.
+pub fn parse_anti_alias(s: &str) -> Result<strokex::AntiAlias, String> {
+    match s {
+        "exact" => Ok(strokex::AntiAlias::Exact),
+        "resvg" => Ok(strokex::AntiAlias::Resvg),
+        _ => Err(format!("expected exact or resvg, got {s:?}")),
+    }
+}
+
 /// `--shape-rendering`: SVG's names.
 pub fn parse_shape_rendering(s: &str) -> Result<usvg::ShapeRendering, String> {
     match s {
@@ -234,6 +243,9 @@ mod tests {
             Ok(usvg::ShapeRendering::CrispEdges)
         );
         assert!(parse_shape_rendering("crisp").is_err());
+        assert_eq!(parse_anti_alias("resvg"), Ok(strokex::AntiAlias::Resvg));
+        assert_eq!(parse_anti_alias("exact"), Ok(strokex::AntiAlias::Exact));
+        assert!(parse_anti_alias("Resvg").is_err());
         assert_eq!(
             parse_text_rendering("geometricPrecision"),
             Ok(usvg::TextRendering::GeometricPrecision)

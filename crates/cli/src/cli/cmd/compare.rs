@@ -15,7 +15,12 @@
 //! diff image is written: expected | difference | actual side by side, to
 //! `--diff` or `<actual-stem>.diff.png` next to ACTUAL); 2 they cannot be
 //! compared (missing, unreadable, not a PNG, or the diff would overwrite an
-//! input).
+//! input, or a file at the diff path that strokex did not write).
+//!
+//! Only diff images strokex wrote are replaced or removed: each carries a
+//! PNG text chunk ([`DIFF_MARK`]), and a file at the diff path without it
+//! (a user's own image of that name, a golden image) is left as it is: on
+//! a match with a note, beyond the thresholds with exit 2.
 //!
 //! The difference panel amplifies: black where the pixels are equal, red
 //! from 128 (a difference of 1) to 255 (of 255) where they differ beyond
@@ -237,12 +242,73 @@ pub fn check_diff_path(diff: &Path, inputs: &[&Path]) -> Result<()> {
     Ok(())
 }
 
+/// The PNG text chunk (keyword, text) that marks a diff image as written
+/// by strokex: only a file that carries it is ever replaced or removed at
+/// the diff path, so a user's own file of that name is never lost.
+pub const DIFF_MARK: (&str, &str) = ("Software", "strokex compare: diff image");
+
+/// A diff image as PNG, with [`DIFF_MARK`].
+pub fn encode_diff_png(img: &Rgba) -> Vec<u8> {
+    let mut out = Vec::new();
+    let mut enc = png::Encoder::new(&mut out, img.width, img.height);
+    enc.set_color(png::ColorType::Rgba);
+    enc.set_depth(png::BitDepth::Eight);
+    // Into a Vec, with a valid keyword and pixels of the size given (every
+    // diff image is built so): none of these can fail.
+    enc.add_text_chunk(DIFF_MARK.0.into(), DIFF_MARK.1.into())
+        .expect("a valid PNG text keyword");
+    let mut w = enc.write_header().expect("PNG header into a Vec");
+    w.write_image_data(&img.rgba)
+        .expect("RGBA8 pixels of the given size encode as PNG");
+    w.finish().expect("PNG end into a Vec");
+    out
+}
+
+/// Whether `path` is a diff image strokex wrote (a PNG with
+/// [`DIFF_MARK`]; only its header chunks are read).
+pub fn is_strokex_diff(path: &Path) -> bool {
+    let Ok(file) = std::fs::File::open(path) else {
+        return false;
+    };
+    let decoder = png::Decoder::new(std::io::BufReader::new(file));
+    let Ok(reader) = decoder.read_info() else {
+        return false;
+    };
+    reader
+        .info()
+        .uncompressed_latin1_text
+        .iter()
+        .any(|t| t.keyword == DIFF_MARK.0 && t.text == DIFF_MARK.1)
+}
+
 /// Removes a diff image left by an earlier failing run, if there is one.
+/// A file there that strokex did not write is left alone, with a note.
 pub fn remove_stale_diff(diff: &Path) -> Result<()> {
-    if diff.is_file() {
-        std::fs::remove_file(diff)
-            .map_err(|e| anyhow!("cannot remove the stale diff image: {e}"))
-            .with_context(|| diff.display().to_string())?;
+    if !diff.is_file() {
+        return Ok(());
+    }
+    if !is_strokex_diff(diff) {
+        eprintln!(
+            "strokex: {}: left alone (at the diff path, but not a diff image strokex wrote)",
+            diff.display()
+        );
+        return Ok(());
+    }
+    std::fs::remove_file(diff)
+        .map_err(|e| anyhow!("cannot remove the stale diff image: {e}"))
+        .with_context(|| diff.display().to_string())?;
+    Ok(())
+}
+
+/// The diff image may replace only a diff image strokex wrote (exit 2
+/// otherwise, the file untouched).
+pub fn check_diff_replaceable(diff: &Path) -> Result<()> {
+    if diff.exists() && !is_strokex_diff(diff) {
+        return Err(trouble(anyhow!(
+            "the diff image would overwrite {}, which is not a diff image strokex wrote; \
+             choose another path with --diff, or move that file",
+            diff.display()
+        )));
     }
     Ok(())
 }
@@ -286,8 +352,9 @@ pub fn report(
         return remove_stale_diff(diff_path);
     }
     crate::cli::output::check_output_path(diff_path).map_err(trouble)?;
+    check_diff_replaceable(diff_path)?;
     let img = diff_image(e, a, &per_pixel, t.channel_tolerance);
-    let png = strokex::encode_png(img.width, img.height, &img.rgba);
+    let png = encode_diff_png(&img);
     crate::cli::output::write_atomic(diff_path, &png).map_err(trouble)?;
     Err(anyhow!(
         "differs from {} beyond the thresholds (channel tolerance {}, max diff share {}); \
