@@ -2,7 +2,7 @@
 //! for before/after comparisons of a rasterizer change (two builds run in
 //! turn) that must keep every byte.
 //!
-//! `cargo run --release -p strokex --example raster_time -- [--runs N] FILE...`
+//! `cargo run --release -p strokex --example raster_time -- [--runs N] [--anti-alias resvg] FILE...`
 //!
 //! Per file: usvg parse → encode → `expand_cpu` at the default tolerance,
 //! once; then `strokex_raster::render` `N` times (default 5), printing the
@@ -45,15 +45,28 @@ fn main() -> Result<(), String> {
             .ok_or("--runs takes a count")?;
         args.drain(..2);
     }
+    // `--anti-alias resvg`: anti-aliased paths by tiny-skia's 4 x 4 samples.
+    let mut coverage = strokex_encode::Coverage::Area;
+    if args.first().map(String::as_str) == Some("--anti-alias") {
+        coverage = match args.get(1).map(String::as_str) {
+            Some("exact") => strokex_encode::Coverage::Area,
+            Some("resvg") => strokex_encode::Coverage::Sampled,
+            _ => return Err("--anti-alias takes exact or resvg".into()),
+        };
+        args.drain(..2);
+    }
     if args.is_empty() {
-        return Err("usage: raster_time [--runs N] FILE...".into());
+        return Err("usage: raster_time [--runs N] [--anti-alias exact|resvg] FILE...".into());
     }
     for path in &args {
         let data = std::fs::read(path).map_err(|e| format!("{path}: {e}"))?;
         let tree = usvg::Tree::from_data(&data, &usvg::Options::default())
             .map_err(|e| format!("{path}: {e}"))?;
-        let enc =
-            encode(&tree, &EncodeOptions::for_tree(&tree)).map_err(|e| format!("{path}: {e}"))?;
+        let opts = EncodeOptions {
+            anti_aliased: coverage,
+            ..EncodeOptions::for_tree(&tree)
+        };
+        let enc = encode(&tree, &opts).map_err(|e| format!("{path}: {e}"))?;
         let soup = strokex_stroke::expand_cpu(&enc, strokex::DEFAULT_TOLERANCE)
             .map_err(|e| format!("{path}: {e}"))?;
         let mut times = Vec::with_capacity(runs);

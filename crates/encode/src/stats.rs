@@ -43,6 +43,9 @@ pub struct SceneStats {
     pub offscreen_paths: usize,
     /// Of `paths`, those drawn without anti-aliasing (`Coverage::Aliased`).
     pub aliased_paths: usize,
+    /// Of `paths`, those covered by tiny-skia's 4 × 4 samples
+    /// (`Coverage::Sampled`: `--anti-alias resvg`).
+    pub sampled_paths: usize,
     /// What the scene uses, offscreen scenes included ([`features`]).
     pub features: BTreeSet<&'static str>,
 }
@@ -50,7 +53,8 @@ pub struct SceneStats {
 /// The features of `enc` and of its offscreen scenes, by name: `fill`,
 /// `stroke`, `dash`, `curves`, `clip`, `mask`, `group opacity`,
 /// `blend mode`, `isolation`, `gradient`, `raster image`, `filter`,
-/// `pattern`, `aliased` (`shape-rendering` crispEdges / optimizeSpeed).
+/// `pattern`, `aliased` (`shape-rendering` crispEdges / optimizeSpeed),
+/// `sampled` (`--anti-alias resvg`).
 pub fn features(enc: &Encoding) -> BTreeSet<&'static str> {
     let mut f = BTreeSet::new();
     let mut stack: Vec<&Encoding> = vec![enc];
@@ -92,8 +96,14 @@ pub fn features(enc: &Encoding) -> BTreeSet<&'static str> {
             }
         }
         for d in &e.draws {
-            if d.coverage == crate::Coverage::Aliased {
-                f.insert("aliased");
+            match d.coverage {
+                crate::Coverage::Aliased => {
+                    f.insert("aliased");
+                }
+                crate::Coverage::Sampled => {
+                    f.insert("sampled");
+                }
+                crate::Coverage::Area => {}
             }
             if let crate::Paint::Gradient(_) = d.paint {
                 f.insert("gradient");
@@ -167,6 +177,11 @@ impl SceneStats {
                 .draws
                 .iter()
                 .filter(|d| d.coverage == crate::Coverage::Aliased)
+                .count(),
+            sampled_paths: enc
+                .draws
+                .iter()
+                .filter(|d| d.coverage == crate::Coverage::Sampled)
                 .count(),
             features: features(enc),
             ..SceneStats::default()

@@ -174,6 +174,37 @@ fn unsupported_features_are_listed() {
         "{j:#}"
     );
     assert_eq!(j["aliased_paths"], 1, "{j:#}");
+    assert_eq!(j["sampled_paths"], 0, "{j:#}");
+}
+
+/// `--anti-alias resvg` is named by `info`: the anti-aliased paths are
+/// sampled, an aliased one stays aliased, a hairline keeps exact area.
+#[test]
+fn info_counts_sampled_paths() {
+    let t = TempDir::new();
+    t.write(
+        "p.svg",
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10">
+  <rect width="10" height="10" shape-rendering="crispEdges"/>
+  <rect width="5" height="5" fill="red"/>
+  <path d="M0 0 L9 9" fill="none" stroke="blue" stroke-width="3"/>
+  <path d="M0 9 L9 0" fill="none" stroke="blue" stroke-width="0.5"/>
+</svg>"#,
+    );
+    let j = info_json(&t, "p.svg", &["--anti-alias", "resvg"]);
+    assert_eq!(j["paths"], 4, "{j:#}");
+    assert_eq!(j["aliased_paths"], 1, "{j:#}");
+    assert_eq!(j["sampled_paths"], 2, "{j:#}");
+    assert!(
+        j["features"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|f| f == "sampled"),
+        "{j:#}"
+    );
+    let j = info_json(&t, "p.svg", &[]);
+    assert_eq!(j["sampled_paths"], 0, "{j:#}");
 }
 
 /// Text goes through the lazily loaded system fonts; the file must load

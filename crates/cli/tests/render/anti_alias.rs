@@ -8,6 +8,7 @@ use rayon::prelude::*;
 use strokex::AntiAlias;
 
 use crate::suite::{evaluate, suite_root, svgs as suite_svgs, tally, Outcome, Renderer};
+use crate::truth::{errors, truth};
 use crate::util::{
     diff, gpu_or_skip, render_pair_aa, side_by_side, svgs, workspace, Backend, Sizing,
 };
@@ -112,4 +113,64 @@ fn resvg_anti_aliasing_passes_the_image_folders() {
         assert_eq!(files, n, "{folder}: the suite changed");
         assert!(passed >= floor, "{folder}: {passed} < {floor}");
     }
+}
+
+/// Why exact area stays the default: on a sample of the corpus' stroke
+/// tests (every third file of `painting/stroke*`, at width 300), strokex's
+/// exact area is nearer the 16x ground truth (`crate::truth`) than its own
+/// resvg mode, file by file on average; resvg's figure is printed beside.
+#[test]
+fn exact_area_is_nearer_the_truth_than_resvg_anti_aliasing() {
+    let root = workspace().join("../shared/corpus/resvg");
+    if !root.is_dir() {
+        println!("SKIPPED: ../shared/corpus/resvg not found (anti-aliasing against the truth)");
+        eprintln!("SKIPPED: ../shared/corpus/resvg not found (anti-aliasing against the truth)");
+        return;
+    }
+    let mut all = Vec::new();
+    svgs(&root.join("painting"), &mut all);
+    let files: Vec<PathBuf> = all
+        .into_iter()
+        .filter(|f| {
+            f.parent()
+                .and_then(|d| d.file_name())
+                .is_some_and(|d| d.to_string_lossy().starts_with("stroke"))
+        })
+        .step_by(3)
+        .collect();
+    assert!(files.len() >= 20, "{} stroke files", files.len());
+    let rows: Vec<Option<(f64, f64, f64)>> = files
+        .par_iter()
+        .map(|f| {
+            let exact =
+                render_pair_aa(f, Sizing::Width(300), Backend::Cpu, AntiAlias::Exact).ok()?;
+            if !exact.warnings.is_empty() {
+                return None;
+            }
+            let sampled =
+                render_pair_aa(f, Sizing::Width(300), Backend::Cpu, AntiAlias::Resvg).ok()?;
+            let t = truth(f, 300).ok()?;
+            let e = errors(&t, &exact.actual, &exact.expected).ok()?;
+            let s = errors(&t, &sampled.actual, &sampled.expected).ok()?;
+            Some((e.strokex(), s.strokex(), e.resvg()))
+        })
+        .collect();
+    let measured: Vec<(f64, f64, f64)> = rows.into_iter().flatten().collect();
+    assert!(
+        measured.len() >= 20,
+        "only {} files measured",
+        measured.len()
+    );
+    let n = measured.len() as f64;
+    let mean = |k: fn(&(f64, f64, f64)) -> f64| measured.iter().map(k).sum::<f64>() / n;
+    let (exact, sampled, resvg) = (mean(|r| r.0), mean(|r| r.1), mean(|r| r.2));
+    println!(
+        "{} stroke files, mean error against the 16x truth (0-255, premultiplied): \
+         exact {exact:.3}, resvg AA {sampled:.3}, resvg 0.50 {resvg:.3}",
+        measured.len()
+    );
+    assert!(
+        exact < sampled,
+        "exact area {exact:.3} is not nearer the truth than resvg AA {sampled:.3}"
+    );
 }

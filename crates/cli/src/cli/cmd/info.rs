@@ -157,6 +157,13 @@ pub fn to_text(path: &Path, scene: &Scene, st: &SceneStats, placement: &Placemen
             st.aliased_paths
         );
     }
+    if st.sampled_paths > 0 {
+        let _ = writeln!(
+            s,
+            "sampled paths: {} (--anti-alias resvg: tiny-skia's 4 x 4 samples per pixel)",
+            st.sampled_paths
+        );
+    }
     let _ = writeln!(s, "subpaths: {}", st.subpaths);
     let _ = writeln!(
         s,
@@ -284,6 +291,7 @@ pub fn to_json(
             "backend": "cpu",
         },
         "aliased_paths": st.aliased_paths,
+        "sampled_paths": st.sampled_paths,
         "features": st.features,
         "runs": { "backend": backend_name(placement.backend), "stages": runs },
         "skipped": { "culled": st.skipped.culled, "invisible": st.skipped.invisible },
