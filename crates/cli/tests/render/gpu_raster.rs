@@ -179,17 +179,20 @@ fn gpu_output_is_byte_identical_run_to_run() {
         return;
     };
     let r = GpuRasterizer::new(&gpu).unwrap();
-    let mut files = vec![workspace().join("../shared/corpus/tiger.svg")];
-    files.retain(|f| f.is_file());
+    // The tiger (many paths and pieces per tile: where atomic order varies
+    // most) twice, each small file four times: on lavapipe the tiger's
+    // renders were most of this test's 122 s in CI with four of each.
+    let mut files = vec![(workspace().join("../shared/corpus/tiger.svg"), 1)];
+    files.retain(|(f, _)| f.is_file());
     let mut dir = Vec::new();
     svgs(&workspace().join("testdata/stroke"), &mut dir);
-    files.extend(dir.into_iter().take(6));
-    for f in files {
+    files.extend(dir.into_iter().take(6).map(|f| (f, 3)));
+    for (f, repeats) in files {
         let tree = parse_svg(&f).unwrap();
         let enc = encode(&tree, &EncodeOptions::for_tree(&tree)).unwrap();
         let soup = expand_cpu(&enc, TOL).unwrap();
         let first = r.render(&gpu, &enc, &soup, None).unwrap().0.image;
-        for _ in 0..3 {
+        for _ in 0..repeats {
             let again = r.render(&gpu, &enc, &soup, None).unwrap().0.image;
             assert!(
                 again == first,
