@@ -114,6 +114,50 @@ pub(crate) fn first_column(top: [f32; 2], bot: [f32; 2], cy: f32, n: usize) -> u
     c
 }
 
+/// The row form of the windings at the centres of an `n × n` grid over a
+/// tile: per grid row, the winding entering at the tile's left edge
+/// (`row_start`, `n` entries, holding the backdrop on entry) and its change
+/// at each column (`steps`, row-major `n × (n + 1)`, zero on entry), for the
+/// tile's pieces scaled by `scale` (1 here, the 4 of [`crate::sampled`]'s
+/// sub-pixels: a power of two, so the scaled pieces are exact). The winding
+/// at column `c` of row `r` is `row_start[r] + Σ_{k ≤ c} steps[r][k]`.
+pub(crate) fn winding_rows(
+    pieces: &[Piece],
+    scale: f32,
+    n: usize,
+    row_start: &mut [i32],
+    steps: &mut [i32],
+) {
+    for p in pieces {
+        let p = Piece {
+            p0: [p.p0[0] * scale, p.p0[1] * scale],
+            p1: [p.p1[0] * scale, p.p1[1] * scale],
+        };
+        for (q, d) in [(p.p0, -1), (p.p1, 1)] {
+            if q[0] == 0.0 {
+                for (r, w) in row_start.iter_mut().enumerate() {
+                    if q[1] < r as f32 + 0.5 {
+                        *w += d;
+                    }
+                }
+            }
+        }
+        let (s, top, bot) = frame(&p);
+        if top[1] == bot[1] {
+            continue;
+        }
+        // Rows whose centre can lie in (top.y, bot.y]: ⌊top⌋ ..= ⌈bot⌉ − 1.
+        let r0 = floor_i32(top[1]).clamp(0, n as i32 - 1) as usize;
+        let r1 = (-floor_i32(-bot[1]) - 1).clamp(0, n as i32 - 1) as usize;
+        for r in r0..=r1 {
+            let cy = r as f32 + 0.5;
+            if top[1] < cy && cy <= bot[1] {
+                steps[r * (n + 1) + first_column(top, bot, cy, n)] += s;
+            }
+        }
+    }
+}
+
 /// Aliased coverage (0 or 1) of a tile, row-major 16 × 16, and the span of
 /// each row outside which it is zero. A tile without pieces is its
 /// backdrop's, whole.
@@ -124,39 +168,14 @@ pub fn tile_coverage_aliased(
     out: &mut [f32; TILE_PIXELS],
     spans: &mut RowSpans,
 ) {
-    // Per row: the winding entering at the left edge, and the change at
-    // each column.
     let mut row_start = [backdrop; T];
-    let mut steps = [[0i32; T + 1]; T];
-    for p in pieces {
-        for (q, d) in [(p.p0, -1), (p.p1, 1)] {
-            if q[0] == 0.0 {
-                for (r, w) in row_start.iter_mut().enumerate() {
-                    if q[1] < r as f32 + 0.5 {
-                        *w += d;
-                    }
-                }
-            }
-        }
-        let (s, top, bot) = frame(p);
-        if top[1] == bot[1] {
-            continue;
-        }
-        // Rows whose centre can lie in (top.y, bot.y]: ⌊top⌋ ..= ⌈bot⌉ − 1.
-        let r0 = floor_i32(top[1]).clamp(0, T as i32 - 1) as usize;
-        let r1 = (-floor_i32(-bot[1]) - 1).clamp(0, T as i32 - 1) as usize;
-        for (r, row) in steps.iter_mut().enumerate().take(r1 + 1).skip(r0) {
-            let cy = r as f32 + 0.5;
-            if top[1] < cy && cy <= bot[1] {
-                row[first_column(top, bot, cy, T)] += s;
-            }
-        }
-    }
+    let mut steps = [0i32; T * (T + 1)];
+    winding_rows(pieces, 1.0, T, &mut row_start, &mut steps);
     for r in 0..T {
         let mut w = row_start[r];
         let (mut first, mut last) = (T, 0);
         for c in 0..T {
-            w += steps[r][c];
+            w += steps[r * (T + 1) + c];
             let k = winding_inside(w, rule);
             out[r * T + c] = if k { 1.0 } else { 0.0 };
             if k {
@@ -172,10 +191,15 @@ pub fn tile_coverage_aliased(
     }
 }
 
-/// Aliased coverage of tile `(tx, ty)` of a binned path into `out`, and its
-/// row spans; false (leaving both untouched) when the path covers nothing
-/// there (the aliased [`crate::coverage::tile_of_spans`]).
-pub fn tile_of_spans(
+/// A winding-based coverage of a tile from its pieces, backdrop and rule
+/// ([`tile_coverage_aliased`], [`crate::sampled::tile_coverage_sampled`]).
+pub(crate) type TileCoverage = fn(&[Piece], i32, FillRule, &mut [f32; TILE_PIXELS], &mut RowSpans);
+
+/// `coverage` of tile `(tx, ty)` of a binned path into `out`, and its row
+/// spans; false (leaving both untouched) when the path covers nothing there:
+/// no tile, or no pieces and a backdrop outside by the rule.
+pub(crate) fn tile_of_spans_by(
+    coverage: TileCoverage,
     tiles: &PathTiles,
     tx: u32,
     ty: u32,
@@ -189,44 +213,62 @@ pub fn tile_of_spans(
     if t.count == 0 && !winding_inside(t.backdrop, rule) {
         return false;
     }
-    tile_coverage_aliased(tiles.tile_pieces(t), t.backdrop, rule, out, spans);
+    coverage(tiles.tile_pieces(t), t.backdrop, rule, out, spans);
     true
+}
+
+/// Aliased coverage of tile `(tx, ty)` of a binned path into `out`, and its
+/// row spans; false (leaving both untouched) when the path covers nothing
+/// there (the aliased [`crate::coverage::tile_of_spans`]).
+pub fn tile_of_spans(
+    tiles: &PathTiles,
+    tx: u32,
+    ty: u32,
+    rule: FillRule,
+    out: &mut [f32; TILE_PIXELS],
+    spans: &mut RowSpans,
+) -> bool {
+    tile_of_spans_by(tile_coverage_aliased, tiles, tx, ty, rule, out, spans)
+}
+
+/// Random tile-local pieces for the tests of the winding-based coverages:
+/// many coordinates on tile edges, on the centres and on the lines of a
+/// grid of `g × g` cells per pixel, the rest anywhere.
+#[cfg(test)]
+pub(crate) fn random_pieces(seed: u64, n: usize, g: u64) -> Vec<Piece> {
+    let mut x = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
+    let cell = 1.0 / g as f32;
+    let mut next = || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        let v = ((x >> 40) as f32) / (1u64 << 24) as f32;
+        match (x >> 20) % 8 {
+            0 => 0.0,
+            1 => 16.0,
+            2 => ((x >> 8) % (16 * g)) as f32 * cell + 0.5 * cell,
+            3 => ((x >> 8) % (16 * g + 1)) as f32 * cell,
+            _ => v * 16.0,
+        }
+    };
+    (0..n)
+        .map(|_| Piece {
+            p0: [next(), next()],
+            p1: [next(), next()],
+        })
+        .collect()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn random_pieces(seed: u64, n: usize) -> Vec<Piece> {
-        let mut x = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
-        let mut next = || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            let v = ((x >> 40) as f32) / (1u64 << 24) as f32;
-            // Tile edges, pixel centres and grid lines, as well as anywhere.
-            match (x >> 20) % 8 {
-                0 => 0.0,
-                1 => 16.0,
-                2 => ((x >> 8) % 16) as f32 + 0.5,
-                3 => ((x >> 8) % 17) as f32,
-                _ => v * 16.0,
-            }
-        };
-        (0..n)
-            .map(|_| Piece {
-                p0: [next(), next()],
-                p1: [next(), next()],
-            })
-            .collect()
-    }
-
     /// The GPU's per-pixel sum gives the row form's coverage exactly, for
     /// pieces on tile edges, pixel centres and grid lines.
     #[test]
     fn per_pixel_form_matches_rows() {
         for seed in 0..300u64 {
-            let pieces = random_pieces(seed, 1 + (seed as usize % 19));
+            let pieces = random_pieces(seed, 1 + (seed as usize % 19), 1);
             let backdrop = (seed % 5) as i32 - 2;
             for rule in [FillRule::NonZero, FillRule::EvenOdd] {
                 let mut out = [0.0f32; TILE_PIXELS];

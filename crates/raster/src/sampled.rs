@@ -50,9 +50,8 @@
 //! way; it draws strokes thinner than a pixel as hairlines, and flattens
 //! curves its own way.
 
-use crate::aliased::{first_column, frame, winding_inside};
+use crate::aliased::{tile_of_spans_by, winding_inside, winding_rows};
 use crate::bin::PathTiles;
-use crate::fixed::floor_i32;
 use crate::tile::{Piece, RowSpans, TILE, TILE_PIXELS};
 use strokex_encode::FillRule;
 
@@ -85,16 +84,6 @@ pub fn pixel_value(counts: [u32; SAMPLES]) -> u32 {
     v
 }
 
-/// A piece scaled to the tile's sub-pixel grid (exact: a power of two).
-#[inline]
-pub fn scaled(p: &Piece) -> Piece {
-    let s = SAMPLES as f32;
-    Piece {
-        p0: [p.p0[0] * s, p.p0[1] * s],
-        p1: [p.p1[0] * s, p.p1[1] * s],
-    }
-}
-
 /// Sampled coverage of a tile, row-major 16 × 16, and the span of each row
 /// outside which it is zero. A tile without pieces is its backdrop's,
 /// whole.
@@ -108,31 +97,8 @@ pub fn tile_coverage_sampled(
     // Per sub-row: the winding entering at the left edge, and the change
     // at each sub-column (aliased.rs's row form on the scaled pieces).
     let mut row_start = [backdrop; N];
-    let mut steps = [[0i32; N + 1]; N];
-    for p in pieces {
-        let p = scaled(p);
-        for (q, d) in [(p.p0, -1), (p.p1, 1)] {
-            if q[0] == 0.0 {
-                for (r, w) in row_start.iter_mut().enumerate() {
-                    if q[1] < r as f32 + 0.5 {
-                        *w += d;
-                    }
-                }
-            }
-        }
-        let (s, top, bot) = frame(&p);
-        if top[1] == bot[1] {
-            continue;
-        }
-        let r0 = floor_i32(top[1]).clamp(0, N as i32 - 1) as usize;
-        let r1 = (-floor_i32(-bot[1]) - 1).clamp(0, N as i32 - 1) as usize;
-        for (r, row) in steps.iter_mut().enumerate().take(r1 + 1).skip(r0) {
-            let cy = r as f32 + 0.5;
-            if top[1] < cy && cy <= bot[1] {
-                row[first_column(top, bot, cy, N)] += s;
-            }
-        }
-    }
+    let mut steps = [0i32; N * (N + 1)];
+    winding_rows(pieces, SAMPLES as f32, N, &mut row_start, &mut steps);
     for r in 0..T {
         let mut counts = [[0u32; SAMPLES]; T];
         for j in 0..SAMPLES {
@@ -140,7 +106,7 @@ pub fn tile_coverage_sampled(
             let mut w = row_start[sr];
             for (c, count) in counts.iter_mut().enumerate() {
                 for i in 0..SAMPLES {
-                    w += steps[sr][c * SAMPLES + i];
+                    w += steps[sr * (N + 1) + c * SAMPLES + i];
                     count[j] += u32::from(winding_inside(w, rule));
                 }
             }
@@ -173,43 +139,21 @@ pub fn tile_of_spans(
     out: &mut [f32; TILE_PIXELS],
     spans: &mut RowSpans,
 ) -> bool {
-    let Some(t) = tiles.tile(tx, ty) else {
-        return false;
-    };
-    if t.count == 0 && !winding_inside(t.backdrop, rule) {
-        return false;
-    }
-    tile_coverage_sampled(tiles.tile_pieces(t), t.backdrop, rule, out, spans);
-    true
+    tile_of_spans_by(tile_coverage_sampled, tiles, tx, ty, rule, out, spans)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::aliased::piece_centre_winding;
+    use crate::aliased::{piece_centre_winding, random_pieces};
 
-    fn random_pieces(seed: u64, n: usize) -> Vec<Piece> {
-        let mut x = seed.wrapping_mul(0x9e37_79b9_7f4a_7c15) | 1;
-        let mut next = || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            let v = ((x >> 40) as f32) / (1u64 << 24) as f32;
-            // Tile edges, sub-pixel centres and grid lines, and anywhere.
-            match (x >> 20) % 8 {
-                0 => 0.0,
-                1 => 16.0,
-                2 => ((x >> 8) % 64) as f32 * 0.25 + 0.125,
-                3 => ((x >> 8) % 65) as f32 * 0.25,
-                _ => v * 16.0,
-            }
-        };
-        (0..n)
-            .map(|_| Piece {
-                p0: [next(), next()],
-                p1: [next(), next()],
-            })
-            .collect()
+    /// A piece scaled to the tile's sub-pixel grid (exact: a power of two).
+    fn scaled(p: &Piece) -> Piece {
+        let s = SAMPLES as f32;
+        Piece {
+            p0: [p.p0[0] * s, p.p0[1] * s],
+            p1: [p.p1[0] * s, p.p1[1] * s],
+        }
     }
 
     /// The GPU's per-pixel form (16 windings, each the sum over the tile's
@@ -218,7 +162,7 @@ mod tests {
     #[test]
     fn per_pixel_form_matches_rows() {
         for seed in 0..200u64 {
-            let pieces = random_pieces(seed, 1 + (seed as usize % 23));
+            let pieces = random_pieces(seed, 1 + (seed as usize % 23), SAMPLES as u64);
             let backdrop = (seed % 5) as i32 - 2;
             for rule in [FillRule::NonZero, FillRule::EvenOdd] {
                 let mut out = [0.0f32; TILE_PIXELS];
