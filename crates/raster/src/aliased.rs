@@ -43,7 +43,7 @@
 
 use crate::bin::PathTiles;
 use crate::fixed::floor_i32;
-use crate::tile::{Piece, RowSpans, TILE, TILE_PIXELS};
+use crate::tile::{row_span, Piece, RowSpans, TILE, TILE_PIXELS};
 use strokex_encode::FillRule;
 
 const T: usize = TILE as usize;
@@ -183,11 +183,7 @@ pub fn tile_coverage_aliased(
                 last = c + 1;
             }
         }
-        spans[r] = if first < last {
-            (first as u8, last as u8)
-        } else {
-            (0, 0)
-        };
+        spans[r] = row_span(first, last);
     }
 }
 

@@ -45,7 +45,7 @@ use crate::overlap::{
     edge_ends, flat_touches, overlap_coverage, touch_range, Frame, RowCache, MAX_TOUCH,
 };
 use crate::piece::{piece_frame, ramp_mean, x_at};
-use crate::tile::{Piece, RowSpans, TILE, TILE_PIXELS};
+use crate::tile::{row_span, Piece, RowSpans, TILE, TILE_PIXELS};
 use std::cell::RefCell;
 use strokex_encode::FillRule;
 
@@ -470,11 +470,7 @@ fn coverage_rows(
             first = first.min(hi);
             last = T;
         }
-        spans[r] = if first < last {
-            (first as u8, last as u8)
-        } else {
-            (0, 0)
-        };
+        spans[r] = row_span(first, last);
     }
 }
 

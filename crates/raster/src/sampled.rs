@@ -52,7 +52,7 @@
 
 use crate::aliased::{tile_of_spans_by, winding_inside, winding_rows};
 use crate::bin::PathTiles;
-use crate::tile::{Piece, RowSpans, TILE, TILE_PIXELS};
+use crate::tile::{row_span, Piece, RowSpans, TILE, TILE_PIXELS};
 use strokex_encode::FillRule;
 
 const T: usize = TILE as usize;
@@ -120,11 +120,7 @@ pub fn tile_coverage_sampled(
                 last = c + 1;
             }
         }
-        spans[r] = if first < last {
-            (first as u8, last as u8)
-        } else {
-            (0, 0)
-        };
+        spans[r] = row_span(first, last);
     }
 }
 

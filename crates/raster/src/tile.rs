@@ -21,3 +21,13 @@ pub const TILE_PIXELS: usize = (TILE * TILE) as usize;
 /// Per pixel row, the columns `[start, end)` outside which a tile's
 /// coverage is zero, so compositing can skip them.
 pub type RowSpans = [(u8, u8); TILE as usize];
+
+/// The span `[start, end)` of `first..last` as a [`RowSpans`] entry, `(0, 0)`
+/// when empty (`first >= last`).
+pub fn row_span(first: usize, last: usize) -> (u8, u8) {
+    if first < last {
+        (first as u8, last as u8)
+    } else {
+        (0, 0)
+    }
+}
