@@ -206,8 +206,15 @@ pub(crate) fn tile_of_spans_by(
     let Some(t) = tiles.tile(tx, ty) else {
         return false;
     };
-    if t.count == 0 && !winding_inside(t.backdrop, rule) {
-        return false;
+    if t.count == 0 {
+        if !winding_inside(t.backdrop, rule) {
+            return false;
+        }
+        // Covered whole: every sample inside (1.0 is also the sampled
+        // value 255 · INV_255, rounded), without walking the grid.
+        out.fill(1.0);
+        spans.fill((0, TILE as u8));
+        return true;
     }
     coverage(tiles.tile_pieces(t), t.backdrop, rule, out, spans);
     true

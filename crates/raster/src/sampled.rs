@@ -236,5 +236,8 @@ mod tests {
         assert_eq!(pixel_value([3, 3, 3, 3]), 192);
         assert_eq!(pixel_value([4, 4, 4, 3]), 240);
         assert_eq!(INV_255, 1.0 / 255.0);
+        // A tile inside with no pieces is filled with 1.0 without the grid
+        // (`aliased::tile_of_spans_by`): the same value.
+        assert_eq!(pixel_value([4, 4, 4, 4]) as f32 * INV_255, 1.0);
     }
 }

@@ -314,7 +314,8 @@ fn aliased_paths_are_the_cpus_bytes_on_the_gpu() {
 /// Paths covered by tiny-skia's 4 x 4 samples (`strokex_raster::sampled`,
 /// `sampled_coverage` in `fine.wgsl`) on the files of `testdata/` whose
 /// edges and paints that mode changes (fills, strokes, overlaps, clips,
-/// crispEdges beside it): the GPU gives the CPU twin's bytes exactly, and
+/// masks and blended groups, crispEdges beside it): the GPU gives the CPU
+/// twin's bytes exactly, and
 /// the mode does change the bytes from exact area.
 #[test]
 fn sampled_paths_are_the_cpus_bytes_on_the_gpu() {
@@ -329,6 +330,8 @@ fn sampled_paths_are_the_cpus_bytes_on_the_gpu() {
         "stroke",
         "overlap",
         "clip",
+        "mask",
+        "blend",
         "shape-rendering",
     ] {
         svgs(&workspace().join("testdata").join(dir), &mut files);
