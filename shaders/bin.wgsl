@@ -45,6 +45,12 @@ struct Config {
     n_tiles: u32,
     // Workgroups along x of the 2-D grid of the per-line and per-tile passes.
     groups_x: u32,
+    // The band of tile rows [row0, row1) binned in this run (bin.rs
+    // bin_line_rows; the whole grid when the scene is one band).
+    row0: u32,
+    row1: u32,
+    _pad0: u32,
+    _pad1: u32,
 }
 
 // rust: crate::gpu::GpuLine
@@ -193,17 +199,20 @@ fn cut_to(p: vec2<f32>, a: vec2<f32>, b: vec2<f32>, axis: u32, lo: f32, hi: f32)
     return p;
 }
 
-// bin_line in bin.rs: the tile DDA for one clipped line (x in 0..=width).
+// bin_line_rows in bin.rs: the tile DDA for one clipped line (x in
+// 0..=width), in the band's rows.
 fn bin_line(a: vec2<f32>, b: vec2<f32>) {
     if config.tiles_x == 0u {
         return;
     }
     let kr = tile_range(min(a.y, b.y), max(a.y, b.y), config.tiles_y);
-    if kr.x > kr.y {
+    let k0 = max(kr.x, i32(config.row0));
+    let k1 = min(kr.y, i32(config.row1) - 1);
+    if k0 > k1 {
         return;
     }
     let last_col = config.tiles_x - 1u;
-    for (var k = u32(kr.x); k <= u32(kr.y); k += 1u) {
+    for (var k = u32(k0); k <= u32(k1); k += 1u) {
         let y0 = f32(k * 16u);
         let y1 = y0 + TILE;
         let s = cut_to(a, a, b, 1u, y0, y1);

@@ -51,7 +51,9 @@ struct Config {
     groups_x: u32,
     // 1: premultiplied output (an image the scene paints), 0: straight.
     premultiplied: u32,
-    _pad: u32,
+    // The first tile row of the band drawn in this run; tiles_y is the
+    // band's row count (the image's rows when the scene is one band).
+    row0: u32,
     bg: vec4<f32>,
 }
 
@@ -1404,7 +1406,7 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) l
         return;
     }
     let tx = tile_ix % config.tiles_x;
-    let ty = tile_ix / config.tiles_x;
+    let ty = config.row0 + tile_ix / config.tiles_x;
     let c = lid % 16u;
     let r = lid / 16u;
     let px = tx * 16u + c;

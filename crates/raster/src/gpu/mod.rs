@@ -17,6 +17,20 @@
 //!    back in 2 ([`crate::scene::group_bboxes`], as on the CPU); `fine.wgsl`
 //!    runs one workgroup per tile and writes RGBA8, which is read back.
 //!
+//! # Bands
+//!
+//! Passes 2–4 run once per band of tile rows, planned as the CPU twin
+//! plans them ([`crate::band::plan_bands`], at most about
+//! [`GPU_PIECE_BUDGET`] pieces a band): `bin.wgsl` bins each line only into
+//! the band's rows (`row0..row1`, [`crate::bin::bin_line_rows`]'s cut, so
+//! every piece is the one a single pass makes), the tile and piece buffers
+//! are the band's, and `fine.wgsl` draws the band's tiles (`row0`) into the
+//! one output image. A scene within the budget is one band, as before; a
+//! larger one no longer needs its whole piece buffer in one storage binding
+//! (the 10⁶-line stroke needed 342 MB and fell back to the CPU twin).
+//! The lines, paints, stops, images and the output stay for the whole
+//! render.
+//!
 //! # Buffers shared with WGSL
 //!
 //! [`BinConfig`], [`FineConfig`], [`GpuLine`] and [`GpuPath`] mirror the
@@ -46,6 +60,9 @@ use strokex_gpu::bind::{
 use strokex_gpu::{shaders, Gpu, GpuError};
 use wgpu::util::DeviceExt;
 
+use core::ops::Range;
+
+use crate::band::plan_bands;
 use crate::line::{AsLine, LineSource};
 use crate::render::{background_premul, check_size, warnings};
 use crate::scene::{flatten_scene, group_bboxes, FlatScene};
@@ -55,7 +72,13 @@ use crate::{Image, RasterError, Rendered};
 /// A scene that needs more is [`RasterError::DeviceLimit`].
 pub const MAX_LAYERS: u32 = 8;
 
-/// `Config` of `bin.wgsl`, 32 bytes.
+/// Pieces one band of the GPU rasterizer may hold (upper bound, as
+/// planned by [`crate::band::plan_bands`]): 2²¹ pieces are 32 MiB of piece
+/// buffer. Larger than the CPU's [`crate::band::PIECE_BUDGET`], since every
+/// band costs a pass over all the scene's lines and two readbacks.
+pub const GPU_PIECE_BUDGET: u64 = 1 << 21;
+
+/// `Config` of `bin.wgsl`, 48 bytes.
 #[derive(Clone, Copy, Debug, PartialEq, Default, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 pub struct BinConfig {
@@ -69,6 +92,11 @@ pub struct BinConfig {
     /// Workgroups along x of the 2-D grid of the per-line and per-tile
     /// passes.
     pub groups_x: u32,
+    /// The band of tile rows `[row0, row1)` binned in this run.
+    pub row0: u32,
+    pub row1: u32,
+    pub _pad0: u32,
+    pub _pad1: u32,
 }
 
 /// `Config` of `fine.wgsl`, 48 bytes.
@@ -84,7 +112,8 @@ pub struct FineConfig {
     /// 1: write premultiplied RGBA8 (an image the scene paints); 0:
     /// un-premultiplied (the output).
     pub premultiplied: u32,
-    pub _pad: u32,
+    /// The band's first tile row; `tiles_y` is its row count.
+    pub row0: u32,
     /// Premultiplied background.
     pub bg: [f32; 4],
 }
@@ -136,6 +165,8 @@ pub struct GpuRasterStats {
     pub lines: u64,
     pub tiles: u64,
     pub pieces: u64,
+    /// Bands of tile rows the scene was drawn in (1 within the budget).
+    pub bands: u64,
 }
 
 fn gpu_err(e: GpuError) -> RasterError {
@@ -298,7 +329,24 @@ impl GpuRasterizer {
     where
         S: LineSource + ?Sized,
     {
-        self.render_as(gpu, enc, lines, background, false)
+        self.render_as(gpu, enc, lines, background, false, GPU_PIECE_BUDGET)
+    }
+
+    /// [`Self::render`] with the bands planned for at most about `budget`
+    /// pieces each; the bytes do not depend on it. For tests.
+    #[doc(hidden)]
+    pub fn render_with_budget<S>(
+        &self,
+        gpu: &Gpu,
+        enc: &Encoding,
+        lines: &S,
+        background: Option<[u8; 4]>,
+        budget: u64,
+    ) -> Result<(Rendered, GpuRasterStats), RasterError>
+    where
+        S: LineSource + ?Sized,
+    {
+        self.render_as(gpu, enc, lines, background, false, budget)
     }
 
     /// [`Self::render`] writing premultiplied RGBA8, the bytes an image
@@ -312,7 +360,7 @@ impl GpuRasterizer {
     where
         S: LineSource + ?Sized,
     {
-        self.render_as(gpu, enc, lines, None, true)
+        self.render_as(gpu, enc, lines, None, true, GPU_PIECE_BUDGET)
     }
 
     fn render_as<S>(
@@ -322,6 +370,7 @@ impl GpuRasterizer {
         lines: &S,
         background: Option<[u8; 4]>,
         premultiplied: bool,
+        budget: u64,
     ) -> Result<(Rendered, GpuRasterStats), RasterError>
     where
         S: LineSource + ?Sized,
@@ -335,9 +384,13 @@ impl GpuRasterizer {
                 scene.max_depth
             )));
         }
+        // The CPU twin's band plan (`crate::band`), with a larger budget:
+        // each band costs the GPU a pass over every line and two readbacks.
+        let plan = plan_bands(scene.paths.len(), lines, crate::Grid::new(w, h), budget)?;
         let flat = flat_lines(&scene, lines)?;
         let bg = background_premul(background);
-        let (image, stats) = self.run(gpu, &scene, &flat, (w, h), bg, premultiplied)?;
+        let (image, stats) =
+            self.run(gpu, &scene, &flat, &plan.bands, (w, h), bg, premultiplied)?;
         Ok((
             Rendered {
                 image,
@@ -347,11 +400,13 @@ impl GpuRasterizer {
         ))
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn run(
         &self,
         gpu: &Gpu,
         scene: &FlatScene,
         lines: &[GpuLine],
+        bands: &[Range<u32>],
         (w, h): (u32, u32),
         bg: [f32; 4],
         premultiplied: bool,
@@ -360,11 +415,6 @@ impl GpuRasterizer {
         let grid = crate::Grid::new(w, h);
         let n_paths = scene.paths.len() as u32;
         let line_groups = groups_for(lines.len() as u64, 256, max_dim)?;
-        let tile_groups = groups_for(
-            u64::from(grid.tiles_x) * u64::from(grid.tiles_y),
-            1,
-            max_dim,
-        )?;
         let out_bytes = u64::from(w) * u64::from(h) * 4;
         let image_words = image_buffer_words(scene);
         for (what, size) in [
@@ -393,24 +443,109 @@ impl GpuRasterizer {
                 },
             })
             .collect();
+        let storage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC;
+        // Held for the whole render: the lines, the scene's paints, stops
+        // and images, and the output image. Per band: the path boxes, its
+        // tiles and pieces.
+        let (line_buf, paint_buf, stop_buf, image_buf, out_buf) = gpu
+            .scoped("raster: scene buffers", |device| {
+                (
+                    upload(device, "lines", bytemuck::cast_slice(lines), storage),
+                    upload(
+                        device,
+                        "paints",
+                        bytemuck::cast_slice(&scene.paints),
+                        storage,
+                    ),
+                    upload(device, "stops", bytemuck::cast_slice(&scene.stops), storage),
+                    upload(
+                        device,
+                        "scene images",
+                        bytemuck::cast_slice(&image_buffer(scene)),
+                        storage,
+                    ),
+                    zeroed(device, "image", out_bytes),
+                )
+            })
+            .map_err(gpu_err)?;
+        let mut stats = GpuRasterStats {
+            lines: lines.len() as u64,
+            ..GpuRasterStats::default()
+        };
+        for band in bands {
+            let (tiles, pieces) = self.run_band(
+                gpu,
+                scene,
+                &paths,
+                band.clone(),
+                BandBuffers {
+                    lines: &line_buf,
+                    n_lines: lines.len() as u32,
+                    paints: &paint_buf,
+                    stops: &stop_buf,
+                    images: &image_buf,
+                    out: &out_buf,
+                },
+                (grid, line_groups, max_dim),
+                bg,
+                premultiplied,
+            )?;
+            stats.tiles += tiles;
+            stats.pieces += pieces;
+            stats.bands += 1;
+        }
+        let bytes = gpu
+            .read_bytes(&out_buf, out_bytes, "image")
+            .map_err(gpu_err)?;
+        Ok((
+            Image {
+                width: w,
+                height: h,
+                rgba: bytes,
+            },
+            stats,
+        ))
+    }
+
+    /// Bins the tile rows `band` of the scene and draws them into the
+    /// output image (`bin.wgsl`'s `row0..row1`, `fine.wgsl`'s `row0`);
+    /// returns the band's tiles and pieces.
+    #[allow(clippy::too_many_arguments)]
+    fn run_band(
+        &self,
+        gpu: &Gpu,
+        scene: &FlatScene,
+        paths: &[GpuPath],
+        band: Range<u32>,
+        bufs: BandBuffers<'_>,
+        (grid, line_groups, max_dim): (crate::Grid, (u32, u32), u32),
+        bg: [f32; 4],
+        premultiplied: bool,
+    ) -> Result<(u64, u64), RasterError> {
+        let n_paths = paths.len() as u32;
+        let band_rows = band.end - band.start;
+        let tile_groups = groups_for(u64::from(grid.tiles_x) * u64::from(band_rows), 1, max_dim)?;
         let mut config = BinConfig {
-            n_lines: lines.len() as u32,
+            n_lines: bufs.n_lines,
             n_paths,
-            width: w,
-            height: h,
+            width: grid.width,
+            height: grid.height,
             tiles_x: grid.tiles_x,
             tiles_y: grid.tiles_y,
             n_tiles: 0,
             groups_x: line_groups.0,
+            row0: band.start,
+            row1: band.end,
+            _pad0: 0,
+            _pad1: 0,
         };
         let storage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC;
         let uniform = wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST;
 
-        // Pass 2: boxes and tile allocation.
-        let (path_buf, totals_buf, line_buf, config_buf) = gpu
+        // Pass 2: boxes and tile allocation, within the band.
+        let (path_buf, totals_buf, config_buf) = gpu
             .scoped("binning: boxes", |device| {
-                let line_buf = upload(device, "lines", bytemuck::cast_slice(lines), storage);
-                let path_buf = upload(device, "paths", bytemuck::cast_slice(&paths), storage);
+                let path_buf = upload(device, "paths", bytemuck::cast_slice(paths), storage);
                 let totals_buf = zeroed(device, "totals", 16);
                 let config_buf = upload(device, "bin config", bytemuck::bytes_of(&config), uniform);
                 let dummy = zeroed(device, "no tiles yet", 16);
@@ -420,7 +555,7 @@ impl GpuRasterizer {
                     &self.bin_layout,
                     &[
                         &config_buf,
-                        &line_buf,
+                        bufs.lines,
                         &path_buf,
                         &dummy,
                         &dummy,
@@ -431,7 +566,7 @@ impl GpuRasterizer {
                 dispatch(&mut ce, &self.bbox, &bg1, line_groups);
                 dispatch(&mut ce, &self.alloc, &bg1, (1, 1));
                 gpu.queue.submit([ce.finish()]);
-                (path_buf, totals_buf, line_buf, config_buf)
+                (path_buf, totals_buf, config_buf)
             })
             .map_err(gpu_err)?;
         let totals = gpu
@@ -456,126 +591,107 @@ impl GpuRasterizer {
             .map_err(gpu_err)?;
         let backdrop_groups = groups_for(n_tiles, 256, max_dim)?;
 
-        // Pass 3: pieces and backdrops. Pass 4: fine.
+        // Pass 3: pieces and backdrops. Pass 4: fine, the band's tiles.
         let mut cmds = scene.cmds.clone();
         let path_boxes: Vec<[u32; 4]> = gpu_paths.iter().map(|p| p.bbox).collect();
         group_bboxes(&mut cmds, &path_boxes);
         let fine_config = FineConfig {
-            width: w,
-            height: h,
+            width: grid.width,
+            height: grid.height,
             tiles_x: grid.tiles_x,
-            tiles_y: grid.tiles_y,
+            tiles_y: band_rows,
             n_cmds: cmds.len() as u32,
             groups_x: tile_groups.0,
             premultiplied: u32::from(premultiplied),
-            _pad: 0,
+            row0: band.start,
             bg,
         };
-        let out_buf = gpu
-            .scoped("binning: pieces, and fine", |device| {
-                let tile_buf = zeroed(device, "tiles", n_tiles * TILE_BYTES);
-                let piece_buf = zeroed(device, "pieces", n_pieces * PIECE_BYTES);
-                config.n_tiles = n_tiles as u32;
-                config.groups_x = line_groups.0;
-                gpu.queue
-                    .write_buffer(&config_buf, 0, bytemuck::bytes_of(&config));
-                let mut backdrop_config = config;
-                backdrop_config.groups_x = backdrop_groups.0;
-                let backdrop_config_buf = upload(
-                    device,
-                    "backdrop config",
-                    bytemuck::bytes_of(&backdrop_config),
-                    uniform,
-                );
-                let bg2 = bind_in_order(
-                    device,
-                    "bin bindings",
-                    &self.bin_layout,
-                    &[
-                        &config_buf,
-                        &line_buf,
-                        &path_buf,
-                        &tile_buf,
-                        &piece_buf,
-                        &totals_buf,
-                    ],
-                );
-                let bg3 = bind_in_order(
-                    device,
-                    "bin bindings",
-                    &self.bin_layout,
-                    &[
-                        &backdrop_config_buf,
-                        &line_buf,
-                        &path_buf,
-                        &tile_buf,
-                        &piece_buf,
-                        &totals_buf,
-                    ],
-                );
-                let cmd_buf = upload(device, "cmds", bytemuck::cast_slice(&cmds), storage);
-                let paint_buf = upload(
-                    device,
-                    "paints",
-                    bytemuck::cast_slice(&scene.paints),
-                    storage,
-                );
-                let stop_buf = upload(device, "stops", bytemuck::cast_slice(&scene.stops), storage);
-                let image_buf = upload(
-                    device,
-                    "scene images",
-                    bytemuck::cast_slice(&image_buffer(scene)),
-                    storage,
-                );
-                let fine_config_buf = upload(
-                    device,
-                    "fine config",
-                    bytemuck::bytes_of(&fine_config),
-                    uniform,
-                );
-                let out_buf = zeroed(device, "image", out_bytes);
-                let bg4 = bind_in_order(
-                    device,
-                    "fine bindings",
-                    &self.fine_layout,
-                    &[
-                        &fine_config_buf,
-                        &cmd_buf,
-                        &path_buf,
-                        &tile_buf,
-                        &piece_buf,
-                        &paint_buf,
-                        &stop_buf,
-                        &out_buf,
-                        &image_buf,
-                    ],
-                );
-                let mut ce = device.create_command_encoder(&Default::default());
-                dispatch(&mut ce, &self.count, &bg2, line_groups);
-                dispatch(&mut ce, &self.starts, &bg2, (1, 1));
-                dispatch(&mut ce, &self.scatter, &bg2, line_groups);
-                dispatch(&mut ce, &self.backdrop, &bg3, backdrop_groups);
-                dispatch(&mut ce, &self.fine, &bg4, tile_groups);
-                gpu.queue.submit([ce.finish()]);
-                out_buf
-            })
-            .map_err(gpu_err)?;
-        let bytes = gpu
-            .read_bytes(&out_buf, out_bytes, "image")
-            .map_err(gpu_err)?;
-        Ok((
-            Image {
-                width: w,
-                height: h,
-                rgba: bytes,
-            },
-            GpuRasterStats {
-                lines: lines.len() as u64,
-                tiles: n_tiles,
-                pieces: n_pieces,
-            },
-        ))
+        gpu.scoped("binning: pieces, and fine", |device| {
+            let tile_buf = zeroed(device, "tiles", n_tiles * TILE_BYTES);
+            let piece_buf = zeroed(device, "pieces", n_pieces * PIECE_BYTES);
+            config.n_tiles = n_tiles as u32;
+            config.groups_x = line_groups.0;
+            gpu.queue
+                .write_buffer(&config_buf, 0, bytemuck::bytes_of(&config));
+            let mut backdrop_config = config;
+            backdrop_config.groups_x = backdrop_groups.0;
+            let backdrop_config_buf = upload(
+                device,
+                "backdrop config",
+                bytemuck::bytes_of(&backdrop_config),
+                uniform,
+            );
+            let bg2 = bind_in_order(
+                device,
+                "bin bindings",
+                &self.bin_layout,
+                &[
+                    &config_buf,
+                    bufs.lines,
+                    &path_buf,
+                    &tile_buf,
+                    &piece_buf,
+                    &totals_buf,
+                ],
+            );
+            let bg3 = bind_in_order(
+                device,
+                "bin bindings",
+                &self.bin_layout,
+                &[
+                    &backdrop_config_buf,
+                    bufs.lines,
+                    &path_buf,
+                    &tile_buf,
+                    &piece_buf,
+                    &totals_buf,
+                ],
+            );
+            let cmd_buf = upload(device, "cmds", bytemuck::cast_slice(&cmds), storage);
+            let fine_config_buf = upload(
+                device,
+                "fine config",
+                bytemuck::bytes_of(&fine_config),
+                uniform,
+            );
+            let bg4 = bind_in_order(
+                device,
+                "fine bindings",
+                &self.fine_layout,
+                &[
+                    &fine_config_buf,
+                    &cmd_buf,
+                    &path_buf,
+                    &tile_buf,
+                    &piece_buf,
+                    bufs.paints,
+                    bufs.stops,
+                    bufs.out,
+                    bufs.images,
+                ],
+            );
+            let mut ce = device.create_command_encoder(&Default::default());
+            dispatch(&mut ce, &self.count, &bg2, line_groups);
+            dispatch(&mut ce, &self.starts, &bg2, (1, 1));
+            dispatch(&mut ce, &self.scatter, &bg2, line_groups);
+            dispatch(&mut ce, &self.backdrop, &bg3, backdrop_groups);
+            dispatch(&mut ce, &self.fine, &bg4, tile_groups);
+            gpu.queue.submit([ce.finish()]);
+        })
+        .map_err(gpu_err)?;
+        Ok((n_tiles, n_pieces))
     }
+}
+
+/// The buffers every band of one render reads or writes.
+#[derive(Clone, Copy)]
+struct BandBuffers<'a> {
+    lines: &'a wgpu::Buffer,
+    n_lines: u32,
+    paints: &'a wgpu::Buffer,
+    stops: &'a wgpu::Buffer,
+    images: &'a wgpu::Buffer,
+    out: &'a wgpu::Buffer,
 }
 
 /// Words of the scene's image buffer: a 4-word table entry per image, then
