@@ -277,12 +277,19 @@ impl Builder {
         }
     }
 
+    /// A builder for a scene drawn inside this one (an offscreen scene, a
+    /// mask, a clip), covering anti-aliased paths as this one does.
+    fn nested(&self, w: u32, h: u32, clip_mode: bool) -> Builder {
+        let mut sub = Builder::new(w, h, clip_mode);
+        sub.smooth = self.smooth;
+        sub
+    }
+
     /// A sub-builder for an offscreen scene of `w × h` pixels, with its
     /// root group open (index 0).
     fn offscreen(&self, w: u32, h: u32) -> (Builder, u32) {
-        let mut sub = Builder::new(w, h, false);
+        let mut sub = self.nested(w, h, false);
         sub.skip_unseen = self.skip_unseen;
-        sub.smooth = self.smooth;
         let root = sub.out.begin_group(Group::plain());
         (sub, root)
     }
@@ -414,8 +421,7 @@ impl Builder {
         while let Some(m) = next {
             let name = || format!("mask {}", m.id());
             let region = ts.to_f32().ok_or_else(|| non_finite(name(), "transform"))?;
-            let mut sub = Builder::new(self.out.enc.width, self.out.enc.height, false);
-            sub.smooth = self.smooth;
+            let mut sub = self.nested(self.out.enc.width, self.out.enc.height, false);
             let root = sub.out.begin_group(Group::plain());
             let draws_at = sub.out.enc.draws.len();
             for child in m.root().children() {
@@ -792,8 +798,7 @@ impl Builder {
         if base.to_f32().is_none() {
             return Err(non_finite(format!("clipPath {}", clip.id()), "transform"));
         }
-        let mut sub = Builder::new(self.out.enc.width, self.out.enc.height, true);
-        sub.smooth = self.smooth;
+        let mut sub = self.nested(self.out.enc.width, self.out.enc.height, true);
         sub.group_at(clip.root(), base, walk)?;
         let inner = match clip.clip_path() {
             Some(c2) => Some(Box::new(self.clip(c2, group_base, walk)?)),
