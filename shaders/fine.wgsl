@@ -1,7 +1,8 @@
 // Fine rasterization and compositing: one workgroup per 16 x 16 tile, one
 // invocation per pixel, each running the scene's command stream less the
 // commands whose box misses the tile: draws, and groups and clips whole
-// (culled 256 commands at a time by the workgroup together).
+// (the tile's list, `tile_cmds`, made on the host; no workgroup memory, no
+// barrier).
 //
 // The GPU twin of crates/raster/src/composite.rs (`run_tile`, the command
 // interpreter: groups, clips, masks), crates/raster/src/blend.rs (`blend`,
@@ -14,7 +15,7 @@
 // (`color_at`) and crates/raster/src/bytes.rs (`to_byte`, `from_byte`,
 // `round_pixel`, `mask_value`, `masked`, `store`: layers and masks held as
 // resvg's bytes, the steps that decide a rounding in shared/softfloat.wgsl).
-// The invocations share only the culled command list; the fixed-point sums
+// The invocations share nothing; the fixed-point sums
 // make the result independent of the order of a tile's pieces, which
 // bin.wgsl leaves to thread timing.
 //
@@ -35,6 +36,8 @@
 //   Paint   6 x vec4, 96 bytes                                = paint::PaintRecord
 //   stops   2 x vec4<f32> per stop: [offset, 0, 0, 0], straight colour
 //   out     one u32 per pixel, RGBA8 little-endian, un-premultiplied
+//   tile_cmds  u32: per band tile t, words t, t + 1 bound its command
+//           indices, which follow     = scene::tile_command_lists
 //
 // twin: crates/raster/src/fine.rs
 
@@ -105,6 +108,9 @@ struct Paint {
 // (offset in u32 words from the start of this buffer; width 0: paints
 // nothing), then the pixels, premultiplied RGBA8 one u32 each.
 @group(0) @binding(8) var<storage, read> images: array<u32>;
+// Per tile of the band, its commands (scene::tile_command_lists): words t
+// and t + 1 bound tile t's indices into `cmds`, which follow the ranges.
+@group(0) @binding(9) var<storage, read> tile_cmds: array<u32>;
 
 const CMD_DRAW: u32 = 0u; // rust: crate::scene::CMD_DRAW
 const CMD_BEGIN: u32 = 1u; // rust: crate::scene::CMD_BEGIN
@@ -788,22 +794,77 @@ fn crossing(a0: RowSeg, b0: RowSeg) -> f32 {
     return -1.0;
 }
 
-fn winding_left(start: u32, count: u32, backdrop: i32, c: f32, r: u32, ym: f32) -> i32 {
-    var w = backdrop;
-    for (var j = start; j < start + count; j += 1u) {
-        let p = pieces[j];
-        if p.x == 0.0 && p.y < ym {
-            w -= 1;
-        }
-        if p.z == 0.0 && p.w < ym {
-            w += 1;
-        }
-        let s = row_seg(p, r);
-        if s.ok && s.hi < c && s.top.y < ym && s.bot.y > ym {
-            w += i32(s.sign);
+// The first slab k (of the m - 1 between sorted cuts) whose midpoint
+// 0.5 * (cuts[k] + cuts[k + 1]) exceeds v (reaches v when `reach`), m - 1
+// where none does. The midpoints do not decrease with k (rounding is
+// monotone), so a binary search finds it.
+fn first_slab(cuts: ptr<function, array<f32, 80>>, m: u32, v: f32, reach: bool) -> u32 {
+    var lo = 0u;
+    var hi = m - 1u;
+    while lo < hi {
+        let mid = (lo + hi) / 2u;
+        let ym = 0.5 * ((*cuts)[mid] + (*cuts)[mid + 1u]);
+        if ym > v || (reach && ym == v) {
+            hi = mid;
+        } else {
+            lo = mid + 1u;
         }
     }
-    return w;
+    return lo;
+}
+
+// A term of the winding left of the column that counts `d` at the slabs
+// whose midpoint ym has lo < ym < hi: added to `dw` as a step up at the
+// first such slab and down after the last (slabs with lo < ym for every
+// slab midpoint and hi above all of them go to `base` instead).
+fn add_left_term(cuts: ptr<function, array<f32, 80>>, m: u32, dw: ptr<function, array<i32, 80>>,
+                 base: ptr<function, i32>, lo: f32, hi: f32, d: i32) {
+    let ym_first = 0.5 * ((*cuts)[0] + (*cuts)[1]);
+    let ym_last = 0.5 * ((*cuts)[m - 2u] + (*cuts)[m - 1u]);
+    if !(lo < ym_last && hi > ym_first) {
+        return;
+    }
+    if lo < ym_first && hi > ym_last {
+        *base += d;
+        return;
+    }
+    let k0 = first_slab(cuts, m, lo, false);
+    let k1 = first_slab(cuts, m, hi, true);
+    if k0 < k1 {
+        (*dw)[k0] += d;
+        (*dw)[k1] -= d;
+    }
+}
+
+// overlap.rs: LeftWinding. The winding just left of column c at every
+// slab's midpoint (`base` plus the running sum of `dw` up to the slab):
+// the tile's backdrop, its left-edge ends above the midpoint, and the
+// pieces wholly left of the column in the row that span it. One pass over
+// the tile's pieces for all slabs; counting every term at every slab's
+// midpoint gives the same integers, but costs a pass per slab, and
+// lavapipe ends every loop of an invocation once all of them together
+// have run 65,535 iterations (Mesa's LP_MAX_TGSI_LOOP_ITERATIONS): a
+// dense tile's pixels then lost the slabs after the budget (gpu/mod.rs,
+// "lavapipe's loop budget").
+fn left_windings(start: u32, count: u32, backdrop: i32, c: f32, r: u32,
+                 cuts: ptr<function, array<f32, 80>>, m: u32, dw: ptr<function, array<i32, 80>>) -> i32 {
+    var base = backdrop;
+    // Above every midpoint: an end at y < ym counts at every slab.
+    let never = 3.0e38;
+    for (var j = start; j < start + count; j += 1u) {
+        let p = pieces[j];
+        if p.x == 0.0 {
+            add_left_term(cuts, m, dw, &base, p.y, never, -1);
+        }
+        if p.z == 0.0 {
+            add_left_term(cuts, m, dw, &base, p.w, never, 1);
+        }
+        let s = row_seg(p, r);
+        if s.ok && s.hi < c {
+            add_left_term(cuts, m, dw, &base, s.top.y, s.bot.y, i32(s.sign));
+        }
+    }
+    return base;
 }
 
 // overlap.rs: overlap_coverage; -1 where more than MAX_RELEVANT pieces
@@ -876,14 +937,16 @@ fn overlap_coverage(start: u32, count: u32, backdrop: i32, c: u32, r: u32, rule:
         }
     }
     var acc = 0i;
+    var dw: array<i32, 80>;
+    var w_left = left_windings(start, count, backdrop, cf, r, &cuts, m, &dw);
     for (var k = 0u; k + 1u < m; k += 1u) {
+        w_left += dw[k];
         let y0 = cuts[k];
         let y1 = cuts[k + 1u];
         if y1 <= y0 {
             continue;
         }
         let ym = 0.5 * (y0 + y1);
-        let w_left = winding_left(start, count, backdrop, cf, r, ym);
         var w_end = w_left;
         var xm: array<f32, 16>;
         for (var a = 0u; a < n; a += 1u) {
@@ -1393,12 +1456,6 @@ fn sampled_coverage(p: Path, tx: u32, ty: u32, c: u32, r: u32) -> f32 {
     return f32(v) * SAMPLED_INV_255;
 }
 
-// The commands of one chunk that this tile needs (every command but the
-// DRAWs whose box misses the tile), in stream order.
-var<workgroup> wg_list: array<u32, 256>;
-var<workgroup> wg_scan: array<u32, 256>;
-var<workgroup> wg_total: u32;
-
 @compute @workgroup_size(256)
 fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) lid: u32) {
     let tile_ix = wg.y * config.groups_x + wg.x;
@@ -1420,104 +1477,36 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) l
     // CPU twin jumps over such a group (`i += skip`); counting BEGINs and
     // ENDs reaches the same command, and works on the culled list.
     var skipping = 0u;
-    for (var chunk = 0u; chunk < config.n_cmds; chunk += 256u) {
-        // Cull: each invocation tests one command of the chunk; an ordered
-        // compaction (exclusive scan of the keep flags) lists the kept ones,
-        // so a DRAW whose path misses this tile costs its pixels nothing.
-        // Every command has a box (scene::group_bboxes): a group's or clip's
-        // closing command has its opener's, and its content lies inside
-        // it, so a group that misses the tile goes whole.
-        let ci = chunk + lid;
-        var keep = 0u;
-        if ci < config.n_cmds {
-            let t = cmds[ci];
-            let b = t.bbox;
-            if tx >= b.x && tx < b.z && ty >= b.y && ty < b.w {
-                keep = 1u;
-            }
-        }
-        wg_scan[lid] = keep;
-        workgroupBarrier();
-        for (var o = 1u; o < 256u; o <<= 1u) {
-            var x = wg_scan[lid];
-            if lid >= o {
-                x += wg_scan[lid - o];
-            }
-            workgroupBarrier();
-            wg_scan[lid] = x;
-            workgroupBarrier();
-        }
-        if keep == 1u {
-            wg_list[wg_scan[lid] - 1u] = ci;
-        }
-        if lid == 255u {
-            wg_total = wg_scan[255];
-        }
-        let total = workgroupUniformLoad(&wg_total);
-        for (var j = 0u; j < total; j += 1u) {
-            // A plain load: the barrier in the uniform load of `wg_total`
-            // already orders it after the list was written. (A uniform load
-            // here cost a barrier per command.)
-            let cmd = cmds[wg_list[j]];
-            switch cmd.tag {
-                case CMD_DRAW: {
-                    // Each of the path and its paint is loaded once.
-                    let path = paths[cmd.arg];
-                    let paint = paints[path.paint];
-                    if skipping == 0u && paint.head.x != PAINT_NOTHING {
-                        var k: f32;
-                        if (path.flags & PATH_ALIASED) != 0u {
-                            k = aliased_coverage(path, tx, ty, c, r);
-                        } else if (path.flags & PATH_SAMPLED) != 0u {
-                            k = sampled_coverage(path, tx, ty, c, r);
-                        } else {
-                            k = coverage(path, tx, ty, c, r);
-                        }
-                        if k > 0.0 {
-                            let s = paint_at(paint, pos.x, pos.y);
-                            var d = base;
-                            if depth > 0u {
-                                d = layers[depth - 1u];
-                            }
-                            let inv = 1.0 - s.w * k;
-                            d = s * k + d * inv;
-                            if depth > 0u {
-                                layers[depth - 1u] = d;
-                            } else {
-                                base = d;
-                            }
-                        }
-                    }
-                }
-                case CMD_BEGIN: {
-                    let b = cmd.bbox;
-                    if skipping > 0u {
-                        skipping += 1u;
-                    } else if (cmd.flags & FLAG_NEVER) != 0u || tx < b.x || tx >= b.z || ty < b.y || ty >= b.w {
-                        skipping = 1u;
-                    } else if (cmd.flags & FLAG_LAYER) != 0u {
-                        layers[depth] = vec4<f32>(0.0);
-                        depth += 1u;
-                    }
-                }
-                case CMD_BEGIN_CLIP, CMD_BEGIN_MASK: {
-                    if skipping > 0u {
-                        skipping += 1u;
+    // This tile's commands: every one whose box holds the tile, in stream
+    // order (scene.rs tile_command_lists, made on the host from the path
+    // boxes). No barrier: on lavapipe a workgroup that culled together in
+    // workgroup memory lost invocations (gpu/mod.rs, "lavapipe's loop
+    // budget").
+    let j1 = tile_cmds[tile_ix + 1u];
+    for (var j = tile_cmds[tile_ix]; j < j1; j += 1u) {
+        let cmd = cmds[tile_cmds[j]];
+        switch cmd.tag {
+            case CMD_DRAW: {
+                // Each of the path and its paint is loaded once.
+                let path = paths[cmd.arg];
+                let paint = paints[path.paint];
+                if skipping == 0u && paint.head.x != PAINT_NOTHING {
+                    var k: f32;
+                    if (path.flags & PATH_ALIASED) != 0u {
+                        k = aliased_coverage(path, tx, ty, c, r);
+                    } else if (path.flags & PATH_SAMPLED) != 0u {
+                        k = sampled_coverage(path, tx, ty, c, r);
                     } else {
-                        layers[depth] = vec4<f32>(0.0);
-                        depth += 1u;
+                        k = coverage(path, tx, ty, c, r);
                     }
-                }
-                case CMD_END: {
-                    if skipping > 0u {
-                        skipping -= 1u;
-                    } else if (cmd.flags & FLAG_LAYER) != 0u {
-                        depth -= 1u;
+                    if k > 0.0 {
+                        let s = paint_at(paint, pos.x, pos.y);
                         var d = base;
                         if depth > 0u {
                             d = layers[depth - 1u];
                         }
-                        d = store(cmd.arg, layers[depth], cmd.opacity, d);
+                        let inv = 1.0 - s.w * k;
+                        d = s * k + d * inv;
                         if depth > 0u {
                             layers[depth - 1u] = d;
                         } else {
@@ -1525,31 +1514,66 @@ fn main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) l
                         }
                     }
                 }
-                case CMD_END_CLIP, CMD_END_MASK: {
-                    if skipping > 0u {
-                        skipping -= 1u;
+            }
+            case CMD_BEGIN: {
+                let b = cmd.bbox;
+                if skipping > 0u {
+                    skipping += 1u;
+                } else if (cmd.flags & FLAG_NEVER) != 0u || tx < b.x || tx >= b.z || ty < b.y || ty >= b.w {
+                    skipping = 1u;
+                } else if (cmd.flags & FLAG_LAYER) != 0u {
+                    layers[depth] = vec4<f32>(0.0);
+                    depth += 1u;
+                }
+            }
+            case CMD_BEGIN_CLIP, CMD_BEGIN_MASK: {
+                if skipping > 0u {
+                    skipping += 1u;
+                } else {
+                    layers[depth] = vec4<f32>(0.0);
+                    depth += 1u;
+                }
+            }
+            case CMD_END: {
+                if skipping > 0u {
+                    skipping -= 1u;
+                } else if (cmd.flags & FLAG_LAYER) != 0u {
+                    depth -= 1u;
+                    var d = base;
+                    if depth > 0u {
+                        d = layers[depth - 1u];
+                    }
+                    d = store(cmd.arg, layers[depth], cmd.opacity, d);
+                    if depth > 0u {
+                        layers[depth - 1u] = d;
                     } else {
-                        depth -= 1u;
-                        var d = base;
-                        if depth > 0u {
-                            d = layers[depth - 1u];
-                        }
-                        if cmd.tag == CMD_END_MASK {
-                            d = masked(d, mask_value(cmd.arg, layers[depth]));
-                        } else {
-                            d = d * layers[depth].w;
-                        }
-                        if depth > 0u {
-                            layers[depth - 1u] = d;
-                        } else {
-                            base = d;
-                        }
+                        base = d;
                     }
                 }
-                default: {}
             }
+            case CMD_END_CLIP, CMD_END_MASK: {
+                if skipping > 0u {
+                    skipping -= 1u;
+                } else {
+                    depth -= 1u;
+                    var d = base;
+                    if depth > 0u {
+                        d = layers[depth - 1u];
+                    }
+                    if cmd.tag == CMD_END_MASK {
+                        d = masked(d, mask_value(cmd.arg, layers[depth]));
+                    } else {
+                        d = d * layers[depth].w;
+                    }
+                    if depth > 0u {
+                        layers[depth - 1u] = d;
+                    } else {
+                        base = d;
+                    }
+                }
+            }
+            default: {}
         }
-        workgroupBarrier();
     }
     if px < config.width && py < config.height {
         if config.premultiplied != 0u {

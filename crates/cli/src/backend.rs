@@ -178,7 +178,17 @@ impl Target<'_> {
         let mut slot = stack.raster.lock().unwrap_or_else(|e| e.into_inner());
         let r = match &mut *slot {
             Some(r) => r,
-            empty => empty.insert(GpuRasterizer::new(gpu)?),
+            empty => match GpuRasterizer::new(gpu) {
+                Ok(r) => empty.insert(r),
+                // A device too small for the rasterizer's bindings: the CPU
+                // twin draws, as for a scene too large for the device.
+                Err(RasterError::DeviceLimit(why)) => {
+                    drop(slot);
+                    return strokex_raster::render(enc, soup, background)
+                        .map(|r| (r, format!("cpu: {why}")));
+                }
+                Err(e) => return Err(e),
+            },
         };
         match r.render(gpu, enc, soup, background) {
             Ok((rendered, _)) => Ok((rendered, "gpu".into())),

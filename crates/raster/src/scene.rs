@@ -368,6 +368,69 @@ pub fn cull_to_rows(cmds: &[Cmd], y0: u32, y1: u32) -> Vec<Cmd> {
     out
 }
 
+/// Whether tile `(x, y)` lies in box `b` (`[x0, y0, x1, y1)`): the cull
+/// test of [`tile_command_lists`] and of the CPU twin's tiles.
+pub fn tile_in(b: [u32; 4], x: u32, y: u32) -> bool {
+    x >= b[0] && x < b[2] && y >= b[1] && y < b[3]
+}
+
+/// For every tile of rows `rows` of a grid `tiles_x` wide, the commands of
+/// `cmds` (boxes filled by [`group_bboxes`]) whose box holds the tile, in
+/// stream order: the per-tile form of [`cull_to_rows`] that `fine.wgsl`
+/// runs (a stream culled by box alone stays balanced; the test
+/// `culling_by_box_keeps_streams_balanced`).
+///
+/// One `u32` array: entry `t` and `t + 1` of the first `n + 1` (`n` the
+/// rows' tiles, `t = (y − rows.start) · tiles_x + x`) are the range of
+/// tile `t`'s command indices, which follow them. Its length is `n + 1`
+/// plus the sum of the boxes' areas within the rows, at most a quarter of
+/// the words of the band's tile buffer plus the groups' boxes.
+///
+/// Made on the host so that the fine stage needs no barrier
+/// ([`crate::gpu`], "lavapipe's loop budget").
+pub fn tile_command_lists(cmds: &[Cmd], tiles_x: u32, rows: core::ops::Range<u32>) -> Vec<u32> {
+    let n = tiles_x as usize * rows.len();
+    // The part of each box inside the rows, as column and row ranges.
+    let span = |b: [u32; 4]| {
+        let (x0, x1) = (b[0], b[2].min(tiles_x));
+        let (y0, y1) = (b[1].max(rows.start), b[3].min(rows.end));
+        (x0 < x1 && y0 < y1).then_some((x0..x1, y0..y1))
+    };
+    let mut out = vec![0u32; n + 1];
+    for c in cmds {
+        if let Some((xs, ys)) = span(c.bbox) {
+            for y in ys {
+                let row = (y - rows.start) as usize * tiles_x as usize;
+                for x in xs.clone() {
+                    out[row + x as usize] += 1;
+                }
+            }
+        }
+    }
+    // Counts to absolute starts (the lists begin after the ranges).
+    let mut at = (n + 1) as u32;
+    for v in out.iter_mut() {
+        let count = *v;
+        *v = at;
+        at += count;
+    }
+    out.resize(at as usize, 0);
+    let mut fill: Vec<u32> = out[..n].to_vec();
+    for (i, c) in cmds.iter().enumerate() {
+        if let Some((xs, ys)) = span(c.bbox) {
+            for y in ys {
+                let row = (y - rows.start) as usize * tiles_x as usize;
+                for x in xs.clone() {
+                    let t = row + x as usize;
+                    out[fill[t] as usize] = i as u32;
+                    fill[t] += 1;
+                }
+            }
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -442,6 +505,53 @@ mod tests {
         assert!(cull_to_rows(&cmds, 6, 9).is_empty());
     }
 
+    /// Every tile's list is the stream filtered by [`tile_in`], in stream
+    /// order, for boxes that reach past the grid, empty boxes and a band
+    /// of rows inside the grid.
+    #[test]
+    fn tile_lists_are_the_stream_culled_per_tile() {
+        let boxes = [
+            [0, 0, 3, 2],
+            [2, 1, 9, 9],
+            [u32::MAX, u32::MAX, 0, 0],
+            [1, 0, 2, 4],
+            [0, 3, 5, 4],
+            [4, 0, 4, 5],
+        ];
+        let cmds: Vec<Cmd> = (0..12)
+            .map(|i| Cmd {
+                tag: CMD_DRAW,
+                arg: i,
+                bbox: boxes[i as usize % boxes.len()],
+                ..Cmd::default()
+            })
+            .collect();
+        let tiles_x = 5;
+        for rows in [0..4, 1..3, 3..4] {
+            let lists = tile_command_lists(&cmds, tiles_x, rows.clone());
+            let n = tiles_x as usize * rows.len();
+            assert_eq!(lists[0] as usize, n + 1);
+            assert_eq!(lists[n] as usize, lists.len());
+            for y in rows.clone() {
+                for x in 0..tiles_x {
+                    let t = (y - rows.start) as usize * tiles_x as usize + x as usize;
+                    let got = &lists[lists[t] as usize..lists[t + 1] as usize];
+                    let want: Vec<u32> = (0..cmds.len() as u32)
+                        .filter(|&i| tile_in(cmds[i as usize].bbox, x, y))
+                        .collect();
+                    assert_eq!(got, want, "tile {x},{y} of rows {rows:?}");
+                }
+            }
+        }
+        // Some tiles hold several commands, some none.
+        let lists = tile_command_lists(&cmds, tiles_x, 0..4);
+        let sizes: Vec<u32> = lists.windows(2).take(20).map(|w| w[1] - w[0]).collect();
+        assert!(
+            sizes.contains(&0) && sizes.iter().any(|&k| k >= 4),
+            "{sizes:?}"
+        );
+    }
+
     /// Culling by box alone (what `fine.wgsl` does) leaves, at every tile,
     /// a balanced stream that keeps a group's clip exactly where it keeps
     /// the group, and each draw exactly where both its own box and the
@@ -473,7 +583,7 @@ mod tests {
             [5, 0, 8, 2],
         ];
         group_bboxes(&mut cmds, &boxes);
-        let inside = |b: [u32; 4], x: u32, y: u32| x >= b[0] && x < b[2] && y >= b[1] && y < b[3];
+        let inside = tile_in;
         for y in 0..8 {
             for x in 0..8 {
                 let kept: Vec<&Cmd> = cmds.iter().filter(|c| inside(c.bbox, x, y)).collect();

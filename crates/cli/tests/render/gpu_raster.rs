@@ -203,6 +203,71 @@ fn gpu_output_is_byte_identical_run_to_run() {
     }
 }
 
+/// A polyline of `n` segments through seeded random points of a `w` × `w`
+/// canvas (three decimals), stroked `width` wide: tiles of a thousand and
+/// more pieces that cross each other in nearly every pixel.
+fn dense_polyline(n: usize, seed: u64, w: u64, width: f32) -> String {
+    let mut x = seed;
+    let mut coord = || {
+        x = x
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        let v = (x >> 33) % (w * 1000 + 1);
+        format!("{}.{:03}", v / 1000, v % 1000)
+    };
+    let mut d = format!("M{} {}", coord(), coord());
+    for _ in 0..n {
+        d += &format!(" L{} {}", coord(), coord());
+    }
+    format!(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{w}"><path d="{d}" fill="none" stroke="black" stroke-width="{width}"/></svg>"#
+    )
+}
+
+/// Dense self-crossing strokes come out as the CPU twin's bytes, on every
+/// run. On lavapipe they did not: its loops stop once an invocation has run
+/// 65,535 iterations of all of them together, a pixel whose overlap fix
+/// re-read the tile's 1,300 pieces at each of its slabs ran past that and
+/// lost the rest of its slabs, and the workgroup's cull, whose loops held
+/// barriers, then left the other invocations of the tile unresumed: whole
+/// tiles transparent, which ones depending on the pieces' order (1,658
+/// pixels off on the first scene before; 22, and different bytes from run
+/// to run, with the cull moved to the host alone).
+#[test]
+fn dense_strokes_are_the_cpus_bytes_on_the_gpu() {
+    let Some(gpu) = gpu_or_skip() else {
+        return;
+    };
+    let r = GpuRasterizer::new(&gpu).unwrap();
+    for (seed, width) in [(1, 0.5), (2, 1.5)] {
+        let enc = scene(&dense_polyline(20_000, seed, 200, width));
+        let soup = expand_cpu(&enc, TOL).unwrap();
+        let cpu = render(&enc, &soup, None).unwrap();
+        let (first, stats) = r.render(&gpu, &enc, &soup, None).unwrap();
+        assert!(
+            stats.pieces > 150_000,
+            "seed {seed}: only {} pieces; the scene no longer tests dense tiles",
+            stats.pieces
+        );
+        let off = cpu
+            .image
+            .rgba
+            .chunks(4)
+            .zip(first.image.rgba.chunks(4))
+            .filter(|(a, b)| a != b)
+            .count();
+        assert_eq!(
+            off, 0,
+            "seed {seed}: {off} pixels differ from the CPU twin's"
+        );
+        let again = r.render(&gpu, &enc, &soup, None).unwrap().0;
+        assert!(
+            again.image == first.image,
+            "seed {seed}: GPU output changed between runs"
+        );
+    }
+}
+
 #[test]
 fn gpu_errors_are_the_cpus_and_deep_scenes_are_refused() {
     let Some(gpu) = gpu_or_skip() else {

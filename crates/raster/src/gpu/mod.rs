@@ -14,8 +14,40 @@
 //! 3. `count_main`, `starts_main`, `scatter_main`, `backdrop_main`: pieces
 //!    into their tiles, backdrops summed along each box row.
 //! 4. The group boxes of the command stream come from the path boxes read
-//!    back in 2 ([`crate::scene::group_bboxes`], as on the CPU); `fine.wgsl`
-//!    runs one workgroup per tile and writes RGBA8, which is read back.
+//!    back in 2 ([`crate::scene::group_bboxes`], as on the CPU), and from
+//!    them each tile's list of the commands whose box holds it
+//!    ([`crate::scene::tile_command_lists`]); `fine.wgsl` runs one
+//!    workgroup per tile over its list and writes RGBA8, which is read
+//!    back.
+//!
+//! # lavapipe's loop budget
+//!
+//! lavapipe (Mesa 22.3.6 here and in CI) ends every loop of an invocation
+//! once all its loops together have run 65,535 iterations (Mesa's
+//! `LP_MAX_TGSI_LOOP_ITERATIONS`, counted per group of 8 invocations run
+//! as one). Two things of the fine stage ran into it on dense scenes (a
+//! stroke of 20,000 random lines in 200 × 200 px, tiles of 1,300 to 5,400
+//! pieces):
+//!
+//! * The overlap fix re-read all the tile's pieces at each of a pixel's
+//!   slabs for the winding left of it; past the budget the remaining slabs
+//!   were lost. It now finds those windings for all slabs in one pass
+//!   (`left_windings`, the same integers), as the CPU twin does.
+//! * The stream was culled in each workgroup, 256 commands at a time, by a
+//!   scan of keep flags in workgroup memory between barriers. lavapipe runs
+//!   a workgroup as coroutines resumed at each barrier and stops resuming
+//!   them when it finds one finished; a group of invocations whose budget
+//!   ran out left the scan's loops early, skipped barriers, finished first,
+//!   and the tile's other invocations never stored their pixels: whole
+//!   tiles transparent, which ones depending on the pieces' order in the
+//!   tile (thread timing), so the bytes changed from run to run. Each
+//!   tile's list is now made on the host ([`crate::scene::tile_command_lists`])
+//!   and the fine stage has no barrier; on the tiger it is also faster there
+//!   (`BENCHMARKS.md`).
+//!
+//! A tile of still more pieces can exhaust the budget again on lavapipe
+//! (a stroke of 80,000 random lines there: one pixel 26 off); hardware
+//! GPUs have no such limit, and `auto` never picks a software adapter.
 //!
 //! # Bands
 //!
@@ -65,12 +97,17 @@ use core::ops::Range;
 use crate::band::plan_bands;
 use crate::line::{AsLine, LineSource};
 use crate::render::{background_premul, check_size, warnings};
-use crate::scene::{flatten_scene, group_bboxes, FlatScene};
+use crate::scene::{flatten_scene, group_bboxes, tile_command_lists, FlatScene};
 use crate::{Image, RasterError, Rendered};
 
 /// Layers one pixel can stack on the GPU (`MAX_LAYERS` in `fine.wgsl`).
 /// A scene that needs more is [`RasterError::DeviceLimit`].
 pub const MAX_LAYERS: u32 = 8;
+
+/// Storage buffers `fine.wgsl` binds (WebGPU's default limit is 8; the
+/// device is made with the adapter's own, and one with fewer is refused
+/// with [`RasterError::DeviceLimit`], which the caller draws on the CPU).
+const FINE_STORAGE_BUFFERS: u32 = 9;
 
 /// Pieces one band of the GPU rasterizer may hold (upper bound, as
 /// planned by [`crate::band::plan_bands`]): 2²¹ pieces are 32 MiB of piece
@@ -276,6 +313,12 @@ fn groups_for(items: u64, per_group: u64, max_dim: u32) -> Result<(u32, u32), Ra
 impl GpuRasterizer {
     /// Compile both shaders and create the pipelines on `gpu`'s device.
     pub fn new(gpu: &Gpu) -> Result<GpuRasterizer, RasterError> {
+        let have = gpu.limits().max_storage_buffers_per_shader_stage;
+        if have < FINE_STORAGE_BUFFERS {
+            return Err(RasterError::DeviceLimit(format!(
+                "the fine stage binds {FINE_STORAGE_BUFFERS} storage buffers, the device allows {have}"
+            )));
+        }
         gpu.scoped(
             "compiling shaders/bin.wgsl and shaders/fine.wgsl",
             |device| {
@@ -293,7 +336,7 @@ impl GpuRasterizer {
                     "fine bindings",
                     &[
                         UNIFORM, READ_ONLY, READ_ONLY, READ_ONLY, READ_ONLY, READ_ONLY, READ_ONLY,
-                        READ_WRITE, READ_ONLY,
+                        READ_WRITE, READ_ONLY, READ_ONLY,
                     ],
                 );
                 let bin_pl = pipeline_layout(device, "bin", &bin_layout);
@@ -595,6 +638,9 @@ impl GpuRasterizer {
         let mut cmds = scene.cmds.clone();
         let path_boxes: Vec<[u32; 4]> = gpu_paths.iter().map(|p| p.bbox).collect();
         group_bboxes(&mut cmds, &path_boxes);
+        let lists = tile_command_lists(&cmds, grid.tiles_x, band.clone());
+        gpu.check_storage_size("tile command lists", lists.len() as u64 * 4)
+            .map_err(gpu_err)?;
         let fine_config = FineConfig {
             width: grid.width,
             height: grid.height,
@@ -648,6 +694,12 @@ impl GpuRasterizer {
                 ],
             );
             let cmd_buf = upload(device, "cmds", bytemuck::cast_slice(&cmds), storage);
+            let list_buf = upload(
+                device,
+                "tile command lists",
+                bytemuck::cast_slice(&lists),
+                storage,
+            );
             let fine_config_buf = upload(
                 device,
                 "fine config",
@@ -668,6 +720,7 @@ impl GpuRasterizer {
                     bufs.stops,
                     bufs.out,
                     bufs.images,
+                    &list_buf,
                 ],
             );
             let mut ce = device.create_command_encoder(&Default::default());
