@@ -815,8 +815,8 @@ fn first_slab(cuts: ptr<function, array<f32, 80>>, m: u32, v: f32, reach: bool) 
 
 // A term of the winding left of the column that counts `d` at the slabs
 // whose midpoint ym has lo < ym < hi: added to `dw` as a step up at the
-// first such slab and down after the last (slabs with lo < ym for every
-// slab midpoint and hi above all of them go to `base` instead).
+// first such slab and down after the last; a term with lo below every
+// slab's midpoint and hi above all of them goes to `base` instead.
 fn add_left_term(cuts: ptr<function, array<f32, 80>>, m: u32, dw: ptr<function, array<i32, 80>>,
                  base: ptr<function, i32>, lo: f32, hi: f32, d: i32) {
     let ym_first = 0.5 * ((*cuts)[0] + (*cuts)[1]);

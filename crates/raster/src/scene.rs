@@ -32,6 +32,8 @@
 //! drops every command whose box misses its tile before any pixel runs the
 //! stream, which gives the pixels of the CPU's jump.
 
+use core::ops::Range;
+
 use strokex_encode::{Coverage, Encoding, FillRule, ImagePixels, ImageSource, MaskKind, SceneItem};
 
 use crate::paint::PaintRecord;
@@ -368,12 +370,6 @@ pub fn cull_to_rows(cmds: &[Cmd], y0: u32, y1: u32) -> Vec<Cmd> {
     out
 }
 
-/// Whether tile `(x, y)` lies in box `b` (`[x0, y0, x1, y1)`): the cull
-/// test of [`tile_command_lists`] and of the CPU twin's tiles.
-pub fn tile_in(b: [u32; 4], x: u32, y: u32) -> bool {
-    x >= b[0] && x < b[2] && y >= b[1] && y < b[3]
-}
-
 /// For every tile of rows `rows` of a grid `tiles_x` wide, the commands of
 /// `cmds` (boxes filled by [`group_bboxes`]) whose box holds the tile, in
 /// stream order: the per-tile form of [`cull_to_rows`] that `fine.wgsl`
@@ -387,15 +383,12 @@ pub fn tile_in(b: [u32; 4], x: u32, y: u32) -> bool {
 /// the words of the band's tile buffer plus the groups' boxes.
 ///
 /// Made on the host so that the fine stage needs no barrier
-/// ([`crate::gpu`], "lavapipe's loop budget").
-pub fn tile_command_lists(cmds: &[Cmd], tiles_x: u32, rows: core::ops::Range<u32>) -> Vec<u32> {
+/// ([`crate::gpu`], "lavapipe's loop budget"). Its length is
+/// [`tile_command_words`], which the caller checks against the device (and
+/// `u32` indices) first.
+pub fn tile_command_lists(cmds: &[Cmd], tiles_x: u32, rows: Range<u32>) -> Vec<u32> {
     let n = tiles_x as usize * rows.len();
-    // The part of each box inside the rows, as column and row ranges.
-    let span = |b: [u32; 4]| {
-        let (x0, x1) = (b[0], b[2].min(tiles_x));
-        let (y0, y1) = (b[1].max(rows.start), b[3].min(rows.end));
-        (x0 < x1 && y0 < y1).then_some((x0..x1, y0..y1))
-    };
+    let span = |b| box_in_rows(b, tiles_x, &rows);
     let mut out = vec![0u32; n + 1];
     for c in cmds {
         if let Some((xs, ys)) = span(c.bbox) {
@@ -429,6 +422,27 @@ pub fn tile_command_lists(cmds: &[Cmd], tiles_x: u32, rows: core::ops::Range<u32
         }
     }
     out
+}
+
+/// The length in words of [`tile_command_lists`] for the same arguments,
+/// without making it.
+pub fn tile_command_words(cmds: &[Cmd], tiles_x: u32, rows: Range<u32>) -> u64 {
+    let n = u64::from(tiles_x) * rows.len() as u64;
+    let area = |(xs, ys): (Range<u32>, Range<u32>)| xs.len() as u64 * ys.len() as u64;
+    n + 1
+        + cmds
+            .iter()
+            .filter_map(|c| box_in_rows(c.bbox, tiles_x, &rows))
+            .map(area)
+            .sum::<u64>()
+}
+
+/// The part of box `b` inside the grid's columns and the rows `rows`, as
+/// column and row ranges; `None` where empty.
+fn box_in_rows(b: [u32; 4], tiles_x: u32, rows: &Range<u32>) -> Option<(Range<u32>, Range<u32>)> {
+    let (x0, x1) = (b[0], b[2].min(tiles_x));
+    let (y0, y1) = (b[1].max(rows.start), b[3].min(rows.end));
+    (x0 < x1 && y0 < y1).then_some((x0..x1, y0..y1))
 }
 
 #[cfg(test)]
@@ -505,6 +519,12 @@ mod tests {
         assert!(cull_to_rows(&cmds, 6, 9).is_empty());
     }
 
+    /// Whether tile `(x, y)` lies in box `b` (`[x0, y0, x1, y1)`): the
+    /// test `fine.wgsl` made per tile when it culled the stream itself.
+    fn tile_in(b: [u32; 4], x: u32, y: u32) -> bool {
+        x >= b[0] && x < b[2] && y >= b[1] && y < b[3]
+    }
+
     /// Every tile's list is the stream filtered by [`tile_in`], in stream
     /// order, for boxes that reach past the grid, empty boxes and a band
     /// of rows inside the grid.
@@ -529,6 +549,10 @@ mod tests {
         let tiles_x = 5;
         for rows in [0..4, 1..3, 3..4] {
             let lists = tile_command_lists(&cmds, tiles_x, rows.clone());
+            assert_eq!(
+                lists.len() as u64,
+                tile_command_words(&cmds, tiles_x, rows.clone())
+            );
             let n = tiles_x as usize * rows.len();
             assert_eq!(lists[0] as usize, n + 1);
             assert_eq!(lists[n] as usize, lists.len());

@@ -97,7 +97,9 @@ use core::ops::Range;
 use crate::band::plan_bands;
 use crate::line::{AsLine, LineSource};
 use crate::render::{background_premul, check_size, warnings};
-use crate::scene::{flatten_scene, group_bboxes, tile_command_lists, FlatScene};
+use crate::scene::{
+    flatten_scene, group_bboxes, tile_command_lists, tile_command_words, FlatScene,
+};
 use crate::{Image, RasterError, Rendered};
 
 /// Layers one pixel can stack on the GPU (`MAX_LAYERS` in `fine.wgsl`).
@@ -638,9 +640,12 @@ impl GpuRasterizer {
         let mut cmds = scene.cmds.clone();
         let path_boxes: Vec<[u32; 4]> = gpu_paths.iter().map(|p| p.bbox).collect();
         group_bboxes(&mut cmds, &path_boxes);
-        let lists = tile_command_lists(&cmds, grid.tiles_x, band.clone());
-        gpu.check_storage_size("tile command lists", lists.len() as u64 * 4)
+        // Checked before it is made: the binding limit also keeps its
+        // indices within u32.
+        let words = tile_command_words(&cmds, grid.tiles_x, band.clone());
+        gpu.check_storage_size("tile command lists", words * 4)
             .map_err(gpu_err)?;
+        let lists = tile_command_lists(&cmds, grid.tiles_x, band.clone());
         let fine_config = FineConfig {
             width: grid.width,
             height: grid.height,
