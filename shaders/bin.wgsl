@@ -12,8 +12,10 @@
 //   count_main    mode 1: pieces per tile, and backdrop deltas (+1 for a
 //                 piece starting on a tile row's top edge, -1 for one
 //                 ending there, at column ceil(x / 16) of the box);
-//   starts_main   one workgroup: exclusive scan of the counts, each tile's
-//                 first piece;
+//   starts_reduce_main, starts_partials_main, starts_main
+//                 exclusive scan of the counts in blocks of 4,096 tiles
+//                 (block sums, their scan in one workgroup, then each
+//                 block's tiles): each tile's first piece;
 //   scatter_main  mode 2: every piece written into its tile's range, at
 //                 the slot an atomic hands out;
 //   backdrop_main one thread per tile; the first tile of each box row runs
@@ -30,7 +32,7 @@
 //            32 bytes, read by fine.wgsl as `Path`       = gpu::GpuPath
 //   TileBin  { start: u32, count, backdrop: i32, fill }, 16 bytes = crate::TileEntry + fill
 //   pieces   vec4<f32> (p0.xy, p1.xy), tile-local         = crate::Piece
-//   Totals   { pieces: atomic<u32>, tiles: u32, _pad: 2 x u32 }
+//   Totals   { pieces: atomic<u32>, tiles: u32, _pad: 2 x u32, partials: array<u32> }
 //
 // twin: crates/raster/src/bin.rs
 
@@ -49,7 +51,9 @@ struct Config {
     // bin_line_rows; the whole grid when the scene is one band).
     row0: u32,
     row1: u32,
-    _pad0: u32,
+    // Workgroups along x of the 2-D grid of the tile-start scan's blocks
+    // (starts_reduce_main, starts_main).
+    scan_groups_x: u32,
     _pad1: u32,
 }
 
@@ -86,6 +90,9 @@ struct Totals {
     tiles: u32,
     _pad0: u32,
     _pad1: u32,
+    // The tile-start scan's block sums, then their exclusive scan (a
+    // buffer of their size is bound in pass 3; pass 2's has room for one).
+    partials: array<u32>,
 }
 
 @group(0) @binding(0) var<uniform> config: Config;
@@ -391,22 +398,83 @@ fn alloc_main(@builtin(local_invocation_index) lid: u32) {
     }
 }
 
+// The tile-start scan, in three dispatches so that no invocation loops
+// over more than a block: lavapipe ends every loop of an invocation after
+// 65,535 iterations in all (crates/raster/src/gpu/mod.rs, "lavapipe's loop
+// budget"), which one workgroup walking every tile in steps of 256 passed
+// at 1.9 million tiles. A block is SCAN_BLOCK tiles, SCAN_PER_THREAD per
+// invocation.
+const SCAN_PER_THREAD: u32 = 16u; // rust: crate::gpu::SCAN_PER_THREAD
+const SCAN_BLOCK: u32 = 4096u; // rust: crate::gpu::SCAN_BLOCK
+
+fn tile_count(i: u32) -> u32 {
+    if i < config.n_tiles {
+        return atomicLoad(&tiles[i].count);
+    }
+    return 0u;
+}
+
+fn scan_block(wg: vec3<u32>) -> u32 {
+    return wg.y * config.scan_groups_x + wg.x;
+}
+
+// Each block's sum of counts.
 @compute @workgroup_size(256)
-fn starts_main(@builtin(local_invocation_index) lid: u32) {
+fn starts_reduce_main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) lid: u32) {
+    let block = scan_block(wg);
+    let first = block * SCAN_BLOCK + lid * SCAN_PER_THREAD;
+    var sum = 0u;
+    for (var k = 0u; k < SCAN_PER_THREAD; k += 1u) {
+        sum = sat_add(sum, tile_count(first + k));
+    }
+    let inc = wg_scan(lid, sum);
+    if lid == 255u && block * SCAN_BLOCK < config.n_tiles {
+        totals.partials[block] = inc;
+    }
+}
+
+// One workgroup: the block sums to each block's first piece (exclusive
+// scan, in place).
+@compute @workgroup_size(256)
+fn starts_partials_main(@builtin(local_invocation_index) lid: u32) {
     var carry = 0u;
-    let n = config.n_tiles;
+    let n = (config.n_tiles + SCAN_BLOCK - 1u) / SCAN_BLOCK;
     for (var base = 0u; base < n; base += 256u) {
         let i = base + lid;
-        var count = 0u;
+        var v = 0u;
         if i < n {
-            count = atomicLoad(&tiles[i].count);
+            v = totals.partials[i];
         }
-        let inc = wg_scan(lid, count);
+        let inc = wg_scan(lid, v);
         if i < n {
-            tiles[i].start = carry + inc - count;
+            totals.partials[i] = sat_add(carry, inc - v);
         }
         carry = sat_add(carry, sh[255]);
         workgroupBarrier();
+    }
+}
+
+// Each tile's first piece: its block's, plus the counts before it in the
+// block.
+@compute @workgroup_size(256)
+fn starts_main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) lid: u32) {
+    let block = scan_block(wg);
+    let first = block * SCAN_BLOCK + lid * SCAN_PER_THREAD;
+    var sum = 0u;
+    for (var k = 0u; k < SCAN_PER_THREAD; k += 1u) {
+        sum = sat_add(sum, tile_count(first + k));
+    }
+    let inc = wg_scan(lid, sum);
+    if block * SCAN_BLOCK >= config.n_tiles {
+        return;
+    }
+    var at = totals.partials[block] + inc - sum;
+    for (var k = 0u; k < SCAN_PER_THREAD; k += 1u) {
+        let i = first + k;
+        if i < config.n_tiles {
+            tiles[i].start = at;
+            at += tile_count(i);
+        }
     }
 }
 

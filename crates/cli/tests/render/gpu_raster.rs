@@ -268,6 +268,45 @@ fn dense_strokes_are_the_cpus_bytes_on_the_gpu() {
     }
 }
 
+/// The binning's tile-start scan against the exclusive prefix sum, past
+/// the 1.9 million tiles at which one workgroup walking them all ran out of
+/// lavapipe's loop budget (600 overlapping full-page rects in 1000 px, 2.3
+/// million path tiles: 29,851 pixels off the CPU twin's; that scene takes
+/// 400 s on lavapipe, so the scan is tested alone), and at sizes around a
+/// block.
+#[test]
+fn tile_starts_are_the_prefix_sums_of_the_counts() {
+    let Some(gpu) = gpu_or_skip() else {
+        return;
+    };
+    let r = GpuRasterizer::new(&gpu).unwrap();
+    let mut x = 7u64;
+    for n in [1usize, 4095, 4096, 4097, 3_000_000] {
+        let counts: Vec<u32> = (0..n)
+            .map(|_| {
+                x = x
+                    .wrapping_mul(6_364_136_223_846_793_005)
+                    .wrapping_add(1_442_695_040_888_963_407);
+                ((x >> 59) as u32).saturating_sub(20)
+            })
+            .collect();
+        let got = r.tile_starts(&gpu, &counts).unwrap();
+        let mut at = 0u32;
+        let want: Vec<u32> = counts
+            .iter()
+            .map(|&c| {
+                let s = at;
+                at += c;
+                s
+            })
+            .collect();
+        assert!(at > 0 || n < 4096, "{n} tiles: every count 0");
+        let bad = got.iter().zip(&want).filter(|(g, w)| g != w).count();
+        assert_eq!(got.len(), n);
+        assert_eq!(bad, 0, "{n} tiles: {bad} starts wrong");
+    }
+}
+
 #[test]
 fn gpu_errors_are_the_cpus_and_deep_scenes_are_refused() {
     let Some(gpu) = gpu_or_skip() else {

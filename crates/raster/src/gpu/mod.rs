@@ -11,8 +11,10 @@
 //!    back with the boxes. The tile and piece buffers are then made to
 //!    exactly the size needed, or the scene is refused with
 //!    [`RasterError::DeviceLimit`] when they exceed one storage binding.
-//! 3. `count_main`, `starts_main`, `scatter_main`, `backdrop_main`: pieces
-//!    into their tiles, backdrops summed along each box row.
+//! 3. `count_main`, the tile-start scan (`starts_reduce_main`,
+//!    `starts_partials_main`, `starts_main`: blocks of [`SCAN_BLOCK`]
+//!    tiles), `scatter_main`, `backdrop_main`: pieces into their tiles,
+//!    backdrops summed along each box row.
 //! 4. The group boxes of the command stream come from the path boxes read
 //!    back in 2 ([`crate::scene::group_bboxes`], as on the CPU), and from
 //!    them each tile's list of the commands whose box holds it
@@ -27,7 +29,7 @@
 //! `LP_MAX_TGSI_LOOP_ITERATIONS`, counted per group of 8 invocations run
 //! as one). Two things of the fine stage ran into it on dense scenes (a
 //! stroke of 20,000 random lines in 200 × 200 px, tiles of 1,300 to 5,400
-//! pieces):
+//! pieces), and the binning on scenes of many large paths:
 //!
 //! * The overlap fix re-read all the tile's pieces at each of a pixel's
 //!   slabs for the winding left of it; past the budget the remaining slabs
@@ -44,6 +46,15 @@
 //!   tile's list is now made on the host ([`crate::scene::tile_command_lists`])
 //!   and the fine stage has no barrier; on the tiger it is also faster there
 //!   (`BENCHMARKS.md`).
+//!
+//! * The tile-start scan (pass 3) ran in one workgroup stepping over all
+//!   the band's tiles 256 at a time; past about 1.9 million tiles (600
+//!   overlapping full-page rects at 1000 px: 2.3 million path tiles) its
+//!   loops ran out and the later tiles' pieces were read from wrong places
+//!   (29,851 pixels off the CPU twin's). It now runs in blocks of
+//!   [`SCAN_BLOCK`] tiles: block sums, their scan in one workgroup (a
+//!   block per 4,096 tiles, so 2,048 of them for the largest tile buffer a
+//!   128 MiB binding holds), then each block's tiles.
 //!
 //! A tile of still more pieces can exhaust the budget again on lavapipe
 //! (a stroke of 80,000 random lines there: one pixel 26 off); hardware
@@ -111,6 +122,11 @@ pub const MAX_LAYERS: u32 = 8;
 /// with [`RasterError::DeviceLimit`], which the caller draws on the CPU).
 const FINE_STORAGE_BUFFERS: u32 = 9;
 
+/// Tiles per invocation and per workgroup of `bin.wgsl`'s tile-start scan
+/// (`starts_reduce_main`, `starts_main`).
+pub const SCAN_PER_THREAD: u32 = 16;
+pub const SCAN_BLOCK: u32 = 256 * SCAN_PER_THREAD;
+
 /// Pieces one band of the GPU rasterizer may hold (upper bound, as
 /// planned by [`crate::band::plan_bands`]): 2²¹ pieces are 32 MiB of piece
 /// buffer. Larger than the CPU's [`crate::band::PIECE_BUDGET`], since every
@@ -134,7 +150,8 @@ pub struct BinConfig {
     /// The band of tile rows `[row0, row1)` binned in this run.
     pub row0: u32,
     pub row1: u32,
-    pub _pad0: u32,
+    /// Workgroups along x of the tile-start scan's grid of blocks.
+    pub scan_groups_x: u32,
     pub _pad1: u32,
 }
 
@@ -239,6 +256,8 @@ pub struct GpuRasterizer {
     bbox: wgpu::ComputePipeline,
     alloc: wgpu::ComputePipeline,
     count: wgpu::ComputePipeline,
+    starts_reduce: wgpu::ComputePipeline,
+    starts_partials: wgpu::ComputePipeline,
     starts: wgpu::ComputePipeline,
     scatter: wgpu::ComputePipeline,
     backdrop: wgpu::ComputePipeline,
@@ -347,6 +366,8 @@ impl GpuRasterizer {
                     bbox: pipeline(device, &bin_pl, &bin_module, "bbox_main"),
                     alloc: pipeline(device, &bin_pl, &bin_module, "alloc_main"),
                     count: pipeline(device, &bin_pl, &bin_module, "count_main"),
+                    starts_reduce: pipeline(device, &bin_pl, &bin_module, "starts_reduce_main"),
+                    starts_partials: pipeline(device, &bin_pl, &bin_module, "starts_partials_main"),
                     starts: pipeline(device, &bin_pl, &bin_module, "starts_main"),
                     scatter: pipeline(device, &bin_pl, &bin_module, "scatter_main"),
                     backdrop: pipeline(device, &bin_pl, &bin_module, "backdrop_main"),
@@ -392,6 +413,68 @@ impl GpuRasterizer {
         S: LineSource + ?Sized,
     {
         self.render_as(gpu, enc, lines, background, false, budget)
+    }
+
+    /// Each tile's first piece from the tiles' piece counts: the binning's
+    /// tile-start scan alone (pass 3), on a tile buffer made from `counts`.
+    /// For tests.
+    #[doc(hidden)]
+    pub fn tile_starts(&self, gpu: &Gpu, counts: &[u32]) -> Result<Vec<u32>, RasterError> {
+        let n = counts.len() as u64;
+        gpu.check_storage_size("tile buffer", n * TILE_BYTES)
+            .map_err(gpu_err)?;
+        let max_dim = gpu.limits().max_compute_workgroups_per_dimension;
+        let blocks = n.div_ceil(u64::from(SCAN_BLOCK));
+        let scan_groups = groups_for(blocks, 1, max_dim)?;
+        let config = BinConfig {
+            n_lines: 0,
+            n_paths: 0,
+            width: 0,
+            height: 0,
+            tiles_x: 0,
+            tiles_y: 0,
+            n_tiles: n as u32,
+            groups_x: 0,
+            row0: 0,
+            row1: 0,
+            scan_groups_x: scan_groups.0,
+            _pad1: 0,
+        };
+        // TileBin: start, count, backdrop, fill.
+        let tiles: Vec<u32> = counts.iter().flat_map(|&c| [0, c, 0, 0]).collect();
+        let storage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC;
+        let uniform = wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST;
+        let tile_buf = gpu
+            .scoped("tile-start scan", |device| {
+                let config_buf = upload(device, "bin config", bytemuck::bytes_of(&config), uniform);
+                let tile_buf = upload(device, "tiles", bytemuck::cast_slice(&tiles), storage);
+                let unused = [0; 3].map(|_| zeroed(device, "unused", 32));
+                let scan_buf = zeroed(device, "tile-start scan", 16 + 4 * blocks.max(1));
+                let bg = bind_in_order(
+                    device,
+                    "bin bindings",
+                    &self.bin_layout,
+                    &[
+                        &config_buf,
+                        &unused[0],
+                        &unused[1],
+                        &tile_buf,
+                        &unused[2],
+                        &scan_buf,
+                    ],
+                );
+                let mut ce = device.create_command_encoder(&Default::default());
+                dispatch(&mut ce, &self.starts_reduce, &bg, scan_groups);
+                dispatch(&mut ce, &self.starts_partials, &bg, (1, 1));
+                dispatch(&mut ce, &self.starts, &bg, scan_groups);
+                gpu.queue.submit([ce.finish()]);
+                tile_buf
+            })
+            .map_err(gpu_err)?;
+        let words = gpu
+            .read_u32s(&tile_buf, tiles.len(), "tiles")
+            .map_err(gpu_err)?;
+        Ok(words.chunks(4).map(|t| t[0]).collect())
     }
 
     /// [`Self::render`] writing premultiplied RGBA8, the bytes an image
@@ -581,7 +664,7 @@ impl GpuRasterizer {
             groups_x: line_groups.0,
             row0: band.start,
             row1: band.end,
-            _pad0: 0,
+            scan_groups_x: 0,
             _pad1: 0,
         };
         let storage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC;
@@ -591,7 +674,8 @@ impl GpuRasterizer {
         let (path_buf, totals_buf, config_buf) = gpu
             .scoped("binning: boxes", |device| {
                 let path_buf = upload(device, "paths", bytemuck::cast_slice(paths), storage);
-                let totals_buf = zeroed(device, "totals", 16);
+                // Room for one scan partial: `Totals` ends in an array.
+                let totals_buf = zeroed(device, "totals", 32);
                 let config_buf = upload(device, "bin config", bytemuck::bytes_of(&config), uniform);
                 let dummy = zeroed(device, "no tiles yet", 16);
                 let bg1 = bind_in_order(
@@ -635,6 +719,8 @@ impl GpuRasterizer {
         gpu.check_storage_size("piece buffer", n_pieces * PIECE_BYTES)
             .map_err(gpu_err)?;
         let backdrop_groups = groups_for(n_tiles, 256, max_dim)?;
+        let scan_blocks = n_tiles.div_ceil(u64::from(SCAN_BLOCK));
+        let scan_groups = groups_for(scan_blocks, 1, max_dim)?;
 
         // Pass 3: pieces and backdrops. Pass 4: fine, the band's tiles.
         let mut cmds = scene.cmds.clone();
@@ -662,6 +748,9 @@ impl GpuRasterizer {
             let piece_buf = zeroed(device, "pieces", n_pieces * PIECE_BYTES);
             config.n_tiles = n_tiles as u32;
             config.groups_x = line_groups.0;
+            config.scan_groups_x = scan_groups.0;
+            // The totals again, with room for the scan's block sums.
+            let scan_buf = zeroed(device, "tile-start scan", 16 + 4 * scan_blocks.max(1));
             gpu.queue
                 .write_buffer(&config_buf, 0, bytemuck::bytes_of(&config));
             let mut backdrop_config = config;
@@ -682,7 +771,7 @@ impl GpuRasterizer {
                     &path_buf,
                     &tile_buf,
                     &piece_buf,
-                    &totals_buf,
+                    &scan_buf,
                 ],
             );
             let bg3 = bind_in_order(
@@ -730,7 +819,9 @@ impl GpuRasterizer {
             );
             let mut ce = device.create_command_encoder(&Default::default());
             dispatch(&mut ce, &self.count, &bg2, line_groups);
-            dispatch(&mut ce, &self.starts, &bg2, (1, 1));
+            dispatch(&mut ce, &self.starts_reduce, &bg2, scan_groups);
+            dispatch(&mut ce, &self.starts_partials, &bg2, (1, 1));
+            dispatch(&mut ce, &self.starts, &bg2, scan_groups);
             dispatch(&mut ce, &self.scatter, &bg2, line_groups);
             dispatch(&mut ce, &self.backdrop, &bg3, backdrop_groups);
             dispatch(&mut ce, &self.fine, &bg4, tile_groups);
