@@ -52,9 +52,9 @@
 //!   overlapping full-page rects at 1000 px: 2.3 million path tiles) its
 //!   loops ran out and the later tiles' pieces were read from wrong places
 //!   (29,851 pixels off the CPU twin's). It now runs in blocks of
-//!   [`SCAN_BLOCK`] tiles: block sums, their scan in one workgroup (a
-//!   block per 4,096 tiles, so 2,048 of them for the largest tile buffer a
-//!   128 MiB binding holds), then each block's tiles.
+//!   [`SCAN_BLOCK`] tiles: block sums, their scan in one workgroup (the
+//!   largest tile buffer a binding can hold, 4 GiB, is 65,536 blocks: 256
+//!   steps), then each block's tiles.
 //!
 //! A tile of still more pieces can exhaust the budget again on lavapipe
 //! (a stroke of 80,000 random lines there: one pixel 26 off); hardware
