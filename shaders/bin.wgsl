@@ -418,15 +418,21 @@ fn scan_block(wg: vec3<u32>) -> u32 {
     return wg.y * config.scan_groups_x + wg.x;
 }
 
+// The counts of the SCAN_PER_THREAD tiles from `first`, summed.
+fn counts_from(first: u32) -> u32 {
+    var sum = 0u;
+    for (var k = 0u; k < SCAN_PER_THREAD; k += 1u) {
+        sum = sat_add(sum, tile_count(first + k));
+    }
+    return sum;
+}
+
 // Each block's sum of counts.
 @compute @workgroup_size(256)
 fn starts_reduce_main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) lid: u32) {
     let block = scan_block(wg);
     let first = block * SCAN_BLOCK + lid * SCAN_PER_THREAD;
-    var sum = 0u;
-    for (var k = 0u; k < SCAN_PER_THREAD; k += 1u) {
-        sum = sat_add(sum, tile_count(first + k));
-    }
+    let sum = counts_from(first);
     let inc = wg_scan(lid, sum);
     if lid == 255u && block * SCAN_BLOCK < config.n_tiles {
         totals.partials[block] = inc;
@@ -460,10 +466,7 @@ fn starts_partials_main(@builtin(local_invocation_index) lid: u32) {
 fn starts_main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) lid: u32) {
     let block = scan_block(wg);
     let first = block * SCAN_BLOCK + lid * SCAN_PER_THREAD;
-    var sum = 0u;
-    for (var k = 0u; k < SCAN_PER_THREAD; k += 1u) {
-        sum = sat_add(sum, tile_count(first + k));
-    }
+    let sum = counts_from(first);
     let inc = wg_scan(lid, sum);
     if block * SCAN_BLOCK >= config.n_tiles {
         return;
