@@ -26,7 +26,7 @@
 // output (crates/raster/src/fine.rs, "Fixed point").
 //
 // Shared structs (Rust: crates/raster/src/gpu/mod.rs):
-//   Config   8 x u32, 32 bytes                              = gpu::BinConfig
+//   Config   12 x u32, 48 bytes                             = gpu::BinConfig
 //   Line     { p0: vec2<f32>, p1: vec2<f32>, path: u32, _pad: u32 }, 24 bytes = gpu::GpuLine
 //   PathBin  { bbox: 4 x atomic<u32> [x0 y0 x1 y1), tile_offset, rule, paint, flags: u32 },
 //            32 bytes, read by fine.wgsl as `Path`       = gpu::GpuPath
@@ -51,10 +51,10 @@ struct Config {
     // bin_line_rows; the whole grid when the scene is one band).
     row0: u32,
     row1: u32,
-    // Workgroups along x of the 2-D grid of the tile-start scan's blocks
-    // (starts_reduce_main, starts_main).
+    // Workgroups along x of the 2-D grids of the tile-start scan's blocks
+    // (starts_reduce_main, starts_main) and of backdrop_main's tiles.
     scan_groups_x: u32,
-    _pad1: u32,
+    backdrop_groups_x: u32,
 }
 
 // rust: crate::gpu::GpuLine
@@ -286,8 +286,13 @@ fn bin_clipped(a: vec2<f32>, b: vec2<f32>) {
     }
 }
 
+// The workgroup's index in a 2-D grid `groups_x` wide.
+fn grid_index(wg: vec3<u32>, groups_x: u32) -> u32 {
+    return wg.y * groups_x + wg.x;
+}
+
 fn thread_index(wg: vec3<u32>, lid: u32) -> u32 {
-    return (wg.y * config.groups_x + wg.x) * 256u + lid;
+    return grid_index(wg, config.groups_x) * 256u + lid;
 }
 
 fn load_path(p: u32) {
@@ -414,10 +419,6 @@ fn tile_count(i: u32) -> u32 {
     return 0u;
 }
 
-fn scan_block(wg: vec3<u32>) -> u32 {
-    return wg.y * config.scan_groups_x + wg.x;
-}
-
 // The counts of the SCAN_PER_THREAD tiles from `first`, summed.
 fn counts_from(first: u32) -> u32 {
     var sum = 0u;
@@ -430,7 +431,7 @@ fn counts_from(first: u32) -> u32 {
 // Each block's sum of counts.
 @compute @workgroup_size(256)
 fn starts_reduce_main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) lid: u32) {
-    let block = scan_block(wg);
+    let block = grid_index(wg, config.scan_groups_x);
     let first = block * SCAN_BLOCK + lid * SCAN_PER_THREAD;
     let sum = counts_from(first);
     let inc = wg_scan(lid, sum);
@@ -464,7 +465,7 @@ fn starts_partials_main(@builtin(local_invocation_index) lid: u32) {
 // block.
 @compute @workgroup_size(256)
 fn starts_main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) lid: u32) {
-    let block = scan_block(wg);
+    let block = grid_index(wg, config.scan_groups_x);
     let first = block * SCAN_BLOCK + lid * SCAN_PER_THREAD;
     let sum = counts_from(first);
     let inc = wg_scan(lid, sum);
@@ -483,7 +484,7 @@ fn starts_main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_i
 
 @compute @workgroup_size(256)
 fn backdrop_main(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) lid: u32) {
-    let i = thread_index(wg, lid);
+    let i = grid_index(wg, config.backdrop_groups_x) * 256u + lid;
     if i >= config.n_tiles {
         return;
     }

@@ -816,15 +816,15 @@ fn first_slab(cuts: ptr<function, array<f32, 80>>, m: u32, v: f32, reach: bool) 
 // A term of the winding left of the column that counts `d` at the slabs
 // whose midpoint ym has lo < ym < hi: added to `dw` as a step up at the
 // first such slab and down after the last; a term with lo below every
-// slab's midpoint and hi above all of them goes to `base` instead.
-fn add_left_term(cuts: ptr<function, array<f32, 80>>, m: u32, dw: ptr<function, array<i32, 80>>,
-                 base: ptr<function, i32>, lo: f32, hi: f32, d: i32) {
-    let ym_first = 0.5 * ((*cuts)[0] + (*cuts)[1]);
-    let ym_last = 0.5 * ((*cuts)[m - 2u] + (*cuts)[m - 1u]);
-    if !(lo < ym_last && hi > ym_first) {
+// slab's midpoint and hi above all of them goes to `base` instead. `ends`
+// holds the first and the last slab's midpoints.
+fn add_left_term(cuts: ptr<function, array<f32, 80>>, m: u32, ends: vec2<f32>,
+                 dw: ptr<function, array<i32, 80>>, base: ptr<function, i32>, lo: f32, hi: f32,
+                 d: i32) {
+    if !(lo < ends.y && hi > ends.x) {
         return;
     }
-    if lo < ym_first && hi > ym_last {
+    if lo < ends.x && hi > ends.y {
         *base += d;
         return;
     }
@@ -851,17 +851,18 @@ fn left_windings(start: u32, count: u32, backdrop: i32, c: f32, r: u32,
     var base = backdrop;
     // Above every midpoint: an end at y < ym counts at every slab.
     let never = 3.0e38;
+    let ends = vec2<f32>(0.5 * ((*cuts)[0] + (*cuts)[1]), 0.5 * ((*cuts)[m - 2u] + (*cuts)[m - 1u]));
     for (var j = start; j < start + count; j += 1u) {
         let p = pieces[j];
         if p.x == 0.0 {
-            add_left_term(cuts, m, dw, &base, p.y, never, -1);
+            add_left_term(cuts, m, ends, dw, &base, p.y, never, -1);
         }
         if p.z == 0.0 {
-            add_left_term(cuts, m, dw, &base, p.w, never, 1);
+            add_left_term(cuts, m, ends, dw, &base, p.w, never, 1);
         }
         let s = row_seg(p, r);
         if s.ok && s.hi < c {
-            add_left_term(cuts, m, dw, &base, s.top.y, s.bot.y, i32(s.sign));
+            add_left_term(cuts, m, ends, dw, &base, s.top.y, s.bot.y, i32(s.sign));
         }
     }
     return base;

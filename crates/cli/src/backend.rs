@@ -176,22 +176,15 @@ impl Target<'_> {
         };
         let gpu = stack.stroker.gpu();
         let mut slot = stack.raster.lock().unwrap_or_else(|e| e.into_inner());
-        let r = match &mut *slot {
-            Some(r) => r,
-            empty => match GpuRasterizer::new(gpu) {
-                Ok(r) => empty.insert(r),
-                // A device too small for the rasterizer's bindings: the CPU
-                // twin draws, as for a scene too large for the device.
-                Err(RasterError::DeviceLimit(why)) => {
-                    drop(slot);
-                    return strokex_raster::render(enc, soup, background)
-                        .map(|r| (r, format!("cpu: {why}")));
-                }
-                Err(e) => return Err(e),
-            },
+        let drawn = match &mut *slot {
+            Some(r) => r.render(gpu, enc, soup, background),
+            empty => GpuRasterizer::new(gpu)
+                .and_then(|r| empty.insert(r).render(gpu, enc, soup, background)),
         };
-        match r.render(gpu, enc, soup, background) {
+        match drawn {
             Ok((rendered, _)) => Ok((rendered, "gpu".into())),
+            // A scene too large for the device, or a device too small for
+            // the rasterizer's bindings: the CPU twin draws.
             Err(RasterError::DeviceLimit(why)) => {
                 drop(slot);
                 strokex_raster::render(enc, soup, background).map(|r| (r, format!("cpu: {why}")))

@@ -388,18 +388,21 @@ pub fn cull_to_rows(cmds: &[Cmd], y0: u32, y1: u32) -> Vec<Cmd> {
 /// `u32` indices) first.
 pub fn tile_command_lists(cmds: &[Cmd], tiles_x: u32, rows: Range<u32>) -> Vec<u32> {
     let n = tiles_x as usize * rows.len();
-    let span = |b| box_in_rows(b, tiles_x, &rows);
-    let mut out = vec![0u32; n + 1];
-    for c in cmds {
-        if let Some((xs, ys)) = span(c.bbox) {
-            for y in ys {
-                let row = (y - rows.start) as usize * tiles_x as usize;
-                for x in xs.clone() {
-                    out[row + x as usize] += 1;
+    // Every (command, tile of the rows in its box), in stream order.
+    let each = |f: &mut dyn FnMut(u32, usize)| {
+        for (i, c) in cmds.iter().enumerate() {
+            if let Some((xs, ys)) = box_in_rows(c.bbox, tiles_x, &rows) {
+                for y in ys {
+                    let row = (y - rows.start) as usize * tiles_x as usize;
+                    for x in xs.clone() {
+                        f(i as u32, row + x as usize);
+                    }
                 }
             }
         }
-    }
+    };
+    let mut out = vec![0u32; n + 1];
+    each(&mut |_, t| out[t] += 1);
     // Counts to absolute starts (the lists begin after the ranges).
     let mut at = (n + 1) as u32;
     for v in out.iter_mut() {
@@ -409,18 +412,10 @@ pub fn tile_command_lists(cmds: &[Cmd], tiles_x: u32, rows: Range<u32>) -> Vec<u
     }
     out.resize(at as usize, 0);
     let mut fill: Vec<u32> = out[..n].to_vec();
-    for (i, c) in cmds.iter().enumerate() {
-        if let Some((xs, ys)) = span(c.bbox) {
-            for y in ys {
-                let row = (y - rows.start) as usize * tiles_x as usize;
-                for x in xs.clone() {
-                    let t = row + x as usize;
-                    out[fill[t] as usize] = i as u32;
-                    fill[t] += 1;
-                }
-            }
-        }
-    }
+    each(&mut |i, t| {
+        out[fill[t] as usize] = i;
+        fill[t] += 1;
+    });
     out
 }
 

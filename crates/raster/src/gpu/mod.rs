@@ -152,7 +152,8 @@ pub struct BinConfig {
     pub row1: u32,
     /// Workgroups along x of the tile-start scan's grid of blocks.
     pub scan_groups_x: u32,
-    pub _pad1: u32,
+    /// Workgroups along x of `backdrop_main`'s grid of tiles.
+    pub backdrop_groups_x: u32,
 }
 
 /// `Config` of `fine.wgsl`, 48 bytes.
@@ -424,21 +425,11 @@ impl GpuRasterizer {
         gpu.check_storage_size("tile buffer", n * TILE_BYTES)
             .map_err(gpu_err)?;
         let max_dim = gpu.limits().max_compute_workgroups_per_dimension;
-        let blocks = n.div_ceil(u64::from(SCAN_BLOCK));
-        let scan_groups = groups_for(blocks, 1, max_dim)?;
+        let scan = TileScan::new(n, max_dim)?;
         let config = BinConfig {
-            n_lines: 0,
-            n_paths: 0,
-            width: 0,
-            height: 0,
-            tiles_x: 0,
-            tiles_y: 0,
             n_tiles: n as u32,
-            groups_x: 0,
-            row0: 0,
-            row1: 0,
-            scan_groups_x: scan_groups.0,
-            _pad1: 0,
+            scan_groups_x: scan.groups.0,
+            ..BinConfig::default()
         };
         // TileBin: start, count, backdrop, fill.
         let tiles: Vec<u32> = counts.iter().flat_map(|&c| [0, c, 0, 0]).collect();
@@ -449,7 +440,7 @@ impl GpuRasterizer {
                 let config_buf = upload(device, "bin config", bytemuck::bytes_of(&config), uniform);
                 let tile_buf = upload(device, "tiles", bytemuck::cast_slice(&tiles), storage);
                 let unused = [0; 3].map(|_| zeroed(device, "unused", 32));
-                let scan_buf = zeroed(device, "tile-start scan", 16 + 4 * blocks.max(1));
+                let scan_buf = scan.buffer(device);
                 let bg = bind_in_order(
                     device,
                     "bin bindings",
@@ -464,9 +455,7 @@ impl GpuRasterizer {
                     ],
                 );
                 let mut ce = device.create_command_encoder(&Default::default());
-                dispatch(&mut ce, &self.starts_reduce, &bg, scan_groups);
-                dispatch(&mut ce, &self.starts_partials, &bg, (1, 1));
-                dispatch(&mut ce, &self.starts, &bg, scan_groups);
+                self.tile_start_scan(&mut ce, &bg, scan);
                 gpu.queue.submit([ce.finish()]);
                 tile_buf
             })
@@ -665,7 +654,7 @@ impl GpuRasterizer {
             row0: band.start,
             row1: band.end,
             scan_groups_x: 0,
-            _pad1: 0,
+            backdrop_groups_x: 0,
         };
         let storage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC;
         let uniform = wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST;
@@ -719,8 +708,7 @@ impl GpuRasterizer {
         gpu.check_storage_size("piece buffer", n_pieces * PIECE_BYTES)
             .map_err(gpu_err)?;
         let backdrop_groups = groups_for(n_tiles, 256, max_dim)?;
-        let scan_blocks = n_tiles.div_ceil(u64::from(SCAN_BLOCK));
-        let scan_groups = groups_for(scan_blocks, 1, max_dim)?;
+        let scan = TileScan::new(n_tiles, max_dim)?;
 
         // Pass 3: pieces and backdrops. Pass 4: fine, the band's tiles.
         let mut cmds = scene.cmds.clone();
@@ -748,19 +736,11 @@ impl GpuRasterizer {
             let piece_buf = zeroed(device, "pieces", n_pieces * PIECE_BYTES);
             config.n_tiles = n_tiles as u32;
             config.groups_x = line_groups.0;
-            config.scan_groups_x = scan_groups.0;
-            // The totals again, with room for the scan's block sums.
-            let scan_buf = zeroed(device, "tile-start scan", 16 + 4 * scan_blocks.max(1));
+            config.scan_groups_x = scan.groups.0;
+            config.backdrop_groups_x = backdrop_groups.0;
+            let scan_buf = scan.buffer(device);
             gpu.queue
                 .write_buffer(&config_buf, 0, bytemuck::bytes_of(&config));
-            let mut backdrop_config = config;
-            backdrop_config.groups_x = backdrop_groups.0;
-            let backdrop_config_buf = upload(
-                device,
-                "backdrop config",
-                bytemuck::bytes_of(&backdrop_config),
-                uniform,
-            );
             let bg2 = bind_in_order(
                 device,
                 "bin bindings",
@@ -772,19 +752,6 @@ impl GpuRasterizer {
                     &tile_buf,
                     &piece_buf,
                     &scan_buf,
-                ],
-            );
-            let bg3 = bind_in_order(
-                device,
-                "bin bindings",
-                &self.bin_layout,
-                &[
-                    &backdrop_config_buf,
-                    bufs.lines,
-                    &path_buf,
-                    &tile_buf,
-                    &piece_buf,
-                    &totals_buf,
                 ],
             );
             let cmd_buf = upload(device, "cmds", bytemuck::cast_slice(&cmds), storage);
@@ -819,16 +786,47 @@ impl GpuRasterizer {
             );
             let mut ce = device.create_command_encoder(&Default::default());
             dispatch(&mut ce, &self.count, &bg2, line_groups);
-            dispatch(&mut ce, &self.starts_reduce, &bg2, scan_groups);
-            dispatch(&mut ce, &self.starts_partials, &bg2, (1, 1));
-            dispatch(&mut ce, &self.starts, &bg2, scan_groups);
+            self.tile_start_scan(&mut ce, &bg2, scan);
             dispatch(&mut ce, &self.scatter, &bg2, line_groups);
-            dispatch(&mut ce, &self.backdrop, &bg3, backdrop_groups);
+            dispatch(&mut ce, &self.backdrop, &bg2, backdrop_groups);
             dispatch(&mut ce, &self.fine, &bg4, tile_groups);
             gpu.queue.submit([ce.finish()]);
         })
         .map_err(gpu_err)?;
         Ok((n_tiles, n_pieces))
+    }
+}
+
+/// The tile-start scan's grid for `n_tiles` tiles: one workgroup per block
+/// of [`SCAN_BLOCK`] tiles.
+#[derive(Clone, Copy)]
+struct TileScan {
+    blocks: u64,
+    groups: (u32, u32),
+}
+
+impl TileScan {
+    fn new(n_tiles: u64, max_dim: u32) -> Result<TileScan, RasterError> {
+        let blocks = n_tiles.div_ceil(u64::from(SCAN_BLOCK));
+        Ok(TileScan {
+            blocks,
+            groups: groups_for(blocks, 1, max_dim)?,
+        })
+    }
+
+    /// `bin.wgsl`'s `Totals` with room for the block sums.
+    fn buffer(&self, device: &wgpu::Device) -> wgpu::Buffer {
+        zeroed(device, "tile-start scan", 16 + 4 * self.blocks.max(1))
+    }
+}
+
+impl GpuRasterizer {
+    /// Records the tile-start scan (each tile's first piece from the
+    /// counts) into `ce`, over the tiles and totals bound in `bg`.
+    fn tile_start_scan(&self, ce: &mut wgpu::CommandEncoder, bg: &wgpu::BindGroup, scan: TileScan) {
+        dispatch(ce, &self.starts_reduce, bg, scan.groups);
+        dispatch(ce, &self.starts_partials, bg, (1, 1));
+        dispatch(ce, &self.starts, bg, scan.groups);
     }
 }
 
