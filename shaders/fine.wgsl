@@ -814,21 +814,23 @@ fn first_slab(cuts: ptr<function, array<f32, 80>>, m: u32, v: f32, reach: bool) 
 }
 
 // A term of the winding left of the column that counts `d` at the slabs
-// whose midpoint ym has lo < ym < hi: added to `dw` as a step up at the
-// first such slab and down after the last; a term with lo below every
-// slab's midpoint and hi above all of them goes to `base` instead. `ends`
-// holds the first and the last slab's midpoints.
+// whose midpoint ym has lo <= ym < hi (its value just past ym, as
+// overlap.rs's LeftWinding::at: ym can be the height where two left pieces
+// meet): added to `dw` as a step up at the first such slab and down after
+// the last; a term with lo at or below every slab's midpoint and hi above
+// all of them goes to `base` instead. `ends` holds the first and the last
+// slab's midpoints.
 fn add_left_term(cuts: ptr<function, array<f32, 80>>, m: u32, ends: vec2<f32>,
                  dw: ptr<function, array<i32, 80>>, base: ptr<function, i32>, lo: f32, hi: f32,
                  d: i32) {
-    if !(lo < ends.y && hi > ends.x) {
+    if !(lo <= ends.y && hi > ends.x) {
         return;
     }
-    if lo < ends.x && hi > ends.y {
+    if lo <= ends.x && hi > ends.y {
         *base += d;
         return;
     }
-    let k0 = first_slab(cuts, m, lo, false);
+    let k0 = first_slab(cuts, m, lo, true);
     let k1 = first_slab(cuts, m, hi, true);
     if k0 < k1 {
         (*dw)[k0] += d;
@@ -838,8 +840,9 @@ fn add_left_term(cuts: ptr<function, array<f32, 80>>, m: u32, ends: vec2<f32>,
 
 // overlap.rs: LeftWinding. The winding just left of column c at every
 // slab's midpoint (`base` plus the running sum of `dw` up to the slab):
-// the tile's backdrop, its left-edge ends above the midpoint, and the
-// pieces wholly left of the column in the row that span it. One pass over
+// the tile's backdrop, its left-edge ends at or above the midpoint, and
+// the pieces wholly left of the column in the row that span it (half-open,
+// see add_left_term). One pass over
 // the tile's pieces for all slabs; counting every term at every slab's
 // midpoint gives the same integers, but costs a pass per slab, and
 // lavapipe ends every loop of an invocation once all of them together
@@ -849,7 +852,7 @@ fn add_left_term(cuts: ptr<function, array<f32, 80>>, m: u32, ends: vec2<f32>,
 fn left_windings(start: u32, count: u32, backdrop: i32, c: f32, r: u32,
                  cuts: ptr<function, array<f32, 80>>, m: u32, dw: ptr<function, array<i32, 80>>) -> i32 {
     var base = backdrop;
-    // Above every midpoint: an end at y < ym counts at every slab.
+    // `never` is past every midpoint: an end counts at each slab with y <= ym.
     let never = 3.0e38;
     let ends = vec2<f32>(0.5 * ((*cuts)[0] + (*cuts)[1]), 0.5 * ((*cuts)[m - 2u] + (*cuts)[m - 1u]));
     for (var j = start; j < start + count; j += 1u) {

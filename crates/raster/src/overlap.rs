@@ -967,18 +967,22 @@ impl LeftWinding {
         lw
     }
 
-    /// The winding at height `ym`, strictly inside the row.
+    /// The winding at height `ym`, strictly inside the row: its value just
+    /// past `ym` (a term counts on `[top, bottom)`, an end at `y ≤ ym`).
+    /// The slab's cuts are the relevant pieces' ends, not these terms', so
+    /// `ym` can be the height of a vertex where two left pieces meet; an
+    /// open interval there counted neither and was one off for the slab.
     fn at(&self, row: &RowCache, ym: f32) -> i32 {
         let mut w = self.base;
         for &i in &self.ends {
             let (y, d) = row.edge_ends[i];
-            if y < ym {
+            if y <= ym {
                 w += d;
             }
         }
         for &i in &self.parts {
             let s = &row.segs[i].1;
-            if s.top[1] < ym && s.bot[1] > ym {
+            if s.top[1] <= ym && s.bot[1] > ym {
                 w += s.sign as i32;
             }
         }

@@ -155,6 +155,39 @@ fn a_filled_pentagram_under_both_rules() {
     check("pentagram", &lines, FillRule::EvenOdd, 32, 32);
 }
 
+/// A zero-width spike (out along an edge and back) beside a vertex that
+/// lies on a tile's left edge, at the middle height of a pixel row: the
+/// spike's two pieces make pixel (60, 44) complex, its only slab's middle
+/// is 44.5, where the two edges left of the column meet at (48, 44.5). The
+/// winding left of the column counted neither there and filled the pixel
+/// (1 instead of 0). Found by `prop_coverage` (a polygon its `is_simple`
+/// should have rejected).
+#[test]
+fn a_spike_beside_a_vertex_at_a_slab_middle() {
+    let pts = [
+        [62.5, 37.0],
+        [62.0, 37.5],
+        [61.5, 38.0],
+        [59.0, 50.5],
+        [61.5, 38.0],
+        [58.5, 46.5],
+        [48.0, 44.5],
+        [55.5, 36.5],
+        [61.0, 36.5],
+        [61.0, 36.0],
+        [61.5, 35.5],
+        [56.5, 27.5],
+        [61.5, 34.5],
+        [62.5, 35.5],
+        [67.0, 28.0],
+        [62.5, 36.0],
+        [63.0, 36.5],
+    ];
+    let lines = polygon(&pts);
+    check("spike", &lines, FillRule::NonZero, 96, 96);
+    check("spike", &lines, FillRule::EvenOdd, 96, 96);
+}
+
 #[test]
 fn seeded_random_thin_bars() {
     let mut seed = 0x2545_f491_u32;
@@ -254,6 +287,32 @@ fn bundles_of_parallel_thin_strokes() {
         }
         for rule in [FillRule::NonZero, FillRule::EvenOdd] {
             check(&format!("bundle spacing {spacing}"), &lines, rule, 32, 32);
+        }
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+
+    /// Any polygon of up to 8 vertices on a quarter-pixel grid across four
+    /// tiles, self-crossing and self-touching ones included (shared
+    /// heights, vertices on tile edges and at the middles of pixel rows,
+    /// spikes along an edge and back): every pixel within 1/64 of the
+    /// truth under both rules (at most 8 pieces reach any pixel, so every
+    /// complex pixel is cut at all its crossings).
+    #[test]
+    fn random_grid_polygons_stay_within_1_64(
+        pts in proptest::collection::vec((24u32..136, 24u32..136), 3..=8)
+    ) {
+        let pts: Vec<[f32; 2]> =
+            pts.into_iter().map(|(x, y)| [x as f32 / 4.0, y as f32 / 4.0]).collect();
+        let lines = polygon(&pts);
+        for rule in [FillRule::NonZero, FillRule::EvenOdd] {
+            let (e, x, y) = worst(&lines, rule, 40, 40);
+            proptest::prop_assert!(
+                e <= 1.0 / 64.0,
+                "{rule:?}: pixel ({x}, {y}) off by {e:.4}"
+            );
         }
     }
 }

@@ -19,7 +19,15 @@ fn orient(a: [f32; 2], b: [f32; 2], c: [f32; 2]) -> f64 {
     let [ax, ay] = a.map(f64::from);
     let [bx, by] = b.map(f64::from);
     let [cx, cy] = c.map(f64::from);
-    ((bx - ax) * (cy - ay) - (by - ay) * (cx - ax)).signum()
+    let v = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+    // Not `signum`, which is 1 for +0: collinear points must give 0.
+    if v > 0.0 {
+        1.0
+    } else if v < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
 }
 
 /// True when no two non-adjacent edges touch or cross (exact for the

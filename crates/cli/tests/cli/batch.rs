@@ -636,6 +636,10 @@ fn outputs_are_renamed_into_place_without_syncing() {
         // `PID call(args) = result`; a call another thread interrupted
         // ends on a `<... call resumed>` line, counted once.
         .filter(|l| !l.contains(" resumed>"))
+        // A thread that exits while strace has not yet read which call it
+        // is in shows as `PID ???( <detached ...>`: no call strace could
+        // name (so none it was told to trace); seen once in CI.
+        .filter(|l| !(l.contains(" ???(") && l.trim_end().ends_with("<detached ...>")))
         .filter_map(|l| l.split_whitespace().nth(1))
         .filter_map(|c| c.split('(').next())
         .collect();
