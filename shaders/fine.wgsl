@@ -558,6 +558,45 @@ fn spanning_strips(ix: array<u32, 16>, n: u32, r: u32) -> i32 {
     return complex;
 }
 
+// overlap.rs: across_segs, the strips test turned a quarter: every piece's
+// part in the row runs from left of column c to right of it, ordered by
+// height at both column lines; 1 complex, 0 simple, -1 not decided.
+fn across_strips(ix: array<u32, 16>, n: u32, c: u32, r: u32) -> i32 {
+    let left = f32(c);
+    let right = f32(c + 1u);
+    var ys: array<vec3<f32>, 16>;
+    for (var j = 0u; j < n; j += 1u) {
+        let s = row_seg(pieces[ix[j]], r);
+        if !s.ok || !(s.lo < left && s.hi > right) {
+            return -1;
+        }
+        var dir = -s.sign;
+        if s.bot.x > s.top.x {
+            dir = s.sign;
+        }
+        ys[j] = vec3<f32>(s.top.y + (left - s.top.x) / s.slope, s.top.y + (right - s.top.x) / s.slope, dir);
+    }
+    for (var i = 1u; i < n; i += 1u) {
+        var j = i;
+        while j > 0u && ys[j - 1u].x > ys[j].x {
+            let t = ys[j - 1u];
+            ys[j - 1u] = ys[j];
+            ys[j] = t;
+            j -= 1u;
+        }
+    }
+    var complex = 0;
+    for (var j = 1u; j < n; j += 1u) {
+        if !(ys[j - 1u].x < ys[j].x && ys[j - 1u].y < ys[j].y) {
+            return -1;
+        }
+        if ys[j - 1u].z == ys[j].z {
+            complex = 1;
+        }
+    }
+    return complex;
+}
+
 fn is_complex(ix: array<u32, 16>, n: u32, c: u32, r: u32) -> bool {
     if n <= 1u {
         return false;
@@ -568,6 +607,10 @@ fn is_complex(ix: array<u32, 16>, n: u32, c: u32, r: u32) -> bool {
     let strips = spanning_strips(ix, n, r);
     if strips >= 0 {
         return strips == 1;
+    }
+    let across = across_strips(ix, n, c, r);
+    if across >= 0 {
+        return across == 1;
     }
     if n <= MAX_SMALL && is_chain(ix, n, c, r) {
         return false;
@@ -815,7 +858,7 @@ fn first_slab(cuts: ptr<function, array<f32, 80>>, m: u32, v: f32, reach: bool) 
 
 // A term of the winding left of the column that counts `d` at the slabs
 // whose midpoint ym has lo <= ym < hi (its value just past ym, as
-// overlap.rs's LeftWinding::at: ym can be the height where two left pieces
+// overlap.rs's left_windings: ym can be the height where two left pieces
 // meet): added to `dw` as a step up at the first such slab and down after
 // the last; a term with lo at or below every slab's midpoint and hi above
 // all of them goes to `base` instead. `ends` holds the first and the last
@@ -838,7 +881,7 @@ fn add_left_term(cuts: ptr<function, array<f32, 80>>, m: u32, ends: vec2<f32>,
     }
 }
 
-// overlap.rs: LeftWinding. The winding just left of column c at every
+// overlap.rs: left_windings. The winding just left of column c at every
 // slab's midpoint (`base` plus the running sum of `dw` up to the slab):
 // the tile's backdrop, its left-edge ends at or above the midpoint, and
 // the pieces wholly left of the column in the row that span it (half-open,

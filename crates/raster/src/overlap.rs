@@ -29,6 +29,11 @@
 //!   into strips whose windings step by `±1` and back, the common case of
 //!   thin strokes and parallel edges, decided by one sort (where such
 //!   pieces do not alternate, the pixel is complex);
+//! * its touching pieces all run across its column (from left of the
+//!   pixel to right of it inside the row) without meeting in it (strictly
+//!   ordered at both column lines) and alternate in horizontal direction
+//!   from top to bottom ([`across_segs`]): the same strips turned a
+//!   quarter, the near-horizontal sides of thin strokes;
 //! * its touching pieces (at most [`MAX_SMALL`]) form one chain or loop
 //!   (each shared end point inside the closed pixel, no two pieces sharing
 //!   a start or an end, no two that are not neighbours meeting): the chain
@@ -346,6 +351,36 @@ fn strips_order(xs: &mut [(f32, f32, f32)]) -> Option<bool> {
         complex |= w[0].2 == w[1].2;
     }
     Some(complex)
+}
+
+/// The strips test turned a quarter ([`spanning_segs`] for pieces across
+/// the pixel's column): where every touching piece's part in the row runs
+/// from left of column `c` to right of it (`lo < c`, `hi > c + 1`: it
+/// enters through the pixel's left edge and leaves through its right one,
+/// strictly inside the row) and the parts are strictly ordered by height
+/// at both column lines, they cut the pixel into strips stacked top to
+/// bottom, and the windings span at most two adjacent values exactly when
+/// consecutive pieces run in opposite horizontal directions.
+/// `Some(complex)` there, `None` where the pieces are not so. The
+/// near-horizontal sides of thin strokes, whose row parts end inside the
+/// row (short flattened pieces) so that [`spanning_segs`] cannot decide
+/// them, are decided here by one sort instead of the boundary walk; the
+/// answer is [`nested_chords`]'s for the same pieces (test
+/// `across_segs_agrees_with_nested_chords`).
+fn across_segs(segs: &[&RowSeg], c: usize) -> Option<bool> {
+    let (left, right) = (c as f32, (c + 1) as f32);
+    let mut ys = [(0f32, 0f32, 0f32); MAX_TOUCH];
+    for (y, s) in ys.iter_mut().zip(segs) {
+        if !(s.lo < left && s.hi > right) {
+            return None;
+        }
+        // The piece's height at an abscissa inside its part (`slope` is
+        // dx/dy, nonzero here since the part is not vertical).
+        let at = |x: f32| s.top[1] + (x - s.top[0]) / s.slope;
+        let dir = if s.bot[0] > s.top[0] { s.sign } else { -s.sign };
+        *y = (at(left), at(right), dir);
+    }
+    strips_order(&mut ys[..segs.len()])
 }
 
 /// Where a chord meets the boundary of pixel `(c, r)`: the position along
@@ -779,6 +814,9 @@ impl RowCache {
             if let Some(complex) = spanning_segs(&segs[..n], r) {
                 return complex;
             }
+            if let Some(complex) = across_segs(&segs[..n], c) {
+                return complex;
+            }
         }
         complex_past_strips(&ps[..n], c, r)
     }
@@ -873,44 +911,68 @@ pub fn overlap_coverage(
     }
     let mut acc = 0i32;
     let mut xm = [0f32; MAX_RELEVANT];
-    let left = LeftWinding::new(row, backdrop, cf, r);
-    for k in 0..cuts.len() - 1 {
+    // Each slab's midpoint (they do not decrease: rounding is monotone),
+    // and the winding left of the column at each as a running sum.
+    let slabs = cuts.len() - 1;
+    let mut mids = [0f32; MAX_CUTS];
+    for (m, w) in mids.iter_mut().zip(cuts.windows(2)) {
+        *m = 0.5 * (w[0] + w[1]);
+    }
+    let mut dw = [0i32; MAX_CUTS];
+    let mut w_left = left_windings(row, backdrop, cf, r, &mids[..slabs], &mut dw);
+    // The active pieces in their left-to-right order, kept from slab to
+    // slab: the next slab's order differs by the pieces that start or end
+    // and the pairs that cross, so the insertion sort starts nearly done.
+    let mut order = [0u8; MAX_RELEVANT];
+    let mut na = 0;
+    for k in 0..slabs {
+        w_left += dw[k];
         let (y0, y1) = (cuts[k], cuts[k + 1]);
         if y1 <= y0 {
             continue;
         }
-        let ym = 0.5 * (y0 + y1);
-        let w_left = left.at(row, ym);
+        let ym = mids[k];
         let mut w_end = w_left;
         let active = |s: &RowSeg| s.top[1] < ym && s.bot[1] > ym;
-        for (x, s) in xm.iter_mut().zip(segs) {
-            *x = x_at(s.top, s.bot, s.slope, ym);
+        let mut listed = [false; MAX_RELEVANT];
+        let mut kept = 0;
+        for i in 0..na {
+            let j = order[i] as usize;
+            if active(&segs[j]) {
+                order[kept] = j as u8;
+                listed[j] = true;
+                kept += 1;
+            }
+        }
+        na = kept;
+        for (j, s) in segs.iter().enumerate() {
             if active(s) {
+                xm[j] = x_at(s.top, s.bot, s.slope, ym);
                 w_end += s.sign as i32;
+                if !listed[j] {
+                    order[na] = j as u8;
+                    na += 1;
+                }
             }
         }
         acc = acc.wrapping_add(quantize((y1 - y0) * fills(w_end, rule)));
-        // The active pieces in their left-to-right order (`before` is a
-        // strict total order: abscissa, then geometry, then index), so that
-        // the winding before each is a running sum: the same integers as
-        // counting, for each piece, the pieces before it (`fine.wgsl`).
-        let mut order = [0u8; MAX_RELEVANT];
-        let mut na = 0;
-        for (j, sj) in segs.iter().enumerate() {
-            if !active(sj) {
-                continue;
-            }
-            let mut at = na;
+        // Sorted by `before`, a strict total order (abscissa, then
+        // geometry, then index): the one order whatever the start, so
+        // that the winding before each piece is a running sum, the same
+        // integers as counting, for each piece, the pieces before it
+        // (`fine.wgsl`).
+        for i in 1..na {
+            let j = order[i] as usize;
+            let mut at = i;
             while at > 0 {
                 let k2 = order[at - 1] as usize;
-                if before(&segs[k2], xm[k2], rel[k2], sj, xm[j], rel[j]) {
+                if before(&segs[k2], xm[k2], rel[k2], &segs[j], xm[j], rel[j]) {
                     break;
                 }
                 order[at] = order[at - 1];
                 at -= 1;
             }
             order[at] = j as u8;
-            na += 1;
         }
         let mut w_before = w_left;
         for &j in &order[..na] {
@@ -926,68 +988,55 @@ pub fn overlap_coverage(
     Some((acc as f32 * (1.0 / crate::fixed::AREA_ONE)).clamp(0.0, 1.0))
 }
 
-/// The winding just left of column `c` at heights inside the row: the
-/// tile's backdrop, its left-edge ends above the height ([`crate::bin`]),
-/// and the pieces that lie wholly left of the column in the row and span
-/// the height. What holds for the whole row is summed once; only the ends
-/// inside the row are looked at per height (the same integers as counting
-/// every term at every height, which `fine.wgsl` does).
-struct LeftWinding {
-    base: i32,
-    /// Left-edge ends inside the row, indices into `row.edge_ends`.
-    ends: Vec<usize>,
-    /// Left pieces with an end inside the row, indices into `row.segs`.
-    parts: Vec<usize>,
-}
-
-impl LeftWinding {
-    fn new(row: &RowCache, backdrop: i32, c: f32, r: usize) -> LeftWinding {
-        let (top, bot) = (r as f32, (r + 1) as f32);
-        let mut lw = LeftWinding {
-            base: backdrop,
-            ends: Vec::new(),
-            parts: Vec::new(),
-        };
-        for (i, &(y, d)) in row.edge_ends.iter().enumerate() {
-            if y <= top {
-                lw.base += d;
-            } else if y < bot {
-                lw.ends.push(i);
-            }
+/// The winding just left of column `c` at each slab's midpoint `mids[k]`
+/// (strictly inside the row, not decreasing): the returned base plus the
+/// running sum of `dw` up to slab `k`. Its terms: the tile's backdrop, its
+/// left-edge ends at or above the midpoint ([`crate::bin`]), and the
+/// pieces that lie wholly left of the column in the row and span it, each
+/// counted half-open (an end where `y ≤ ym`, a piece where
+/// `top ≤ ym < bottom`): the winding just past `ym`. The slabs are cut at
+/// the relevant pieces' ends, not at these terms', so a midpoint can be
+/// the height where two left pieces meet; an open interval there counted
+/// neither and was one off for the slab. What holds for the whole row
+/// goes into the base; a term with an end inside the row is a step up at
+/// the first slab it counts at and down after the last, found by a binary
+/// search (`left_windings` in `fine.wgsl`: the same integers).
+fn left_windings(
+    row: &RowCache,
+    backdrop: i32,
+    c: f32,
+    r: usize,
+    mids: &[f32],
+    dw: &mut [i32; MAX_CUTS],
+) -> i32 {
+    let (top, bot) = (r as f32, (r + 1) as f32);
+    let mut base = backdrop;
+    // The first slab whose midpoint reaches `y`.
+    let first = |y: f32| mids.partition_point(|&m| m < y);
+    let mut step = |k: usize, d: i32| {
+        if k < mids.len() {
+            dw[k] += d;
         }
-        for (i, (_, s)) in row.segs.iter().enumerate() {
-            if s.hi < c {
-                if s.top[1] <= top && s.bot[1] >= bot {
-                    lw.base += s.sign as i32;
-                } else {
-                    lw.parts.push(i);
-                }
-            }
+    };
+    for &(y, d) in &row.edge_ends {
+        if y <= top {
+            base += d;
+        } else if y < bot {
+            step(first(y), d);
         }
-        lw
     }
-
-    /// The winding at height `ym`, strictly inside the row: its value just
-    /// past `ym` (a term counts on `[top, bottom)`, an end at `y ≤ ym`).
-    /// The slab's cuts are the relevant pieces' ends, not these terms', so
-    /// `ym` can be the height of a vertex where two left pieces meet; an
-    /// open interval there counted neither and was one off for the slab.
-    fn at(&self, row: &RowCache, ym: f32) -> i32 {
-        let mut w = self.base;
-        for &i in &self.ends {
-            let (y, d) = row.edge_ends[i];
-            if y <= ym {
-                w += d;
+    for (_, s) in &row.segs {
+        if s.hi < c {
+            let d = s.sign as i32;
+            if s.top[1] <= top && s.bot[1] >= bot {
+                base += d;
+            } else {
+                step(first(s.top[1]), d);
+                step(first(s.bot[1]), -d);
             }
         }
-        for &i in &self.parts {
-            let s = &row.segs[i].1;
-            if s.top[1] <= ym && s.bot[1] > ym {
-                w += s.sign as i32;
-            }
-        }
-        w
     }
+    base
 }
 
 #[cfg(test)]
@@ -1043,6 +1092,63 @@ mod tests {
             };
             let segs: Vec<&RowSeg> = segs.iter().collect();
             let Some(is_cx) = spanning_segs(&segs, r) else {
+                continue;
+            };
+            decided += 1;
+            if is_cx {
+                complex += 1;
+            } else {
+                simple += 1;
+            }
+            assert_eq!(
+                nested_chords(&ps, c, r),
+                Some(!is_cx),
+                "pieces {ps:?} at ({c}, {r})"
+            );
+        }
+        assert!(
+            decided > 2_000 && complex > 500 && simple > 500,
+            "{decided} {complex} {simple}"
+        );
+    }
+
+    /// On pieces across the pixel's column, the one-sort decision of
+    /// `across_segs` is the boundary walk's of `nested_chords` wherever it
+    /// decides, and it decides cases of both kinds.
+    #[test]
+    fn across_segs_agrees_with_nested_chords() {
+        let mut g = Lcg(0x5eed_0017);
+        let (c, r) = (5usize, 7usize);
+        let (mut decided, mut complex, mut simple) = (0, 0, 0);
+        for _ in 0..20_000 {
+            let n = 2 + (g.next() * 5.0) as usize;
+            let mut ps = Vec::new();
+            for _ in 0..n {
+                // Ends left and right of the column, heights around the
+                // row, some ends inside it (short pieces).
+                let x0 = c as f32 - 0.01 - 3.0 * g.next();
+                let x1 = (c + 1) as f32 + 0.01 + 3.0 * g.next();
+                let y0 = r as f32 - 0.5 + 2.0 * g.next();
+                let y1 = r as f32 - 0.5 + 2.0 * g.next();
+                let (p0, p1) = ([x0, y0], [x1, y1]);
+                ps.push(if g.next() < 0.5 {
+                    Piece { p0, p1 }
+                } else {
+                    Piece { p0: p1, p1: p0 }
+                });
+            }
+            let ps: Vec<&Piece> = ps
+                .iter()
+                .filter(|p| piece_touches(p, r).is_some_and(|(a, b)| a <= c && c <= b))
+                .collect();
+            if ps.len() < 2 {
+                continue;
+            }
+            let Some(segs) = ps.iter().map(|p| row_seg(p, r)).collect::<Option<Vec<_>>>() else {
+                continue;
+            };
+            let segs: Vec<&RowSeg> = segs.iter().collect();
+            let Some(is_cx) = across_segs(&segs, c) else {
                 continue;
             };
             decided += 1;
