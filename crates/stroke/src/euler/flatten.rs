@@ -528,17 +528,35 @@ impl OffsetFlattener {
         } else {
             n_f as u32
         };
+        // Their arc-length fractions a chunk at a time, then the chunk's
+        // points as one batch on vector lanes (`eval_offset_batch`: the
+        // same bits as `eval_offset` one by one).
+        const CHUNK: usize = 16;
         let mut last_s = 0.0f32;
         let mut at = first;
-        for j in 0..n {
-            let x = (first + j as f32 * step) / total;
-            if !(x < 1.0) {
-                break;
+        let mut j = 0;
+        let mut past_end = false;
+        while j < n && !past_end {
+            let mut ss = [0f32; CHUNK];
+            let mut m = 0;
+            while m < CHUNK && j < n {
+                let x = (first + j as f32 * step) / total;
+                if !(x < 1.0) {
+                    past_end = true;
+                    break;
+                }
+                at = first + j as f32 * step;
+                let s = plan.param(x).clamp(last_s, 1.0);
+                last_s = s;
+                ss[m] = s;
+                m += 1;
+                j += 1;
             }
-            at = first + j as f32 * step;
-            let s = plan.param(x).clamp(last_s, 1.0);
-            last_s = s;
-            self.vertex(es.eval_offset(s, h), emit);
+            let mut pts = [Vec2::ZERO; CHUNK];
+            es.eval_offset_batch(&ss[..m], h, &mut pts[..m]);
+            for &v in &pts[..m] {
+                self.vertex(v, emit);
+            }
         }
         self.reset();
         // A vertex skipped at x = 1 leaves carry = step: the next spiral

@@ -31,24 +31,122 @@ pub const GL_W: [f32; 5] = [
     0.236_926_88,
 ];
 
-/// ∫_a^b (cos θ(u), sin θ(u)) du with θ(u) = c + k0 u + k1 u² / 2.
-pub fn spiral_integral(c: f32, k0: f32, k1: f32, a: f32, b: f32) -> Vec2 {
+/// The pieces of [`spiral_integral`] on `[a, b]` and their width.
+#[inline]
+fn pieces(k0: f32, k1: f32, a: f32, b: f32) -> (usize, f32) {
     let w = b - a;
     // Max |θ'| on [a, b] is at an end (θ' is linear in u).
     let slope = (k0 + k1 * a).abs().max((k0 + k1 * b).abs());
     let spread = slope * w.abs();
     let pieces = ((spread / MAX_PHASE_PER_PIECE).ceil() as u32).clamp(1, MAX_PIECES);
-    let hw = w / pieces as f32;
-    let mut sum = Vec2::ZERO;
+    (pieces as usize, w / pieces as f32)
+}
+
+/// The phase at node `i` of piece `p`.
+#[inline]
+fn phase(c: f32, k0: f32, k1: f32, a: f32, hw: f32, p: usize, i: usize) -> f32 {
+    let mid = a + hw * (p as f32 + 0.5);
+    let u = mid + 0.5 * hw * GL_X[i];
+    c + u * (k0 + 0.5 * k1 * u)
+}
+
+/// The phases of [`spiral_integral`]'s nodes on `[a, b]`, appended to
+/// `out` (5 per piece, pieces in order), and the width of a piece: the
+/// first half of the batched evaluation, [`spiral_sum`] the second.
+pub fn spiral_phases(c: f32, k0: f32, k1: f32, a: f32, b: f32, out: &mut Vec<f32>) -> f32 {
+    let (pieces, hw) = pieces(k0, k1, a, b);
     for p in 0..pieces {
-        let mid = a + hw * (p as f32 + 0.5);
-        let mut acc = Vec2::ZERO;
         for i in 0..5 {
-            let u = mid + 0.5 * hw * GL_X[i];
-            let th = c + u * (k0 + 0.5 * k1 * u);
-            acc = acc + Vec2::from_angle(th) * GL_W[i];
+            out.push(phase(c, k0, k1, a, hw, p, i));
+        }
+    }
+    hw
+}
+
+/// The integral from the sines and cosines of its nodes' phases (as many
+/// as [`spiral_phases`] gave, 5 per piece) and the piece width `hw`,
+/// summed in [`spiral_integral_serial`]'s order.
+pub fn spiral_sum(hw: f32, sin: &[f32], cos: &[f32]) -> Vec2 {
+    let mut sum = Vec2::ZERO;
+    for (s, c) in sin.chunks_exact(5).zip(cos.chunks_exact(5)) {
+        let mut acc = Vec2::ZERO;
+        for ((s, c), w) in s.iter().zip(c).zip(&GL_W) {
+            acc = acc + Vec2::new(*c, *s) * *w;
         }
         sum = sum + acc * (0.5 * hw);
     }
     sum
+}
+
+/// ∫_a^b (cos θ(u), sin θ(u)) du with θ(u) = c + k0 u + k1 u² / 2.
+///
+/// The phases of all nodes are found first and their sines and cosines
+/// taken as one batch on vector lanes ([`super::trig::sin_cos_batch`]);
+/// the weighted sums then run in the order of [`spiral_integral_serial`],
+/// whose bits this is (test `batched_integral_is_the_serial_bits`).
+pub fn spiral_integral(c: f32, k0: f32, k1: f32, a: f32, b: f32) -> Vec2 {
+    const N: usize = 5 * MAX_PIECES as usize;
+    let (pieces, hw) = pieces(k0, k1, a, b);
+    let mut th = [0f32; N];
+    for p in 0..pieces {
+        for i in 0..5 {
+            th[5 * p + i] = phase(c, k0, k1, a, hw, p, i);
+        }
+    }
+    let (mut sin, mut cos) = ([0f32; N], [0f32; N]);
+    let n = 5 * pieces;
+    super::trig::sin_cos_batch(&th[..n], &mut sin[..n], &mut cos[..n]);
+    spiral_sum(hw, &sin[..n], &cos[..n])
+}
+
+/// [`spiral_integral`] one node at a time: the reference its batch is
+/// checked against.
+pub fn spiral_integral_serial(c: f32, k0: f32, k1: f32, a: f32, b: f32) -> Vec2 {
+    let (pieces, hw) = pieces(k0, k1, a, b);
+    let mut sum = Vec2::ZERO;
+    for p in 0..pieces {
+        let mut acc = Vec2::ZERO;
+        for (i, w) in GL_W.iter().enumerate() {
+            acc = acc + Vec2::from_angle(phase(c, k0, k1, a, hw, p, i)) * *w;
+        }
+        sum = sum + acc * (0.5 * hw);
+    }
+    sum
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The batch on vector lanes gives the serial evaluation's bits, over
+    /// every piece count (phases up to 16 radians per half segment).
+    #[test]
+    fn batched_integral_is_the_serial_bits() {
+        let mut s = 0x9e37_79b9u32;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 17;
+            s ^= s << 5;
+            f64::from(s) / f64::from(u32::MAX)
+        };
+        let mut counts = [0usize; MAX_PIECES as usize + 1];
+        for _ in 0..50_000 {
+            let c = ((next() - 0.5) * 8.0) as f32;
+            let k0 = ((next() - 0.5) * 36.0) as f32;
+            let k1 = ((next() - 0.5) * 60.0) as f32;
+            let a = -0.5f32;
+            let b = (next() - 0.5) as f32;
+            counts[pieces(k0, k1, a, b).0] += 1;
+            let (x, y) = (
+                spiral_integral(c, k0, k1, a, b),
+                spiral_integral_serial(c, k0, k1, a, b),
+            );
+            assert_eq!(
+                (x.x.to_bits(), x.y.to_bits()),
+                (y.x.to_bits(), y.y.to_bits()),
+                "c {c} k0 {k0} k1 {k1} b {b}"
+            );
+        }
+        assert!(counts[1..].iter().all(|&n| n > 0), "{counts:?}");
+    }
 }

@@ -33,6 +33,7 @@ pub mod flatten;
 pub mod hermite;
 pub mod integral;
 pub mod seg;
+pub mod trig;
 pub mod vec2;
 
 pub use cubic::for_each_euler;

@@ -10,7 +10,10 @@
 //! units is κ(s) = (k0 + k1 (s - 1/2)) / L with L the arc length.
 
 use super::hermite;
-use super::integral::spiral_integral;
+use std::cell::RefCell;
+
+use super::integral::{spiral_integral, spiral_phases, spiral_sum};
+use super::trig::sin_cos_batch;
 use super::vec2::Vec2;
 
 /// Below this |V| (chord / arc length) the spiral is nearly closed and its
@@ -174,6 +177,67 @@ impl EulerSeg {
         self.eval(s) + self.tangent(s).perp() * h
     }
 
+    /// [`EulerSeg::eval_offset`] at each of `ss` into `out` (as far as
+    /// both reach), the same bits: the phases of every point's position
+    /// integral and tangent are gathered first and their sines and cosines
+    /// taken as one batch on vector lanes ([`super::trig::sin_cos_batch`]),
+    /// then each point is put together in the order `eval_offset` uses
+    /// (test `batched_offsets_are_the_serial_bits`).
+    pub fn eval_offset_batch(&self, ss: &[f32], h: f32, out: &mut [Vec2]) {
+        thread_local! {
+            static SCRATCH: RefCell<BatchScratch> = RefCell::default();
+        }
+        SCRATCH.with(|cell| {
+            let x = &mut *cell.borrow_mut();
+            x.th.clear();
+            x.marks.clear();
+            let len = self.frame.length();
+            let straight = self.is_straight();
+            for &s in ss.iter().take(out.len()) {
+                let inside = s > 0.0 && s < 1.0;
+                let start = x.th.len();
+                let hw = if inside && !straight {
+                    spiral_phases(self.c, self.k0, self.k1, -0.5, s - 0.5, &mut x.th)
+                } else {
+                    0.0
+                };
+                let mid = x.th.len();
+                if inside && len != 0.0 {
+                    x.th.push(self.c + (s - 0.5) * (self.k0 + 0.5 * self.k1 * (s - 0.5)));
+                }
+                x.marks.push((start, mid, hw));
+            }
+            let n = x.th.len();
+            x.sin.resize(n, 0.0);
+            x.cos.resize(n, 0.0);
+            sin_cos_batch(&x.th, &mut x.sin, &mut x.cos);
+            for ((&s, &(start, mid, hw)), o) in ss.iter().zip(&x.marks).zip(out.iter_mut()) {
+                let p = if s <= 0.0 {
+                    self.p0
+                } else if s >= 1.0 {
+                    self.p1
+                } else if straight {
+                    self.p0.lerp(self.p1, s)
+                } else {
+                    self.p0
+                        + self
+                            .frame
+                            .cmul(spiral_sum(hw, &x.sin[start..mid], &x.cos[start..mid]))
+                };
+                let t = if s <= 0.0 {
+                    self.tan0
+                } else if s >= 1.0 {
+                    self.tan1
+                } else if len == 0.0 {
+                    self.tan0
+                } else {
+                    (self.frame * (1.0 / len)).cmul(Vec2::new(x.cos[mid], x.sin[mid]))
+                };
+                *o = p + t.perp() * h;
+            }
+        });
+    }
+
     /// Start and end unit tangents (source tangents).
     pub fn start_tangent(&self) -> Vec2 {
         self.tan0
@@ -226,6 +290,67 @@ impl EulerSeg {
             frame: chord.cmul_conj(v) * (1.0 / v2),
             t0,
             t1,
+        }
+    }
+}
+/// Buffers of [`EulerSeg::eval_offset_batch`], kept per thread.
+#[derive(Debug, Default)]
+struct BatchScratch {
+    th: Vec<f32>,
+    sin: Vec<f32>,
+    cos: Vec<f32>,
+    /// Per point: where its integral's phases start and end in `th` (its
+    /// tangent's phase follows at the end, where it has one), and the
+    /// integral's piece width.
+    marks: Vec<(usize, usize, f32)>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The batch gives `eval_offset`'s bits at every kind of point: the
+    /// ends, outside [0, 1], straight and curved spirals, both offsets.
+    #[test]
+    fn batched_offsets_are_the_serial_bits() {
+        let mut st = 0x1234_5678u32;
+        let mut next = || {
+            st ^= st << 13;
+            st ^= st >> 17;
+            st ^= st << 5;
+            f64::from(st) / f64::from(u32::MAX)
+        };
+        for case in 0..2_000 {
+            let p0 = Vec2::new((next() * 100.0) as f32, (next() * 100.0) as f32);
+            let p1 = Vec2::new((next() * 100.0) as f32, (next() * 100.0) as f32);
+            let a0 = ((next() - 0.5) * 3.0) as f32;
+            let a1 = ((next() - 0.5) * 3.0) as f32;
+            let es = if case % 5 == 0 {
+                EulerSeg::line(p0, p1, 0.0, 1.0)
+            } else {
+                let chord = p1 - p0;
+                EulerSeg::from_tangents(
+                    p0,
+                    p1,
+                    chord.rotate(a0.cos(), a0.sin()).normalize(),
+                    chord.rotate(a1.cos(), a1.sin()).normalize(),
+                    0.0,
+                    1.0,
+                )
+            };
+            let mut ss: Vec<f32> = (0..20).map(|_| (next() * 1.2 - 0.1) as f32).collect();
+            ss.extend([0.0, 1.0, 0.5]);
+            let h = ((next() - 0.5) * 10.0) as f32;
+            let mut out = vec![Vec2::ZERO; ss.len()];
+            es.eval_offset_batch(&ss, h, &mut out);
+            for (s, o) in ss.iter().zip(&out) {
+                let want = es.eval_offset(*s, h);
+                assert_eq!(
+                    (o.x.to_bits(), o.y.to_bits()),
+                    (want.x.to_bits(), want.y.to_bits()),
+                    "case {case} s {s} h {h}"
+                );
+            }
         }
     }
 }

@@ -105,7 +105,7 @@ impl Vec2 {
 
     /// Unit vector at angle `a` (radians).
     pub fn from_angle(a: f32) -> Vec2 {
-        let (s, c) = a.sin_cos();
+        let (s, c) = super::trig::sin_cos(a);
         Vec2::new(c, s)
     }
 
