@@ -537,21 +537,28 @@ fn spanning_strips(ix: array<u32, 16>, n: u32, r: u32) -> i32 {
         }
         xs[j] = vec3<f32>(x_at(s.top, s.bot, s.slope, top), x_at(s.top, s.bot, s.slope, bot), s.sign);
     }
+    return strips_order(&xs, n);
+}
+
+// overlap.rs: strips_order, on (position at one edge, at the other, sign):
+// sorted by the first, strictly ordered at both edges, complex where two
+// neighbours share a sign; 1 complex, 0 simple, -1 not ordered.
+fn strips_order(xs: ptr<function, array<vec3<f32>, 16>>, n: u32) -> i32 {
     for (var i = 1u; i < n; i += 1u) {
         var j = i;
-        while j > 0u && xs[j - 1u].x > xs[j].x {
-            let t = xs[j - 1u];
-            xs[j - 1u] = xs[j];
-            xs[j] = t;
+        while j > 0u && (*xs)[j - 1u].x > (*xs)[j].x {
+            let t = (*xs)[j - 1u];
+            (*xs)[j - 1u] = (*xs)[j];
+            (*xs)[j] = t;
             j -= 1u;
         }
     }
     var complex = 0;
     for (var j = 1u; j < n; j += 1u) {
-        if !(xs[j - 1u].x < xs[j].x && xs[j - 1u].y < xs[j].y) {
+        if !((*xs)[j - 1u].x < (*xs)[j].x && (*xs)[j - 1u].y < (*xs)[j].y) {
             return -1;
         }
-        if xs[j - 1u].z == xs[j].z {
+        if (*xs)[j - 1u].z == (*xs)[j].z {
             complex = 1;
         }
     }
@@ -576,25 +583,7 @@ fn across_strips(ix: array<u32, 16>, n: u32, c: u32, r: u32) -> i32 {
         }
         ys[j] = vec3<f32>(s.top.y + (left - s.top.x) / s.slope, s.top.y + (right - s.top.x) / s.slope, dir);
     }
-    for (var i = 1u; i < n; i += 1u) {
-        var j = i;
-        while j > 0u && ys[j - 1u].x > ys[j].x {
-            let t = ys[j - 1u];
-            ys[j - 1u] = ys[j];
-            ys[j] = t;
-            j -= 1u;
-        }
-    }
-    var complex = 0;
-    for (var j = 1u; j < n; j += 1u) {
-        if !(ys[j - 1u].x < ys[j].x && ys[j - 1u].y < ys[j].y) {
-            return -1;
-        }
-        if ys[j - 1u].z == ys[j].z {
-            complex = 1;
-        }
-    }
-    return complex;
+    return strips_order(&ys, n);
 }
 
 fn is_complex(ix: array<u32, 16>, n: u32, c: u32, r: u32) -> bool {

@@ -1055,25 +1055,23 @@ mod tests {
         }
     }
 
-    /// On pieces that span the row, the one-sort decision of
-    /// `spanning_segs` is the boundary walk's of `nested_chords` wherever
-    /// it decides, and it decides every case whose pieces do not meet.
-    #[test]
-    fn spanning_segs_agrees_with_nested_chords() {
-        let mut g = Lcg(0x5eed_0013);
+    /// Draws 20,000 random pixels' pieces (`n` of them, each from `piece`),
+    /// keeps those that touch pixel `(c, r)`, and checks that `decide`'s
+    /// answer, wherever it gives one, is the boundary walk's of
+    /// `nested_chords`, and that it decides enough cases of both kinds.
+    fn agrees_with_nested_chords(
+        seed: u64,
+        mut piece: impl FnMut(&mut Lcg, usize, usize) -> ([f32; 2], [f32; 2]),
+        decide: impl Fn(&[&RowSeg], usize, usize) -> Option<bool>,
+    ) {
+        let mut g = Lcg(seed);
         let (c, r) = (5usize, 7usize);
         let (mut decided, mut complex, mut simple) = (0, 0, 0);
         for _ in 0..20_000 {
             let n = 2 + (g.next() * 5.0) as usize;
             let mut ps = Vec::new();
             for _ in 0..n {
-                // Ends above and below the row (or on its edges), abscissas
-                // around the pixel.
-                let y0 = r as f32 - (g.next() * 2.0).floor() * g.next();
-                let y1 = (r + 1) as f32 + (g.next() * 2.0).floor() * g.next();
-                let x0 = c as f32 - 1.0 + 3.0 * g.next();
-                let x1 = c as f32 - 1.0 + 3.0 * g.next();
-                let (p0, p1) = ([x0, y0], [x1, y1]);
+                let (p0, p1) = piece(&mut g, c, r);
                 ps.push(if g.next() < 0.5 {
                     Piece { p0, p1 }
                 } else {
@@ -1091,7 +1089,7 @@ mod tests {
                 continue;
             };
             let segs: Vec<&RowSeg> = segs.iter().collect();
-            let Some(is_cx) = spanning_segs(&segs, r) else {
+            let Some(is_cx) = decide(&segs, c, r) else {
                 continue;
             };
             decided += 1;
@@ -1112,60 +1110,41 @@ mod tests {
         );
     }
 
-    /// On pieces across the pixel's column, the one-sort decision of
-    /// `across_segs` is the boundary walk's of `nested_chords` wherever it
-    /// decides, and it decides cases of both kinds.
+    /// On pieces that span the row, the one-sort decision of
+    /// `spanning_segs` is the boundary walk's of `nested_chords` wherever
+    /// it decides, and it decides cases of both kinds.
+    #[test]
+    fn spanning_segs_agrees_with_nested_chords() {
+        agrees_with_nested_chords(
+            0x5eed_0013,
+            |g, c, r| {
+                // Ends above and below the row (or on its edges), abscissas
+                // around the pixel.
+                let y0 = r as f32 - (g.next() * 2.0).floor() * g.next();
+                let y1 = (r + 1) as f32 + (g.next() * 2.0).floor() * g.next();
+                let x0 = c as f32 - 1.0 + 3.0 * g.next();
+                let x1 = c as f32 - 1.0 + 3.0 * g.next();
+                ([x0, y0], [x1, y1])
+            },
+            |segs, _, r| spanning_segs(segs, r),
+        );
+    }
+
+    /// The same for pieces across the pixel's column and `across_segs`.
     #[test]
     fn across_segs_agrees_with_nested_chords() {
-        let mut g = Lcg(0x5eed_0017);
-        let (c, r) = (5usize, 7usize);
-        let (mut decided, mut complex, mut simple) = (0, 0, 0);
-        for _ in 0..20_000 {
-            let n = 2 + (g.next() * 5.0) as usize;
-            let mut ps = Vec::new();
-            for _ in 0..n {
+        agrees_with_nested_chords(
+            0x5eed_0017,
+            |g, c, r| {
                 // Ends left and right of the column, heights around the
                 // row, some ends inside it (short pieces).
                 let x0 = c as f32 - 0.01 - 3.0 * g.next();
                 let x1 = (c + 1) as f32 + 0.01 + 3.0 * g.next();
                 let y0 = r as f32 - 0.5 + 2.0 * g.next();
                 let y1 = r as f32 - 0.5 + 2.0 * g.next();
-                let (p0, p1) = ([x0, y0], [x1, y1]);
-                ps.push(if g.next() < 0.5 {
-                    Piece { p0, p1 }
-                } else {
-                    Piece { p0: p1, p1: p0 }
-                });
-            }
-            let ps: Vec<&Piece> = ps
-                .iter()
-                .filter(|p| piece_touches(p, r).is_some_and(|(a, b)| a <= c && c <= b))
-                .collect();
-            if ps.len() < 2 {
-                continue;
-            }
-            let Some(segs) = ps.iter().map(|p| row_seg(p, r)).collect::<Option<Vec<_>>>() else {
-                continue;
-            };
-            let segs: Vec<&RowSeg> = segs.iter().collect();
-            let Some(is_cx) = across_segs(&segs, c) else {
-                continue;
-            };
-            decided += 1;
-            if is_cx {
-                complex += 1;
-            } else {
-                simple += 1;
-            }
-            assert_eq!(
-                nested_chords(&ps, c, r),
-                Some(!is_cx),
-                "pieces {ps:?} at ({c}, {r})"
-            );
-        }
-        assert!(
-            decided > 2_000 && complex > 500 && simple > 500,
-            "{decided} {complex} {simple}"
+                ([x0, y0], [x1, y1])
+            },
+            |segs, c, _| across_segs(segs, c),
         );
     }
 }
