@@ -9,9 +9,9 @@
 //! chord angle; |frame| = |chord|/|V| is the arc length. Curvature in local
 //! units is κ(s) = (k0 + k1 (s - 1/2)) / L with L the arc length.
 
-use super::hermite;
 use std::cell::RefCell;
 
+use super::hermite;
 use super::integral::{spiral_integral, spiral_phases, spiral_sum};
 use super::trig::sin_cos_batch;
 use super::vec2::Vec2;
@@ -194,7 +194,8 @@ impl EulerSeg {
             let len = self.frame.length();
             let straight = self.is_straight();
             for &s in ss.iter().take(out.len()) {
-                let inside = s > 0.0 && s < 1.0;
+                // `eval_offset`'s own tests, so that a NaN takes its path.
+                let inside = !(s <= 0.0) && !(s >= 1.0);
                 let start = x.th.len();
                 let hw = if inside && !straight {
                     spiral_phases(self.c, self.k0, self.k1, -0.5, s - 0.5, &mut x.th)
@@ -293,6 +294,7 @@ impl EulerSeg {
         }
     }
 }
+
 /// Buffers of [`EulerSeg::eval_offset_batch`], kept per thread.
 #[derive(Debug, Default)]
 struct BatchScratch {
@@ -339,7 +341,7 @@ mod tests {
                 )
             };
             let mut ss: Vec<f32> = (0..20).map(|_| (next() * 1.2 - 0.1) as f32).collect();
-            ss.extend([0.0, 1.0, 0.5]);
+            ss.extend([0.0, 1.0, 0.5, f32::NAN]);
             let h = ((next() - 0.5) * 10.0) as f32;
             let mut out = vec![Vec2::ZERO; ss.len()];
             es.eval_offset_batch(&ss, h, &mut out);
