@@ -50,22 +50,37 @@ fn phase(c: f32, k0: f32, k1: f32, a: f32, hw: f32, p: usize, i: usize) -> f32 {
     c + u * (k0 + 0.5 * k1 * u)
 }
 
+/// Calls `f` with the phase of each node of [`spiral_integral`] on
+/// `[a, b]` (5 per piece, pieces in order); returns the piece count and
+/// width.
+#[inline]
+fn for_each_phase(
+    c: f32,
+    k0: f32,
+    k1: f32,
+    a: f32,
+    b: f32,
+    mut f: impl FnMut(f32),
+) -> (usize, f32) {
+    let (pieces, hw) = pieces(k0, k1, a, b);
+    for p in 0..pieces {
+        for i in 0..5 {
+            f(phase(c, k0, k1, a, hw, p, i));
+        }
+    }
+    (pieces, hw)
+}
+
 /// The phases of [`spiral_integral`]'s nodes on `[a, b]`, appended to
 /// `out` (5 per piece, pieces in order), and the width of a piece: the
 /// first half of the batched evaluation, [`spiral_sum`] the second.
 pub fn spiral_phases(c: f32, k0: f32, k1: f32, a: f32, b: f32, out: &mut Vec<f32>) -> f32 {
-    let (pieces, hw) = pieces(k0, k1, a, b);
-    for p in 0..pieces {
-        for i in 0..5 {
-            out.push(phase(c, k0, k1, a, hw, p, i));
-        }
-    }
-    hw
+    for_each_phase(c, k0, k1, a, b, |t| out.push(t)).1
 }
 
 /// The integral from the sines and cosines of its nodes' phases (as many
 /// as [`spiral_phases`] gave, 5 per piece) and the piece width `hw`,
-/// summed in [`spiral_integral_serial`]'s order.
+/// summed in the order of `spiral_integral_serial` (the tests' reference).
 pub fn spiral_sum(hw: f32, sin: &[f32], cos: &[f32]) -> Vec2 {
     let mut sum = Vec2::ZERO;
     for (s, c) in sin.chunks_exact(5).zip(cos.chunks_exact(5)) {
@@ -82,26 +97,25 @@ pub fn spiral_sum(hw: f32, sin: &[f32], cos: &[f32]) -> Vec2 {
 ///
 /// The phases of all nodes are found first and their sines and cosines
 /// taken as one batch on vector lanes ([`super::trig::sin_cos_batch`]);
-/// the weighted sums then run in the order of [`spiral_integral_serial`],
+/// the weighted sums then run in the order of `spiral_integral_serial`,
 /// whose bits this is (test `batched_integral_is_the_serial_bits`).
 pub fn spiral_integral(c: f32, k0: f32, k1: f32, a: f32, b: f32) -> Vec2 {
     const N: usize = 5 * MAX_PIECES as usize;
-    let (pieces, hw) = pieces(k0, k1, a, b);
     let mut th = [0f32; N];
-    for p in 0..pieces {
-        for i in 0..5 {
-            th[5 * p + i] = phase(c, k0, k1, a, hw, p, i);
-        }
-    }
+    let mut n = 0;
+    let (_, hw) = for_each_phase(c, k0, k1, a, b, |t| {
+        th[n] = t;
+        n += 1;
+    });
     let (mut sin, mut cos) = ([0f32; N], [0f32; N]);
-    let n = 5 * pieces;
     super::trig::sin_cos_batch(&th[..n], &mut sin[..n], &mut cos[..n]);
     spiral_sum(hw, &sin[..n], &cos[..n])
 }
 
 /// [`spiral_integral`] one node at a time: the reference its batch is
 /// checked against.
-pub fn spiral_integral_serial(c: f32, k0: f32, k1: f32, a: f32, b: f32) -> Vec2 {
+#[cfg(test)]
+fn spiral_integral_serial(c: f32, k0: f32, k1: f32, a: f32, b: f32) -> Vec2 {
     let (pieces, hw) = pieces(k0, k1, a, b);
     let mut sum = Vec2::ZERO;
     for p in 0..pieces {
@@ -122,13 +136,7 @@ mod tests {
     /// every piece count (phases up to 16 radians per half segment).
     #[test]
     fn batched_integral_is_the_serial_bits() {
-        let mut s = 0x9e37_79b9u32;
-        let mut next = || {
-            s ^= s << 13;
-            s ^= s >> 17;
-            s ^= s << 5;
-            f64::from(s) / f64::from(u32::MAX)
-        };
+        let mut next = super::super::xorshift(0x9e37_79b9);
         let mut counts = [0usize; MAX_PIECES as usize + 1];
         for _ in 0..50_000 {
             let c = ((next() - 0.5) * 8.0) as f32;

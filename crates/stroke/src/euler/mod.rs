@@ -51,3 +51,16 @@ pub const ES_TOL_FRACTION: f32 = 0.05;
 pub fn split_tolerance(tol: f32) -> (f32, f32) {
     (tol * ES_TOL_FRACTION, tol * (1.0 - ES_TOL_FRACTION))
 }
+
+/// A seeded xorshift32 generator of values in [0, 1], for this module's
+/// tests (the same cases every run).
+#[cfg(test)]
+fn xorshift(seed: u32) -> impl FnMut() -> f64 {
+    let mut s = seed;
+    move || {
+        s ^= s << 13;
+        s ^= s >> 17;
+        s ^= s << 5;
+        f64::from(s) / f64::from(u32::MAX)
+    }
+}

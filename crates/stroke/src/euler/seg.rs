@@ -140,6 +140,16 @@ impl EulerSeg {
     /// Point at fraction s ∈ [0, 1] of the arc length. Exactly p0 at s <= 0
     /// and p1 at s >= 1.
     pub fn eval(&self, s: f32) -> Vec2 {
+        self.point_with(s, || {
+            spiral_integral(self.c, self.k0, self.k1, -0.5, s - 0.5)
+        })
+    }
+
+    /// [`EulerSeg::eval`], with the position integral from −1/2 to
+    /// s − 1/2 given by `integral` where it is needed (the serial and the
+    /// batched evaluation share the rest).
+    #[inline]
+    fn point_with(&self, s: f32, integral: impl FnOnce() -> Vec2) -> Vec2 {
         if s <= 0.0 {
             return self.p0;
         }
@@ -149,26 +159,38 @@ impl EulerSeg {
         if self.is_straight() {
             return self.p0.lerp(self.p1, s);
         }
-        let i = spiral_integral(self.c, self.k0, self.k1, -0.5, s - 0.5);
-        self.p0 + self.frame.cmul(i)
+        self.p0 + self.frame.cmul(integral())
     }
 
     /// Unit tangent of the spiral at s. At s <= 0 and s >= 1 this is the
     /// source tangent `tan0` / `tan1` (they differ from the spiral's own end
     /// tangents only by the Hermite residual, see `hermite.rs`).
     pub fn tangent(&self, s: f32) -> Vec2 {
+        self.tangent_with(s, self.frame.length(), || {
+            Vec2::from_angle(self.tangent_phase(s))
+        })
+    }
+
+    /// The normalized tangent angle θ at s.
+    #[inline]
+    fn tangent_phase(&self, s: f32) -> f32 {
+        self.c + (s - 0.5) * (self.k0 + 0.5 * self.k1 * (s - 0.5))
+    }
+
+    /// [`EulerSeg::tangent`] for arc length `len`, with the unit vector at
+    /// [`EulerSeg::tangent_phase`] given by `unit` where it is needed.
+    #[inline]
+    fn tangent_with(&self, s: f32, len: f32, unit: impl FnOnce() -> Vec2) -> Vec2 {
         if s <= 0.0 {
             return self.tan0;
         }
         if s >= 1.0 {
             return self.tan1;
         }
-        let len = self.frame.length();
         if len == 0.0 {
             return self.tan0;
         }
-        let th = self.c + (s - 0.5) * (self.k0 + 0.5 * self.k1 * (s - 0.5));
-        (self.frame * (1.0 / len)).cmul(Vec2::from_angle(th))
+        (self.frame * (1.0 / len)).cmul(unit())
     }
 
     /// Point on the parallel curve at signed offset h (h > 0: left of the
@@ -194,7 +216,9 @@ impl EulerSeg {
             let len = self.frame.length();
             let straight = self.is_straight();
             for &s in ss.iter().take(out.len()) {
-                // `eval_offset`'s own tests, so that a NaN takes its path.
+                // The tests of `point_with` and `tangent_with`, so that
+                // exactly the phases they will read are gathered (a NaN
+                // takes their path too).
                 let inside = !(s <= 0.0) && !(s >= 1.0);
                 let start = x.th.len();
                 let hw = if inside && !straight {
@@ -204,7 +228,7 @@ impl EulerSeg {
                 };
                 let mid = x.th.len();
                 if inside && len != 0.0 {
-                    x.th.push(self.c + (s - 0.5) * (self.k0 + 0.5 * self.k1 * (s - 0.5)));
+                    x.th.push(self.tangent_phase(s));
                 }
                 x.marks.push((start, mid, hw));
             }
@@ -213,27 +237,9 @@ impl EulerSeg {
             x.cos.resize(n, 0.0);
             sin_cos_batch(&x.th, &mut x.sin, &mut x.cos);
             for ((&s, &(start, mid, hw)), o) in ss.iter().zip(&x.marks).zip(out.iter_mut()) {
-                let p = if s <= 0.0 {
-                    self.p0
-                } else if s >= 1.0 {
-                    self.p1
-                } else if straight {
-                    self.p0.lerp(self.p1, s)
-                } else {
-                    self.p0
-                        + self
-                            .frame
-                            .cmul(spiral_sum(hw, &x.sin[start..mid], &x.cos[start..mid]))
-                };
-                let t = if s <= 0.0 {
-                    self.tan0
-                } else if s >= 1.0 {
-                    self.tan1
-                } else if len == 0.0 {
-                    self.tan0
-                } else {
-                    (self.frame * (1.0 / len)).cmul(Vec2::new(x.cos[mid], x.sin[mid]))
-                };
+                let p =
+                    self.point_with(s, || spiral_sum(hw, &x.sin[start..mid], &x.cos[start..mid]));
+                let t = self.tangent_with(s, len, || Vec2::new(x.cos[mid], x.sin[mid]));
                 *o = p + t.perp() * h;
             }
         });
@@ -315,13 +321,7 @@ mod tests {
     /// ends, outside [0, 1], straight and curved spirals, both offsets.
     #[test]
     fn batched_offsets_are_the_serial_bits() {
-        let mut st = 0x1234_5678u32;
-        let mut next = || {
-            st ^= st << 13;
-            st ^= st >> 17;
-            st ^= st << 5;
-            f64::from(st) / f64::from(u32::MAX)
-        };
+        let mut next = super::super::xorshift(0x1234_5678);
         for case in 0..2_000 {
             let p0 = Vec2::new((next() * 100.0) as f32, (next() * 100.0) as f32);
             let p1 = Vec2::new((next() * 100.0) as f32, (next() * 100.0) as f32);

@@ -90,7 +90,7 @@ pub fn sin_cos(x: f32) -> (f32, f32) {
 /// `STROKEX_NO_LANES` is set (to anything), which keeps every batch on
 /// the baseline instructions (the bits are the same either way; this is
 /// for checking that, and for timing both).
-pub fn lanes_enabled() -> bool {
+fn lanes_enabled() -> bool {
     static ON: OnceLock<bool> = OnceLock::new();
     *ON.get_or_init(|| std::env::var_os("STROKEX_NO_LANES").is_none())
 }
@@ -148,12 +148,9 @@ mod tests {
                 f32::from_bits(v.to_bits().wrapping_sub(1)),
             ]);
         }
-        let mut s = 0x2545_f491u32;
+        let mut next = super::super::xorshift(0x2545_f491);
         for _ in 0..200_000 {
-            s ^= s << 13;
-            s ^= s >> 17;
-            s ^= s << 5;
-            let u = f64::from(s) / f64::from(u32::MAX);
+            let u = next();
             xs.push(((u - 0.5) * 200.0) as f32);
             xs.push(((u - 0.5) * 2.0 * f64::from(REDUCE_MAX)) as f32);
         }
